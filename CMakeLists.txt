@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.22)
+project(armkin VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ARMKIN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ARMKIN_BUILD_BENCH "Build the Google Benchmark programs" OFF)
+option(ARMKIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(ARMKIN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+set(ARMKIN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+# The library: every source under src/.
+file(GLOB_RECURSE ARMKIN_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(armkin ${ARMKIN_SOURCES})
+add_library(armkin::armkin ALIAS armkin)
+target_include_directories(armkin PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(armkin PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)
+target_compile_options(armkin PRIVATE ${ARMKIN_WARNINGS})
+target_compile_definitions(armkin PUBLIC ARMKIN_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# The command-line tool: main plus one file per subcommand under cli/.
+file(GLOB ARMKIN_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.cpp)
+add_executable(armkin_cli ${ARMKIN_CLI_SOURCES})
+set_target_properties(armkin_cli PROPERTIES OUTPUT_NAME armkin)
+target_link_libraries(armkin_cli PRIVATE armkin::armkin fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
+target_compile_options(armkin_cli PRIVATE ${ARMKIN_WARNINGS})
+
+if(ARMKIN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+  add_subdirectory(examples)
+endif()
+if(ARMKIN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,20 @@
+#pragma once
+// Data: the per-thread workspace of one Model, with every placement preallocated.
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "armkin/model.hpp"
+
+namespace armkin {
+
+/// Workspace for the algorithms on one model. Build one per thread; algorithms fill it in place.
+struct Data {
+  explicit Data(const Model& model);
+
+  /// Pose of every frame in the root frame (T_root_frame), filled by forward_kinematics.
+  std::vector<Eigen::Isometry3d> T_root_frame;
+  /// Value of every joint (rad or m), mimic joints included, fixed joints 0.
+  Eigen::VectorXd joint_values;
+};
+
+}  // namespace armkin

@@ -1,0 +1,172 @@
+#include "armkin/ik/rrp.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace armkin {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kDeg = 180.0 / kPi;
+
+/// Wraps an angle to (-pi, pi].
+double wrap(double angle) {
+  double a = std::remainder(angle, 2.0 * kPi);
+  if (a <= -kPi) a += 2.0 * kPi;
+  return a;
+}
+
+/// The representations angle + 2 pi k within [lower, upper] (tolerance tol), at most `max`;
+/// the wrapped angle alone when none is.
+int representations(double angle, double lower, double upper, double tol, double* out, int max) {
+  const double base = wrap(angle);
+  int count = 0;
+  const double k_min = std::ceil((lower - tol - base) / (2.0 * kPi));
+  for (double k = k_min; count < max; k += 1.0) {
+    const double value = base + 2.0 * kPi * k;
+    if (value > upper + tol) break;
+    out[count++] = std::clamp(value, lower, upper);
+  }
+  if (count == 0) out[count++] = base;
+  return count;
+}
+
+/// Distance from x to the interval [lo, hi] (0 inside).
+double distance_to(double x, double lo, double hi) {
+  return x < lo ? lo - x : (x > hi ? x - hi : 0.0);
+}
+
+struct Branch {
+  double theta1, theta2, reach;  // reach = L2 + d (negative when the boom is reversed)
+};
+
+}  // namespace
+
+RrpIk::RrpIk(const RrpParameters& parameters) : p_(parameters) { p_.validate(); }
+
+IkResult RrpIk::solve(const Eigen::Vector3d& target,
+                      const std::optional<Eigen::Vector3d>& seed) const {
+  IkResult result;
+  if (!target.allFinite()) {
+    result.status = IkStatus::invalid_input;
+    result.message = fmt::format("target ({}, {}, {}) m is not finite", target.x(), target.y(),
+                                 target.z());
+    return result;
+  }
+  const bool seed_ok = seed && seed->allFinite();
+
+  // Target relative to the shoulder: horizontal distance h, height dz, distance r.
+  double h = std::hypot(target.x(), target.y());
+  const double dz = target.z() - p_.L1;
+  const double r = std::hypot(h, dz);
+  const double reach_lo = p_.L2 + p_.d_lower;
+  const double reach_hi = p_.L2 + p_.d_upper;
+  const double tol = kTolerance * std::max(1.0, reach_hi);
+
+  // Candidate boom reaches: +r always, -r when the boom may reverse through the shoulder.
+  double reaches[2];
+  int reach_count = 0;
+  double outside = distance_to(r, reach_lo, reach_hi);
+  if (outside <= tol) reaches[reach_count++] = std::clamp(r, reach_lo, reach_hi);
+  if (r > tol && reach_lo < 0.0) {
+    const double out_neg = distance_to(-r, reach_lo, reach_hi);
+    if (out_neg <= tol) reaches[reach_count++] = std::clamp(-r, reach_lo, reach_hi);
+    outside = std::min(outside, out_neg);
+  }
+  if (reach_count == 0) {
+    result.status = IkStatus::unreachable;
+    result.distance_outside = outside;
+    const bool inside = r < reach_lo;
+    result.message = fmt::format(
+        "target is {:.6g} mm {} the workspace: its distance from the shoulder is {:.6g} mm, the "
+        "boom reaches from {:.6g} mm to {:.6g} mm",
+        outside * 1e3, inside ? "inside the inner sphere of" : "beyond the outer sphere of",
+        r * 1e3, reach_lo * 1e3, reach_hi * 1e3);
+    return result;
+  }
+
+  const bool on_axis = h <= tol;
+  const bool at_shoulder = r <= tol;
+  double theta1_free = seed_ok ? (*seed)[0] : 0.0;
+  theta1_free = std::clamp(theta1_free, p_.theta1_lower, p_.theta1_upper);
+  const double theta2_free =
+      std::clamp(seed_ok ? (*seed)[1] : 0.0, p_.theta2_lower, p_.theta2_upper);
+  if (on_axis) h = 0.0;
+  const double theta1 = on_axis ? theta1_free : std::atan2(-target.x(), target.y());
+
+  Branch branches[4];
+  int branch_count = 0;
+  for (int i = 0; i < reach_count; ++i) {
+    const double reach = reaches[i];
+    if (at_shoulder) {
+      branches[branch_count++] = {theta1, theta2_free, reach};
+      continue;
+    }
+    // With reach > 0, the boom direction is (cos t2 at azimuth t1, sin t2); reversed otherwise.
+    const double theta2 = reach > 0.0 ? std::atan2(dz, h) : std::atan2(-dz, -h);
+    branches[branch_count++] = {theta1, theta2, reach};
+    if (!on_axis) branches[branch_count++] = {theta1 + kPi, kPi - theta2, reach};
+  }
+
+  const double lim_tol = 1e-12;
+  for (int b = 0; b < branch_count; ++b) {
+    double t1[4], t2[4];
+    const int n1 = representations(branches[b].theta1, p_.theta1_lower, p_.theta1_upper, lim_tol,
+                                   t1, 4);
+    const int n2 = representations(branches[b].theta2, p_.theta2_lower, p_.theta2_upper, lim_tol,
+                                   t2, 4);
+    const double d = branches[b].reach - p_.L2;
+    for (int i = 0; i < n1; ++i) {
+      for (int j = 0; j < n2; ++j) {
+        IkSolution s;
+        s.q = Eigen::Vector3d(t1[i], t2[j], d);
+        s.valid = t1[i] >= p_.theta1_lower - lim_tol && t1[i] <= p_.theta1_upper + lim_tol &&
+                  t2[j] >= p_.theta2_lower - lim_tol && t2[j] <= p_.theta2_upper + lim_tol &&
+                  d >= p_.d_lower - lim_tol && d <= p_.d_upper + lim_tol;
+        s.position_error = (rrp_tool_position(p_, s.q) - target).norm();
+        result.solutions.push_back(std::move(s));
+      }
+    }
+  }
+
+  // Valid solutions first; among them, nearest to the seed when there is one. Stable: the branch
+  // order above breaks ties.
+  auto seed_distance = [&](const IkSolution& s) {
+    return seed_ok ? (s.q - *seed).squaredNorm() : 0.0;
+  };
+  std::stable_sort(result.solutions.begin(), result.solutions.end(),
+                   [&](const IkSolution& a, const IkSolution& b) {
+                     if (a.valid != b.valid) return a.valid;
+                     return a.valid && seed_distance(a) < seed_distance(b);
+                   });
+
+  if (!result.solutions.front().valid) {
+    const IkSolution& s = result.solutions.front();
+    result.status = IkStatus::outside_limits;
+    result.message = fmt::format(
+        "target is reachable only outside the joint limits (closest: theta1 = {:.6g} deg, "
+        "theta2 = {:.6g} deg, d = {:.6g} mm; limits theta1 [{:.6g}, {:.6g}] deg, theta2 "
+        "[{:.6g}, {:.6g}] deg, d [{:.6g}, {:.6g}] mm)",
+        s.q[0] * kDeg, s.q[1] * kDeg, s.q[2] * 1e3, p_.theta1_lower * kDeg,
+        p_.theta1_upper * kDeg, p_.theta2_lower * kDeg, p_.theta2_upper * kDeg, p_.d_lower * 1e3,
+        p_.d_upper * 1e3);
+  } else if (at_shoulder) {
+    result.status = IkStatus::singular;
+    result.message =
+        "target is at the shoulder with the boom fully retracted (L2 + d = 0): theta1 and theta2 "
+        "are free and take the seed values (or 0)";
+  } else if (on_axis) {
+    result.status = IkStatus::singular;
+    result.message =
+        "target is on the base axis: theta1 is free and takes the seed value (or 0)";
+  } else {
+    result.status = IkStatus::solved;
+  }
+  return result;
+}
+
+}  // namespace armkin

@@ -1,0 +1,186 @@
+#include "armkin/model.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <cmath>
+#include <limits>
+
+#include "armkin/error.hpp"
+
+namespace armkin {
+
+std::string_view to_string(JointType type) {
+  switch (type) {
+    case JointType::revolute: return "revolute";
+    case JointType::continuous: return "continuous";
+    case JointType::prismatic: return "prismatic";
+    case JointType::fixed: return "fixed";
+  }
+  return "unknown";
+}
+
+namespace {
+
+template <typename Items>
+std::optional<int> find_by_name(const Items& items, std::string_view name) {
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (items[i].name == name) return static_cast<int>(i);
+  }
+  return std::nullopt;
+}
+
+template <typename Items>
+std::string names_of(const Items& items) {
+  std::vector<std::string_view> names;
+  for (const auto& item : items) names.push_back(item.name);
+  return fmt::format("{}", fmt::join(names, ", "));
+}
+
+bool is_finite(const Eigen::Isometry3d& t) { return t.matrix().allFinite(); }
+
+}  // namespace
+
+std::vector<std::string> Model::dof_names() const {
+  std::vector<std::string> names;
+  for (int j : dof_joints_) names.push_back(joints_[static_cast<size_t>(j)].name);
+  return names;
+}
+
+std::optional<int> Model::find_frame(std::string_view name) const {
+  return find_by_name(frames_, name);
+}
+std::optional<int> Model::find_joint(std::string_view name) const {
+  return find_by_name(joints_, name);
+}
+
+int Model::frame_index(std::string_view name) const {
+  if (auto i = find_frame(name)) return *i;
+  throw Error(fmt::format("unknown frame '{}' in model '{}': expected one of {}", name, name_,
+                          names_of(frames_)));
+}
+
+int Model::joint_index(std::string_view name) const {
+  if (auto i = find_joint(name)) return *i;
+  throw Error(fmt::format("unknown joint '{}' in model '{}': expected one of {}", name, name_,
+                          names_of(joints_)));
+}
+
+Eigen::VectorXd Model::lower_limits() const {
+  Eigen::VectorXd v(dof());
+  for (int i = 0; i < dof(); ++i) v[i] = joints_[static_cast<size_t>(dof_joints_[i])].lower;
+  return v;
+}
+
+Eigen::VectorXd Model::upper_limits() const {
+  Eigen::VectorXd v(dof());
+  for (int i = 0; i < dof(); ++i) v[i] = joints_[static_cast<size_t>(dof_joints_[i])].upper;
+  return v;
+}
+
+ModelBuilder::ModelBuilder(std::string model_name, std::string root_frame) {
+  if (root_frame.empty()) throw Error("model root frame: expected a non-empty name");
+  model_.name_ = std::move(model_name);
+  model_.frames_.push_back(Frame{std::move(root_frame), -1, -1});
+}
+
+ModelBuilder& ModelBuilder::add_joint(std::string name, JointType type,
+                                      std::string_view parent_frame, std::string child_frame,
+                                      const Eigen::Isometry3d& origin,
+                                      const Eigen::Vector3d& axis, double lower, double upper) {
+  const std::string where = fmt::format("joint '{}' of model '{}'", name, model_.name_);
+  if (name.empty()) throw Error(fmt::format("model '{}': joint with an empty name", model_.name_));
+  if (model_.find_joint(name)) throw Error(fmt::format("{}: duplicate joint name", where));
+  if (child_frame.empty()) throw Error(fmt::format("{}: expected a child frame name", where));
+  if (model_.find_frame(child_frame)) {
+    throw Error(fmt::format("{}: child frame '{}' already exists (a frame has one parent joint)",
+                            where, child_frame));
+  }
+  const auto parent = model_.find_frame(parent_frame);
+  if (!parent) {
+    throw Error(fmt::format("{}: unknown parent frame '{}', expected one of {}", where,
+                            parent_frame, names_of(model_.frames_)));
+  }
+  if (!is_finite(origin)) throw Error(fmt::format("{}: origin is not finite", where));
+
+  Joint joint;
+  joint.name = std::move(name);
+  joint.type = type;
+  joint.parent_frame = *parent;
+  joint.child_frame = static_cast<int>(model_.frames_.size());
+  joint.origin = origin;
+  if (type != JointType::fixed) {
+    const double norm = axis.norm();
+    if (!std::isfinite(norm) || norm < 1e-12) {
+      throw Error(fmt::format("{}: axis ({}, {}, {}) must be a finite non-zero vector", where,
+                              axis.x(), axis.y(), axis.z()));
+    }
+    joint.axis = axis / norm;
+  }
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  if (type == JointType::continuous) {
+    lower = -inf;
+    upper = inf;
+  } else if (type == JointType::fixed) {
+    lower = upper = 0.0;
+  } else if (std::isnan(lower) || std::isnan(upper) || lower > upper) {
+    throw Error(fmt::format("{}: limits [{}, {}] must satisfy lower <= upper", where, lower,
+                            upper));
+  }
+  joint.lower = lower;
+  joint.upper = upper;
+  model_.frames_.push_back(Frame{std::move(child_frame), static_cast<int>(model_.joints_.size()),
+                                 joint.parent_frame});
+  model_.joints_.push_back(std::move(joint));
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::set_mimic(std::string_view follower, std::string_view source,
+                                      double multiplier, double offset) {
+  const int f = model_.joint_index(follower);
+  const int s = model_.joint_index(source);
+  auto& joint = model_.joints_[static_cast<size_t>(f)];
+  if (!joint.moves() || !model_.joints_[static_cast<size_t>(s)].moves() || f == s) {
+    throw Error(fmt::format("mimic of joint '{}': expected two distinct moving joints, got '{}'",
+                            follower, source));
+  }
+  if (!std::isfinite(multiplier) || !std::isfinite(offset)) {
+    throw Error(fmt::format("mimic of joint '{}': multiplier and offset must be finite", follower));
+  }
+  joint.mimic = Mimic{s, multiplier, offset};
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::add_parameter(std::string name, double value, std::string unit) {
+  model_.parameters_.push_back(Parameter{std::move(name), value, std::move(unit)});
+  return *this;
+}
+
+Model ModelBuilder::build() && {
+  auto& joints = model_.joints_;
+  // Resolve mimic chains to an independent source joint, composing the affine maps.
+  for (auto& joint : joints) {
+    if (!joint.mimic) continue;
+    Mimic resolved = *joint.mimic;
+    for (size_t steps = 0; joints[static_cast<size_t>(resolved.source_joint)].mimic; ++steps) {
+      if (steps > joints.size()) {
+        throw Error(fmt::format("mimic of joint '{}': the mimic chain forms a cycle", joint.name));
+      }
+      const Mimic& next = *joints[static_cast<size_t>(resolved.source_joint)].mimic;
+      resolved.offset += resolved.multiplier * next.offset;
+      resolved.multiplier *= next.multiplier;
+      resolved.source_joint = next.source_joint;
+    }
+    joint.mimic = resolved;
+  }
+  model_.dof_joints_.clear();
+  for (size_t j = 0; j < joints.size(); ++j) {
+    if (joints[j].moves() && !joints[j].mimic) {
+      joints[j].q_index = static_cast<int>(model_.dof_joints_.size());
+      model_.dof_joints_.push_back(static_cast<int>(j));
+    }
+  }
+  return std::move(model_);
+}
+
+}  // namespace armkin
