@@ -46,10 +46,30 @@ struct Branch {
 
 }  // namespace
 
-RrpIk::RrpIk(const RrpParameters& parameters) : p_(parameters) { p_.validate(); }
+RrpIk::RrpIk(const RrpParameters& parameters) : RrpIk(RrpStructure{parameters}) {}
 
-IkResult RrpIk::solve(const Eigen::Vector3d& target,
+RrpIk::RrpIk(const RrpStructure& structure) : structure_(structure), p_(structure.parameters) {
+  p_.validate();
+}
+
+IkResult RrpIk::solve(const Eigen::Vector3d& p_root_tool,
                       const std::optional<Eigen::Vector3d>& seed) const {
+  const auto& s = structure_;
+  const bool identity = s.theta2_offset == 0.0 && s.theta2_sign == 1.0 &&
+                        s.T_root_base.isApprox(Eigen::Isometry3d::Identity(), 0.0);
+  if (identity) return solve_canonical(p_root_tool, seed);
+  std::optional<Eigen::Vector3d> seed_c;
+  if (seed) seed_c = Eigen::Vector3d((*seed)[0], s.theta2_offset + s.theta2_sign * (*seed)[1],
+                                     (*seed)[2]);
+  IkResult result = solve_canonical(s.T_root_base.inverse(Eigen::Isometry) * p_root_tool, seed_c);
+  for (auto& solution : result.solutions) {
+    solution.q[1] = s.theta2_sign * (solution.q[1] - s.theta2_offset);
+  }
+  return result;
+}
+
+IkResult RrpIk::solve_canonical(const Eigen::Vector3d& target,
+                                const std::optional<Eigen::Vector3d>& seed) const {
   IkResult result;
   if (!target.allFinite()) {
     result.status = IkStatus::invalid_input;

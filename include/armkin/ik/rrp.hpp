@@ -1,12 +1,30 @@
 #pragma once
 // Closed-form inverse kinematics of the RRP arm: every branch, every singular case named.
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <optional>
+
+#include "armkin/model.hpp"
 
 #include "armkin/ik/result.hpp"
 #include "armkin/robots/rrp.hpp"
 
 namespace armkin {
+
+/// Where an RRP arm sits inside a general model: the canonical arm of RrpParameters (base axis
+/// z through the origin of `T_root_base`, boom along +y at zero) and the map from its shoulder
+/// angle to the model's: q_theta2 = theta2_sign * (theta2 - theta2_offset). theta1 and d map 1:1.
+struct RrpStructure {
+  RrpParameters parameters;  ///< geometry and limits in canonical form
+  Eigen::Isometry3d T_root_base = Eigen::Isometry3d::Identity();
+  double theta2_offset = 0.0;  ///< rad: elevation of the boom at q = 0
+  double theta2_sign = 1.0;    ///< +1 or -1: the model's shoulder axis against canonical +x
+};
+
+/// Detects a spherical RRP arm in the chain from the root to `tip_frame`, whatever its names:
+/// exactly three moving joints, revolute, revolute, prismatic; the shoulder axis perpendicular to
+/// and meeting the base axis; the boom perpendicular to the shoulder axis, through the meeting
+/// point, with the tip on it. Returns nothing for any other chain.
+std::optional<RrpStructure> detect_rrp(const Model& model, int tip_frame);
 
 /// Closed-form position IK of the RRP arm. Branches, principal first:
 ///   1. theta1 = atan2(-x, y), theta2 = atan2(z - L1, hypot(x, y)), d = r - L2 (the seed's answer);
@@ -21,16 +39,23 @@ class RrpIk {
   static constexpr double kTolerance = 1e-12;
 
   explicit RrpIk(const RrpParameters& parameters);
+  explicit RrpIk(const RrpStructure& structure);
 
-  /// Solves for the tool position p_base_tool (m). With a seed (rad, rad, m), free joints take
-  /// their seed value and valid solutions are ordered by distance to the seed. Never throws.
-  IkResult solve(const Eigen::Vector3d& p_base_tool,
+  /// Solves for the tool position p_root_tool (m, in the model's root frame). With a seed (model
+  /// q: rad, rad, m), free joints take their seed value and valid solutions are ordered by
+  /// distance to the seed. Never throws.
+  IkResult solve(const Eigen::Vector3d& p_root_tool,
                  const std::optional<Eigen::Vector3d>& seed = std::nullopt) const;
 
+  /// Canonical parameters (equal to the model's for the built-in rrp model).
   const RrpParameters& parameters() const { return p_; }
 
  private:
-  RrpParameters p_;
+  IkResult solve_canonical(const Eigen::Vector3d& target,
+                           const std::optional<Eigen::Vector3d>& seed) const;
+
+  RrpStructure structure_;
+  RrpParameters p_;  ///< canonical, with theta2 limits mapped
 };
 
 }  // namespace armkin
