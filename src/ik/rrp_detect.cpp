@@ -62,13 +62,13 @@ std::optional<RrpStructure> detect_rrp(const Model& model, int tip_frame) {
   const Eigen::Vector3d boom = tip - shoulder;
   if (boom.cross(u3).norm() > kGeometryTolerance) return std::nullopt;
 
-  // Canonical frame: z along the base axis, origin at the root's foot on it, y toward the boom.
+  // Canonical frame: z along the base axis, origin at the base joint, y toward the boom.
   const Eigen::Vector3d z = u1;
   Eigen::Vector3d y = u3 - z * z.dot(u3);
   if (y.norm() < kGeometryTolerance) y = z.cross(u2);  // boom vertical at zero
   y.normalize();
   const Eigen::Vector3d x = y.cross(z);
-  const Eigen::Vector3d base_origin = p1 - z * z.dot(p1);
+  const Eigen::Vector3d& base_origin = p1;
 
   RrpStructure s;
   s.T_root_base.linear().col(0) = x;
