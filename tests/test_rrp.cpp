@@ -9,6 +9,7 @@
 
 #include "armkin/error.hpp"
 #include "armkin/ik/rrp.hpp"
+#include "armkin/ik/rrp_batch.hpp"
 #include "armkin/jacobian.hpp"
 #include "armkin/kinematics.hpp"
 #include "armkin/robots/rrp.hpp"
@@ -323,6 +324,51 @@ TEST(RrpJacobian, MatchesClosedFormAndVanishesAtSingularities) {
   EXPECT_NEAR(J.topRows<3>().determinant(), reach * reach * std::cos(q[1]), 1e-12);
   forward_kinematics(m, data, Eigen::Vector3d(0.3, std::numbers::pi / 2, 0.1));
   EXPECT_NEAR(frame_jacobian(m, data, m.tool_frame()).topRows<3>().determinant(), 0.0, 1e-15);
+}
+
+}  // namespace
+}  // namespace armkin
+
+namespace armkin {
+namespace {
+
+TEST(RrpBatch, AgreesWithScalarSolveEverywhere) {
+  RrpParameters p;
+  p.theta1_lower = -2.5;  // so that some in-reach targets fall outside the limits
+  const RrpIk ik(p);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-0.9, 0.9);
+  const size_t n = 20000;
+  std::vector<double> x(n), y(n), z(n), t1(n), t2(n), d(n);
+  for (size_t i = 0; i < n; ++i) {
+    x[i] = u(rng);
+    y[i] = i % 10 == 0 ? 0.0 : u(rng);
+    z[i] = 0.31 + u(rng);
+    if (i % 97 == 0) x[i] = 0.0;  // some on the base axis
+  }
+  x[1] = std::numeric_limits<double>::quiet_NaN();
+  std::vector<IkStatus> status(n);
+  rrp_ik_batch(ik, {x, y, z}, {t1, t2, d}, status);
+  std::vector<double> fx(n), fy(n), fz(n);
+  rrp_fk_batch(p, {t1, t2, d}, {fx, fy, fz});
+  int solved = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const IkResult r = ik.solve(Eigen::Vector3d(x[i], y[i], z[i]));
+    ASSERT_EQ(status[i], r.status) << i;
+    const Eigen::Vector3d q(t1[i], t2[i], d[i]);
+    ASSERT_TRUE(q.allFinite());
+    if (r.solutions.empty()) {
+      EXPECT_EQ(q, Eigen::Vector3d::Zero());
+      continue;
+    }
+    EXPECT_EQ(q, Eigen::Vector3d(r.solutions.front().q));
+    if (r.ok()) {
+      ++solved;
+      EXPECT_LT(std::hypot(fx[i] - x[i], fy[i] - y[i], fz[i] - z[i]), 1e-12);
+    }
+  }
+  EXPECT_GT(solved, 1000);
+  EXPECT_THROW(rrp_ik_batch(ik, {x, y, z}, {t1, t2, std::span<double>(d).first(3)}, status), Error);
 }
 
 }  // namespace

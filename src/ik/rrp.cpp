@@ -48,16 +48,18 @@ struct Branch {
 
 RrpIk::RrpIk(const RrpParameters& parameters) : RrpIk(RrpStructure{parameters}) {}
 
-RrpIk::RrpIk(const RrpStructure& structure) : structure_(structure), p_(structure.parameters) {
+RrpIk::RrpIk(const RrpStructure& structure)
+    : structure_(structure),
+      p_(structure.parameters),
+      canonical_(structure.theta2_offset == 0.0 && structure.theta2_sign == 1.0 &&
+                 structure.T_root_base.isApprox(Eigen::Isometry3d::Identity(), 0.0)) {
   p_.validate();
 }
 
 IkResult RrpIk::solve(const Eigen::Vector3d& p_root_tool,
                       const std::optional<Eigen::Vector3d>& seed) const {
+  if (canonical_) return solve_canonical(p_root_tool, seed);
   const auto& s = structure_;
-  const bool identity = s.theta2_offset == 0.0 && s.theta2_sign == 1.0 &&
-                        s.T_root_base.isApprox(Eigen::Isometry3d::Identity(), 0.0);
-  if (identity) return solve_canonical(p_root_tool, seed);
   std::optional<Eigen::Vector3d> seed_c;
   if (seed) seed_c = Eigen::Vector3d((*seed)[0], s.theta2_offset + s.theta2_sign * (*seed)[1],
                                      (*seed)[2]);

@@ -49,6 +49,9 @@ class RrpIk {
 
   /// Canonical parameters (equal to the model's for the built-in rrp model).
   const RrpParameters& parameters() const { return p_; }
+  const RrpStructure& structure() const { return structure_; }
+  /// True when the model is the canonical arm itself (no mount transform, no shoulder offset).
+  bool canonical() const { return canonical_; }
 
  private:
   IkResult solve_canonical(const Eigen::Vector3d& target,
@@ -56,6 +59,7 @@ class RrpIk {
 
   RrpStructure structure_;
   RrpParameters p_;  ///< canonical, with theta2 limits mapped
+  bool canonical_ = true;
 };
 
 }  // namespace armkin
