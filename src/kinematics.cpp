@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "armkin/error.hpp"
+#include "detail/sincos.hpp"
 
 namespace armkin {
 
@@ -22,12 +23,43 @@ void check_configuration(const Model& model, const Eigen::Ref<const Eigen::Vecto
   }
 }
 
+namespace {
+
+/// R <- R * Rot(axis, angle) for a unit axis, given sin and cos of the angle.
+void rotate_about(Eigen::Matrix3d& R, const Joint& joint, double s, double c) {
+  if (joint.axis_index >= 0) {
+    // Rotation about a coordinate axis mixes only the two other columns.
+    const int a = (joint.axis_index + 1) % 3;
+    const int b = (joint.axis_index + 2) % 3;
+    if (joint.axis[joint.axis_index] < 0.0) s = -s;
+    const Eigen::Vector3d col_a = R.col(a);
+    R.col(a) = c * col_a + s * R.col(b);
+    R.col(b) = c * R.col(b) - s * col_a;
+    return;
+  }
+  // Rodrigues: Rot = c I + s [axis]x + (1 - c) axis axis^T.
+  const Eigen::Vector3d& u = joint.axis;
+  Eigen::Matrix3d rot = (1.0 - c) * (u * u.transpose());
+  rot.diagonal().array() += c;
+  rot(0, 1) -= s * u.z();
+  rot(1, 0) += s * u.z();
+  rot(0, 2) += s * u.y();
+  rot(2, 0) -= s * u.y();
+  rot(1, 2) -= s * u.x();
+  rot(2, 1) += s * u.x();
+  R = R * rot;
+}
+
+}  // namespace
+
 void forward_kinematics(const Model& model, Data& data,
                         const Eigen::Ref<const Eigen::VectorXd>& q) {
   check_configuration(model, q);
   const auto& joints = model.joints();
-  for (size_t j = 0; j < joints.size(); ++j) {
-    const Joint& joint = joints[j];
+  const int n = static_cast<int>(joints.size());
+  double* values = data.joint_values.data();
+  for (int j = 0; j < n; ++j) {
+    const Joint& joint = joints[static_cast<size_t>(j)];
     double value = 0.0;
     if (joint.q_index >= 0) {
       value = q[joint.q_index];
@@ -35,17 +67,30 @@ void forward_kinematics(const Model& model, Data& data,
       const Joint& source = joints[static_cast<size_t>(joint.mimic->source_joint)];
       value = joint.mimic->multiplier * q[source.q_index] + joint.mimic->offset;
     }
-    data.joint_values[static_cast<Eigen::Index>(j)] = value;
+    values[j] = value;
+  }
+  detail::sincos_batch(values, data.joint_sin.data(), data.joint_cos.data(), n);
 
+  for (int j = 0; j < n; ++j) {
+    const Joint& joint = joints[static_cast<size_t>(j)];
+    const Eigen::Isometry3d& T_parent = data.T_root_frame[static_cast<size_t>(joint.parent_frame)];
     Eigen::Isometry3d& T = data.T_root_frame[static_cast<size_t>(joint.child_frame)];
-    T = data.T_root_frame[static_cast<size_t>(joint.parent_frame)] * joint.origin;
+    if (joint.origin_is_translation) {
+      T.translation() = T_parent.translation() + T_parent.linear() * joint.origin.translation();
+      T.linear() = T_parent.linear();
+    } else {
+      T = T_parent * joint.origin;
+    }
     switch (joint.type) {
       case JointType::revolute:
-      case JointType::continuous:
-        T.linear() = T.linear() * Eigen::AngleAxisd(value, joint.axis).toRotationMatrix();
+      case JointType::continuous: {
+        Eigen::Matrix3d R = T.linear();
+        rotate_about(R, joint, data.joint_sin[j], data.joint_cos[j]);
+        T.linear() = R;
         break;
+      }
       case JointType::prismatic:
-        T.translation() += T.linear() * (joint.axis * value);
+        T.translation() += T.linear() * (joint.axis * values[j]);
         break;
       case JointType::fixed:
         break;

@@ -116,7 +116,11 @@ ModelBuilder& ModelBuilder::add_joint(std::string name, JointType type,
                               axis.x(), axis.y(), axis.z()));
     }
     joint.axis = axis / norm;
+    for (int i = 0; i < 3; ++i) {
+      if (std::abs(joint.axis[i]) == 1.0) joint.axis_index = i;
+    }
   }
+  joint.origin_is_translation = origin.linear() == Eigen::Matrix3d::Identity();
   constexpr double inf = std::numeric_limits<double>::infinity();
   if (type == JointType::continuous) {
     lower = -inf;

@@ -7,6 +7,7 @@ add_executable(armkin_tests ${ARMKIN_TEST_SOURCES})
 target_link_libraries(armkin_tests PRIVATE armkin::armkin fmt::fmt nlohmann_json::nlohmann_json
                                            GTest::gtest GTest::gtest_main)
 target_compile_options(armkin_tests PRIVATE ${ARMKIN_WARNINGS})
+target_include_directories(armkin_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # internal headers
 target_compile_definitions(armkin_tests PRIVATE
   ARMKIN_CLI="$<TARGET_FILE:armkin_cli>"
   ARMKIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -15,6 +15,8 @@ struct Data {
   std::vector<Eigen::Isometry3d> T_root_frame;
   /// Value of every joint (rad or m), mimic joints included, fixed joints 0.
   Eigen::VectorXd joint_values;
+  /// Scratch: sin and cos of every joint value.
+  Eigen::VectorXd joint_sin, joint_cos;
 };
 
 }  // namespace armkin

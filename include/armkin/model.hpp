@@ -34,6 +34,8 @@ struct Joint {
   double upper = 0.0;             ///< rad or m; +inf for continuous joints
   std::optional<Mimic> mimic;
   int q_index = -1;               ///< index into the configuration q; -1 for fixed and mimic joints
+  int axis_index = -1;            ///< 0, 1 or 2 when axis is exactly +-x, +-y or +-z, else -1
+  bool origin_is_translation = false;  ///< origin has an identity rotation (a fast path in FK)
 
   bool moves() const { return type != JointType::fixed; }
 };

@@ -1,0 +1,62 @@
+#pragma once
+// sin and cos of many angles at once, in a loop the compiler vectorises. Internal to armkin.
+#include <cmath>
+
+namespace armkin::detail {
+
+/// Largest |x| (rad) for which the three-part Cody-Waite reduction below is exact enough; larger
+/// angles go to the C library.
+inline constexpr double kSincosRangeLimit = 1.0e5;
+
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n, within 1 ulp of the correctly rounded value for
+/// |x| <= kSincosRangeLimit (measured in tests against long double), libm beyond.
+/// Reduction: x = k pi/2 + (r + r_tail) with |r| <= pi/4, pi/2 split as 33 + 53 bits so that k
+/// times the first part is exact; then the classic minimax polynomials of degree 13 (sin) and 14
+/// (cos), corrected for the tail.
+inline void sincos_batch(const double* x, double* s, double* c, int n) {
+  constexpr double two_over_pi = 6.36619772367581382433e-01;
+  constexpr double pio2_1 = 1.57079632673412561417e+00;
+  constexpr double pio2_1t = 6.07710050650619224932e-11;  // pi/2 - pio2_1
+  constexpr double round_magic = 6755399441055744.0;  // 1.5 * 2^52: adds and rounds to integer
+  constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+                   S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+                   S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+  constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+                   C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+                   C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+  bool any_large = false;
+  for (int i = 0; i < n; ++i) {
+    const double xi = x[i];
+    any_large |= !(std::abs(xi) <= kSincosRangeLimit);
+    const double k = (xi * two_over_pi + round_magic) - round_magic;
+    const double head = xi - k * pio2_1;
+    const double tail_part = k * pio2_1t;
+    const double r = head - tail_part;
+    const double r_tail = (head - r) - tail_part;
+    const double z = r * r;
+    const double v = z * r;
+    const double ps = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+    const double sin_r = r - ((z * (0.5 * r_tail - v * ps) - r_tail) - v * S1);
+    const double pc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    const double hz = 0.5 * z;
+    const double w = 1.0 - hz;
+    const double cos_r = w + (((1.0 - w) - hz) + (z * pc - r * r_tail));
+    // Quadrant k mod 4 selects and signs the pair, in double arithmetic so that it vectorises.
+    const double quadrant = k - 4.0 * std::floor(k * 0.25);
+    const bool odd = quadrant == 1.0 || quadrant == 3.0;
+    const double sin_sign = quadrant >= 2.0 ? -1.0 : 1.0;
+    const double cos_sign = (quadrant == 1.0 || quadrant == 2.0) ? -1.0 : 1.0;
+    s[i] = sin_sign * (odd ? cos_r : sin_r);
+    c[i] = cos_sign * (odd ? sin_r : cos_r);
+  }
+  if (any_large) {
+    for (int i = 0; i < n; ++i) {
+      if (!(std::abs(x[i]) <= kSincosRangeLimit)) {
+        s[i] = std::sin(x[i]);
+        c[i] = std::cos(x[i]);
+      }
+    }
+  }
+}
+
+}  // namespace armkin::detail
