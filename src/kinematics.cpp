@@ -10,7 +10,7 @@
 namespace armkin {
 
 void check_configuration(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
-                         const std::string& where) {
+                         std::string_view where) {
   if (q.size() != model.dof()) {
     throw Error(fmt::format("{}: expected {} joint values for model '{}', got {}", where,
                             model.dof(), model.name(), q.size()));

@@ -2,6 +2,7 @@
 // Forward kinematics: the pose of every frame for a configuration, and transforms between frames.
 #include <Eigen/Geometry>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "armkin/data.hpp"
@@ -11,7 +12,7 @@ namespace armkin {
 
 /// Throws Error unless q has model.dof() finite entries; `where` prefixes the message.
 void check_configuration(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
-                         const std::string& where = "configuration");
+                         std::string_view where = "configuration");
 
 /// Fills data.T_root_frame and data.joint_values for q (rad, m). Throws Error on a wrong size or a
 /// non-finite value. Does not allocate.
