@@ -11,6 +11,7 @@ endif()
 
 option(ARMKIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ARMKIN_BUILD_BENCH "Build the Google Benchmark programs" OFF)
+option(ARMKIN_WITH_KDL "Check FK and Jacobians against KDL (tests, bench; needs liborocos-kdl-dev, libkdl-parser-dev)" ON)
 option(ARMKIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 if(ARMKIN_SANITIZE)
@@ -22,6 +23,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+include(${PROJECT_SOURCE_DIR}/cmake/urdfdom.cmake)
 
 set(ARMKIN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
@@ -33,6 +35,8 @@ target_include_directories(armkin PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(armkin PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)
+# URDF parsing (src/io/urdf*.cpp) is urdfdom's; it stays out of armkin's public headers.
+target_link_libraries(armkin PRIVATE urdfdom::urdfdom_model)
 target_compile_options(armkin PRIVATE ${ARMKIN_WARNINGS})
 target_compile_definitions(armkin PUBLIC ARMKIN_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
@@ -42,12 +46,25 @@ add_executable(armkin_cli ${ARMKIN_CLI_SOURCES})
 set_target_properties(armkin_cli PROPERTIES OUTPUT_NAME armkin)
 target_link_libraries(armkin_cli PRIVATE armkin::armkin fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(armkin_cli PRIVATE ${ARMKIN_WARNINGS})
+target_compile_definitions(armkin_cli PRIVATE ARMKIN_VERSION="${PROJECT_VERSION}")
 
+if(ARMKIN_WITH_KDL AND (ARMKIN_BUILD_TESTS OR ARMKIN_BUILD_BENCH))
+  include(${PROJECT_SOURCE_DIR}/cmake/kdl.cmake)
+endif()
 if(ARMKIN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  if(ARMKIN_WITH_KDL)
+    target_link_libraries(armkin_tests PRIVATE armkin_kdl_oracle)
+  endif()
   add_subdirectory(examples)
 endif()
 if(ARMKIN_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+# The Python package armkin (pybind11, numpy): see docs/python.md.
+option(ARMKIN_BUILD_PYTHON "Build the Python module armkin (needs pybind11-dev, python3-numpy)" OFF)
+if(ARMKIN_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

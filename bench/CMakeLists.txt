@@ -8,3 +8,10 @@ foreach(source ${ARMKIN_BENCHES})
   target_link_libraries(${name} PRIVATE armkin::armkin benchmark::benchmark benchmark::benchmark_main)
   target_compile_options(${name} PRIVATE ${ARMKIN_WARNINGS})
 endforeach()
+
+# ik_eval: NumericIk against KDL's NR_JL and LMA on the same targets (needs the KDL oracle).
+if(TARGET armkin_kdl_oracle)
+  add_executable(ik_eval ik_eval.cpp)
+  target_link_libraries(ik_eval PRIVATE armkin::armkin armkin_kdl_oracle fmt::fmt CLI11::CLI11)
+  target_compile_options(ik_eval PRIVATE ${ARMKIN_WARNINGS})
+endif()

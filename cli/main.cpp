@@ -1,1 +1,50 @@
-int main() { return 0; }
+// armkin: the command-line tool. Registers the subcommands, maps errors to exit codes.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <exception>
+#include <vector>
+
+#include "armkin/error.hpp"
+#include "commands.hpp"
+#include "common.hpp"
+#include "robot_options.hpp"
+
+#ifndef ARMKIN_VERSION
+#define ARMKIN_VERSION "unknown"
+#endif
+
+int main(int argc, char** argv) {
+  using namespace armkin::cli;
+  CLI::App app("armkin: kinematics of robot arms (forward, inverse, tables of the seed homework)",
+               "armkin");
+  app.set_version_flag("--version", std::string("armkin ") + ARMKIN_VERSION);
+  app.require_subcommand(1);
+  app.footer("Run `armkin SUBCOMMAND --help` for the options of each.\n" + robot_help_text() +
+             "\n" + help_footer());
+  app.get_formatter()->column_width(34);
+
+  std::vector<Subcommand> commands = {add_fk_command(app), add_ik_command(app),
+                                      add_table_command(app), add_info_command(app)};
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help, version or the error message
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  try {
+    for (const Subcommand& command : commands) {
+      if (command.app->parsed()) return command.run();
+    }
+  } catch (const armkin::Error& e) {
+    std::fflush(stdout);
+    fmt::print(stderr, "armkin: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fflush(stdout);
+    fmt::print(stderr, "armkin: internal error: {}\n", e.what());
+    return kExitBadInput;
+  }
+  return kExitBadInput;
+}

@@ -1,0 +1,73 @@
+#pragma once
+// The JSON API of `armkin serve`, kept free of HTTP so it can be unit-tested and fuzzed: every
+// handler takes the request (body text, query values) and returns a status code and JSON text.
+// Lengths and angles are in the display units the server was started with (mm, deg by default).
+#include <cstddef>
+#include <map>
+#include <string>
+#include <string_view>
+
+#include "output.hpp"
+#include "robot_options.hpp"
+#include "units.hpp"
+
+namespace armkin::cli {
+
+/// What a handler answers: an HTTP status code and a JSON body.
+struct ApiResponse {
+  int status = 200;  ///< 200 ok, 400 bad request, 404 unknown path, 405 wrong method, 501 no solver
+  std::string body;  ///< JSON text; errors are {"error": "<sentence>", "status": <code>}
+};
+
+/// Largest request body the handlers parse, in bytes; a longer one gets a 400.
+inline constexpr std::size_t kApiMaxBodyBytes = 64 * 1024;
+/// Deepest nesting of JSON arrays and objects a request may have; a deeper one gets a 400.
+inline constexpr int kApiMaxDepth = 8;
+/// Most points one GET /api/workspace may ask for.
+inline constexpr int kApiMaxWorkspaceSamples = 20000;
+/// Points GET /api/workspace returns when the query does not say.
+inline constexpr int kApiDefaultWorkspaceSamples = 3000;
+
+/// Query parameters of a GET request, name to value (already percent-decoded).
+using ApiQuery = std::map<std::string, std::string>;
+
+/// The API over one robot. The handlers are const and keep no state between calls; they are
+/// not meant to run concurrently (the IK solver may keep scratch), so the server serialises them.
+class ViewerApi {
+ public:
+  /// Serves `setup` (model, tool frame, IK solver), reading and writing values in `units`.
+  ViewerApi(RobotSetup setup, Units units);
+
+  /// GET /api/model: name, units, joints (limits, slider ranges, home value), frames, IK solver,
+  /// reach (largest distance of a frame origin from the root, length units).
+  ApiResponse model() const;
+  /// POST /api/fk, body {"q": [one value per joint]}: the tool pose (as `armkin fk --json`), every
+  /// frame's pose in the root frame, and every moving joint's anchor point and axis.
+  ApiResponse fk(std::string_view body) const;
+  /// POST /api/ik, body {"target": [x, y, z], "seed": [q...] (optional)}: status, a sentence
+  /// saying what happened, every solution (valid ones first) and the preferred one's index.
+  ApiResponse ik(std::string_view body) const;
+  /// GET /api/workspace?samples=N&seed=S: tool positions at N configurations drawn uniformly
+  /// within the joint limits (seeded; the same query gives the same points).
+  ApiResponse workspace(const ApiQuery& query) const;
+
+  /// Routes a request to its handler: 404 for an unknown path, 405 for a known path with the
+  /// wrong method. `path` is the request path without the query string.
+  ApiResponse handle(std::string_view method, std::string_view path, std::string_view body,
+                     const ApiQuery& query) const;
+
+  /// The robot served.
+  const RobotSetup& setup() const { return setup_; }
+  /// The units of every value in requests and responses.
+  const Units& units() const { return units_; }
+
+ private:
+  RobotSetup setup_;
+  Units units_;
+  double reach_m_ = 0.0;  ///< largest distance of a frame origin from the root over samples, m
+};
+
+/// An error response {"error": message, "status": status}.
+ApiResponse api_error(int status, std::string_view message);
+
+}  // namespace armkin::cli

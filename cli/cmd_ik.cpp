@@ -1,0 +1,280 @@
+// armkin ik: inverse kinematics of the tool position, for one target or a CSV batch.
+#include <fmt/format.h>
+
+#include <map>
+#include <memory>
+
+#include "armkin/error.hpp"
+#include "armkin/io/csv.hpp"
+#include "commands.hpp"
+#include "common.hpp"
+#include "output.hpp"
+
+namespace armkin::cli {
+
+namespace {
+
+struct IkOptions {
+  CommonOptions common;
+  std::vector<std::string> target;
+  std::vector<std::string> seed;
+  bool all = false;
+  std::string csv;
+};
+
+/// The status in words, with how far outside the workspace an unreachable target lies.
+std::string status_words(const IkResult& result, const Units& units) {
+  switch (result.status) {
+    case IkStatus::solved: return "solved";
+    case IkStatus::singular: return "solved at a singular configuration (a joint is free)";
+    case IkStatus::unreachable:
+      return fmt::format("unreachable: the target lies {} {} outside the workspace",
+                         fixed(units.length_from_si(result.distance_outside),
+                               units.length_decimals(4)),
+                         units.length_name());
+    case IkStatus::outside_limits: return "reachable only with joints outside their limits";
+    case IkStatus::not_converged: return "the numerical solver did not converge";
+    case IkStatus::invalid_input: return "invalid input";
+  }
+  return std::string(to_string(result.status));
+}
+
+int exit_code_of(const IkResult& result) {
+  if (result.ok()) return kExitOk;
+  return result.status == IkStatus::invalid_input ? kExitBadInput : kExitNoSolution;
+}
+
+Json solution_json(const Model& model, const IkSolution& s, const Units& units) {
+  Json out = Json::object();
+  out["joints"] = joints_json(model, s.q, units);
+  out["q"] = q_json(model, s.q, units);
+  out["valid"] = s.valid;
+  out["position_error"] = json_number(units.length_from_si(s.position_error));
+  return out;
+}
+
+std::optional<Eigen::VectorXd> parse_seed(const IkOptions& o, const Model& model,
+                                          const Units& units) {
+  if (o.seed.empty()) return std::nullopt;
+  if (static_cast<int>(o.seed.size()) != model.dof()) {
+    throw Error(fmt::format("--seed: expected {} joint values ({}), got {}; --seed takes every "
+                            "value that follows it, so put X Y Z before --seed (or write "
+                            "--seed=a,b,c)",
+                            model.dof(), joint_list_text(model, units), o.seed.size()));
+  }
+  return parse_joint_values(model, o.seed, units, "--seed");
+}
+
+int run_single(const IkOptions& o, const RobotSetup& setup, const Units& units,
+               const std::optional<Eigen::VectorXd>& seed) {
+  const Model& model = setup.model;
+  if (o.target.size() != 3) {
+    throw Error(fmt::format("ik: expected a target X Y Z ({}) as arguments, or --csv FILE; got "
+                            "{} value{}",
+                            units.length_name(), o.target.size(), o.target.size() == 1 ? "" : "s"));
+  }
+  Eigen::Vector3d p;
+  const char* names[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    p[i] = units.length_to_si(
+        parse_number_argument(o.target[static_cast<size_t>(i)], fmt::format("ik: target {}", names[i])));
+  }
+  const IkResult result = setup.solve_ik(p, seed);
+  const std::string& root = model.frames()[0].name;
+  const std::string& tool = model.frames()[static_cast<size_t>(setup.tool_frame)].name;
+
+  if (o.common.json) {
+    Json out = Json::object();
+    out["status"] = std::string(to_string(result.status));
+    out["message"] = result.message;
+    out["target"] = Json::array({json_number(units.length_from_si(p.x())),
+                                 json_number(units.length_from_si(p.y())),
+                                 json_number(units.length_from_si(p.z()))});
+    Json solutions = Json::array();
+    for (const IkSolution& s : result.solutions) {
+      solutions.push_back(solution_json(model, s, units));
+      if (!o.all) break;
+    }
+    out["solutions"] = std::move(solutions);
+    out["distance_outside"] = json_number(units.length_from_si(result.distance_outside));
+    out["model"] = model.name();
+    out["frame"] = tool;
+    out["relative_to"] = root;
+    out["solver"] = setup.ik_solver_name();
+    out["units"] = units.to_json();
+    print_line(out.dump(2));
+    return exit_code_of(result);
+  }
+
+  const int ld = units.length_decimals(4);
+  print_line(fmt::format("target ({}): {} {} {}  (frame '{}' in frame '{}', model {})",
+                         units.length_name(), fixed(units.length_from_si(p.x()), ld),
+                         fixed(units.length_from_si(p.y()), ld),
+                         fixed(units.length_from_si(p.z()), ld), tool, root, model.name()));
+  print_line(fmt::format("status: {}", status_words(result, units)));
+  if (!result.message.empty()) print_line(fmt::format("message: {}", result.message));
+  if (result.solutions.empty()) {
+    print_line("no solution");
+    return exit_code_of(result);
+  }
+  if (!o.all) {
+    const IkSolution& s = result.solutions.front();
+    print_line(fmt::format("solution: {}{}", joints_text(model, s.q, units),
+                           s.valid ? "" : "  (outside limits)"));
+    print_line(fmt::format("position error: {} {}",
+                           scientific(units.length_from_si(s.position_error), 2),
+                           units.length_name()));
+    if (result.solutions.size() > 1) {
+      print_line(fmt::format("({} solutions in all; --all lists them)", result.solutions.size()));
+    }
+    return exit_code_of(result);
+  }
+  print_line(fmt::format("solutions ({}, preferred first):", result.solutions.size()));
+  TextTable table;
+  std::vector<std::string> header = {"#"};
+  for (int i = 0; i < model.dof(); ++i) {
+    const Joint& joint = dof_joint(model, i);
+    header.push_back(fmt::format("{} ({})", joint.name, units.joint_unit(joint)));
+  }
+  header.push_back("valid");
+  header.push_back(fmt::format("position error ({})", units.length_name()));
+  table.add_row(std::move(header));
+  for (size_t k = 0; k < result.solutions.size(); ++k) {
+    const IkSolution& s = result.solutions[k];
+    std::vector<std::string> row = {fmt::format("{}", k)};
+    for (int i = 0; i < model.dof(); ++i) {
+      const Joint& joint = dof_joint(model, i);
+      row.push_back(fixed(units.joint_from_si(joint, s.q[i]), units.joint_decimals(joint, 4)));
+    }
+    row.push_back(s.valid ? "yes" : "no (outside limits)");
+    row.push_back(scientific(units.length_from_si(s.position_error), 2));
+    table.add_row(std::move(row));
+  }
+  fmt::print("{}", table.render());
+  return exit_code_of(result);
+}
+
+int run_batch(const IkOptions& o, const RobotSetup& setup, const Units& units,
+              const std::optional<Eigen::VectorXd>& seed) {
+  const Model& model = setup.model;
+  CsvInput input = open_csv_input(o.csv);
+  NumericCsvReader reader(*input.stream, {"x", "y", "z"}, {"qx", "qy", "qz", "qw", "status"});
+  NumericRow row;
+  bool have_row = read_csv_row(reader, row, input);  // a bad header throws before any output
+  std::string header = o.all ? "status,solution" : "status";
+  for (const std::string& name : model.dof_names()) {
+    header += ',';
+    header += csv_cell(name);
+  }
+  print_line(header);
+  const std::string empty_joints(static_cast<size_t>(model.dof()), ',');
+  const std::string empty_cells = (o.all ? "," : "") + empty_joints;
+
+  std::map<std::string, int> counts;
+  int rows = 0;
+  bool bad = false, failed = false;
+  for (; have_row; have_row = read_csv_row(reader, row, input)) {
+    ++rows;
+    if (!row.ok()) {
+      bad = true;
+      ++counts["invalid_input"];
+      print_line("invalid_input" + empty_cells);
+      note(fmt::format("{}: {}", input.name, row.error));
+      continue;
+    }
+    const Eigen::Vector3d p(units.length_to_si(row.values[0]), units.length_to_si(row.values[1]),
+                            units.length_to_si(row.values[2]));
+    const IkResult result = setup.solve_ik(p, seed);
+    const std::string status(to_string(result.status));
+    ++counts[status];
+    if (!result.ok()) {
+      if (result.status == IkStatus::invalid_input) bad = true; else failed = true;
+      print_line(status + empty_cells);
+      continue;
+    }
+    auto joint_cells = [&](const IkSolution& s) {
+      std::string cells;
+      for (int i = 0; i < model.dof(); ++i) {
+        cells += ',';
+        cells += csv_number(units.joint_from_si(dof_joint(model, i), s.q[i]));
+      }
+      return cells;
+    };
+    if (!o.all) {
+      print_line(status + joint_cells(result.solutions.front()));
+      continue;
+    }
+    int index = 0;
+    for (const IkSolution& s : result.solutions) {
+      if (!s.valid) continue;
+      print_line(fmt::format("{},{}{}", status, index++, joint_cells(s)));
+    }
+  }
+  if (bad || failed) {
+    std::string summary;
+    for (const auto& [status, count] : counts) summary += fmt::format(", {} {}", count, status);
+    note(fmt::format("{}: {} row{}:{}", input.name, rows, rows == 1 ? "" : "s", summary.substr(1)));
+  }
+  return bad ? kExitBadInput : (failed ? kExitNoSolution : kExitOk);
+}
+
+int run_ik(const IkOptions& o) {
+  const Units units = o.common.units.resolve();
+  const RobotSetup setup = make_robot_setup(o.common.robot, units);
+  if (!setup.has_ik()) {
+    throw Error(fmt::format("ik: no IK solver is available yet for model '{}' (tool frame '{}'); "
+                            "only spherical RRP arms have one so far",
+                            setup.model.name(),
+                            setup.model.frames()[static_cast<size_t>(setup.tool_frame)].name));
+  }
+  const std::optional<Eigen::VectorXd> seed = parse_seed(o, setup.model, units);
+  if (!o.csv.empty()) return run_batch(o, setup, units, seed);
+  return run_single(o, setup, units, seed);
+}
+
+}  // namespace
+
+Subcommand add_ik_command(CLI::App& parent) {
+  auto o = std::make_shared<IkOptions>();
+  CLI::App* app = parent.add_subcommand(
+      "ik", "Inverse kinematics: joint values that put the tool at a position");
+  auto* target = app->add_option("target", o->target,
+                                 "target position X Y Z of the tool frame in the root frame, in "
+                                 "--length units")
+                     ->type_name("X Y Z");
+  app->add_flag("--all", o->all,
+                "print every solution with its validity and position error (preferred first)");
+  app->add_option("--seed", o->seed,
+                  "joint values to prefer, in q order and display units: free joints take them and "
+                  "solutions are ordered by distance to them. Takes every value that follows: "
+                  "write it after X Y Z, or as --seed=a,b,c")
+      ->type_name("Q...")
+      ->delimiter(',');
+  auto* csv = app->add_option("--csv", o->csv,
+                              "batch: one target per row from FILE ('-': stdin), CSV out (see "
+                              "below)");
+  csv->type_name("FILE");
+  add_common_options(*app, o->common);
+  csv->excludes(target);
+  csv->excludes(app->get_option("--json"));
+  app->footer(
+      "Status: solved; singular (solved, but a joint is free: it takes the seed value or 0);\n"
+      "unreachable (the message says by how much); outside_limits (reachable only outside the\n"
+      "joint limits); not_converged. Text output prints the status, the message and the\n"
+      "preferred solution (--all: every solution with its validity and position error).\n"
+      "--json keys: status, message, target, solutions (preferred first; every one with --all:\n"
+      "joints, q, valid, position_error), distance_outside, model, frame, relative_to, solver,\n"
+      "units.\n"
+      "Batch (--csv FILE): writes a header and one row per input row: status then one column\n"
+      "per joint (--all: status, solution index, joints; one row per valid solution). The first\n"
+      "row may be a header naming x, y, z in any order (qx, qy, qz, qw and status, as fk --csv\n"
+      "writes them, are ignored: the target is a position; any other name is an error); without\n"
+      "one the cells are x, y, z. Blank lines and lines starting with # are skipped. A bad row\n"
+      "gets status invalid_input and a message on stderr naming its line and column; a target\n"
+      "without solution gets its status; both have empty joint cells and the batch goes on.\n"
+      "Exit 2 if any row was bad, else 1 if any target had no solution, else 0.\n" +
+      help_footer());
+  return {app, [o] { return run_ik(*o); }};
+}
+
+}  // namespace armkin::cli

@@ -1,0 +1,24 @@
+#pragma once
+// The subcommands of armkin. Each add_*_command registers its options on `parent` and returns the
+// function that runs it once parsing chose it; the function returns the exit code.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace armkin::cli {
+
+/// A registered subcommand and how to run it.
+struct Subcommand {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+/// `armkin fk`: forward kinematics (cmd_fk.cpp).
+Subcommand add_fk_command(CLI::App& parent);
+/// `armkin ik`: inverse kinematics of the tool position (cmd_ik.cpp).
+Subcommand add_ik_command(CLI::App& parent);
+/// `armkin table`: the seed homework's two tables, recomputed (cmd_table.cpp).
+Subcommand add_table_command(CLI::App& parent);
+/// `armkin info`: what the model is made of (cmd_info.cpp).
+Subcommand add_info_command(CLI::App& parent);
+
+}  // namespace armkin::cli

@@ -1,0 +1,57 @@
+#pragma once
+// Model selection for every subcommand: which robot, its parameters, its tool frame and its IK
+// solver. This is the one place to extend with new model sources (URDF, DH files) and solvers.
+#include <CLI/CLI.hpp>
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "armkin/ik/result.hpp"
+#include "armkin/ik/rrp.hpp"
+#include "armkin/model.hpp"
+#include "units.hpp"
+
+namespace armkin::cli {
+
+/// The raw model-selection options, as parsed.
+struct RobotOptions {
+  std::string robot = "rrp";        ///< built-in robot name (robots/registry.hpp)
+  std::vector<std::string> params;  ///< "NAME=VALUE", VALUE in display units
+};
+
+/// Adds --robot NAME and --param NAME=VALUE (repeatable) to a subcommand.
+void add_robot_options(CLI::App& app, RobotOptions& options);
+
+/// One overridden parameter, for headers that say what differs from the defaults.
+struct ParameterOverride {
+  Parameter parameter;  ///< name, unit and the new SI value
+  double default_si = 0.0;
+};
+
+/// The selected robot: model, tool frame and (when one applies) an inverse-kinematics solver.
+struct RobotSetup {
+  Model model;
+  std::string description;                   ///< one line about where the model came from
+  int tool_frame = 0;                        ///< index into model.frames(); IK targets this frame
+  std::optional<RrpIk> rrp_ik;               ///< closed form when detect_rrp found an RRP arm
+  std::vector<ParameterOverride> overrides;  ///< --param values that changed a default
+
+  /// True when some IK solver serves the tool frame.
+  bool has_ik() const;
+  /// A few words naming the IK solver ("closed form (spherical RRP arm)"), or "none".
+  std::string ik_solver_name() const;
+  /// Position IK of the tool frame for p_root_tool (m, root frame), seed in model q units
+  /// (rad, m). Throws Error when no solver is available or the seed has the wrong size.
+  IkResult solve_ik(const Eigen::Vector3d& p_root_tool,
+                    const std::optional<Eigen::VectorXd>& seed = std::nullopt) const;
+};
+
+/// Builds the robot from the options; parameter values are read in `units`. Throws Error for an
+/// unknown robot or parameter, or a malformed --param.
+RobotSetup make_robot_setup(const RobotOptions& options, const Units& units);
+
+/// Text for --help listing the built-in robots and their parameters (SI defaults shown in mm/deg).
+std::string robot_help_text();
+
+}  // namespace armkin::cli

@@ -1,0 +1,72 @@
+"""armkin: kinematics of robot arms, from C++ (SI units throughout: metres, radians).
+
+    import armkin
+    robot = armkin.robots.rrp(L1=0.31)            # or armkin.load_urdf("ur5.urdf", tip="tool0")
+    pose = robot.fk([armkin.rad(130), armkin.rad(10), 0.020])
+    result = robot.ik(pose.position)              # result.status, result.solutions[0].q
+    q, status = robot.ik_batch(points)            # points: (N, 3) array, m
+
+Bad input raises armkin.Error (a ValueError) with the C++ message; expected numerical outcomes
+(unreachable, singular, outside the limits, not converged) are an IkStatus, never an exception.
+"""
+
+import os as _os
+
+from ._armkin import (
+    BuiltinRobot,
+    ChainSelection,
+    Data,
+    Error,
+    Frame,
+    IkResult,
+    IkSolution,
+    IkStatus,
+    IkTarget,
+    Joint,
+    Manipulability,
+    JacobianFrame,
+    JointType,
+    Mimic,
+    Model,
+    NumericIk,
+    NumericIkOptions,
+    Parameter,
+    Pose,
+    Robot,
+    RrpIk,
+    RrpParameters,
+    RrpStructure,
+    builtin_robots,
+    check_configuration,
+    detect_rrp,
+    forward_kinematics,
+    frame_jacobian,
+    load_urdf_file,
+    make_builtin_robot,
+    make_rrp_model,
+    manipulability,
+    quaternion_from_rotation,
+    relative_pose,
+    rotation_distance,
+    rotation_from_rpy,
+    rpy_from_rotation,
+    rrp_fk_batch,
+    rrp_ik_batch,
+    rrp_tool_position,
+    urdf_leaf_links,
+    within_limits,
+)
+from . import robots
+from .units import deg, rad
+
+
+def load_urdf(path, base=None, tip=None, ik_options=None, notes=None):
+    """Robot of the chain base -> tip of a URDF file (base: the URDF root link by default; tip: the
+    default tip, the single deepest leaf holding every moving joint). ik_options: NumericIkOptions.
+    notes, when a list, receives the loader's notes (mimic changes, urdfdom warnings)."""
+    chain = ChainSelection(base or "", tip or "")
+    model = load_urdf_file(_os.fspath(path), chain, notes)
+    return Robot(model, ik_options=ik_options)
+
+
+__all__ = [name for name in dir() if not name.startswith("_")]

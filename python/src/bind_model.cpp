@@ -1,0 +1,275 @@
+// Model and its parts, Data, forward kinematics, Jacobians, limits, built-in robots, URDF loading.
+#include <fmt/format.h>
+#include <pybind11/stl.h>
+
+#include <map>
+
+#include "armkin/error.hpp"
+#include "armkin/io/urdf.hpp"
+#include "armkin/jacobian.hpp"
+#include "armkin/kinematics.hpp"
+#include "armkin/manipulability.hpp"
+#include "armkin/robots/registry.hpp"
+#include "arrays.hpp"
+#include "bindings.hpp"
+
+namespace armkin::python {
+
+namespace {
+
+std::vector<std::string> frame_names(const Model& model) {
+  std::vector<std::string> names;
+  for (const Frame& frame : model.frames()) names.push_back(frame.name);
+  return names;
+}
+
+/// Throws Error unless `data` was built for a model of the same shape as `model`.
+void check_data(const Model& model, const Data& data, std::string_view what) {
+  if (data.T_root_frame.size() != model.frames().size() ||
+      data.joint_values.size() != static_cast<Eigen::Index>(model.joints().size())) {
+    throw Error(fmt::format("{}: data was built for another model (expected {} frames, got {})",
+                            what, model.frames().size(), data.T_root_frame.size()));
+  }
+}
+
+Eigen::VectorXd configuration_arg(const Model& model, py::handle q, std::string_view what) {
+  return vector_arg(q, model.dof(), what);
+}
+
+void bind_model_parts(py::module_& m) {
+  py::enum_<JointType>(m, "JointType", "Kind of a joint")
+      .value("revolute", JointType::revolute)
+      .value("continuous", JointType::continuous)
+      .value("prismatic", JointType::prismatic)
+      .value("fixed", JointType::fixed);
+
+  py::class_<Mimic>(m, "Mimic", "q_this = multiplier * q_source + offset (SI units)")
+      .def_readonly("source_joint", &Mimic::source_joint, "index into Model.joints")
+      .def_readonly("multiplier", &Mimic::multiplier)
+      .def_readonly("offset", &Mimic::offset);
+
+  py::class_<Joint>(m, "Joint", "One joint; its child frame sits at origin * motion(q)")
+      .def_readonly("name", &Joint::name)
+      .def_readonly("type", &Joint::type)
+      .def_readonly("parent_frame", &Joint::parent_frame, "index into Model.frames")
+      .def_readonly("child_frame", &Joint::child_frame, "index into Model.frames")
+      .def_property_readonly(
+          "origin", [](const Joint& j) { return Pose{j.origin}; }, "T_parent_joint at q = 0, m")
+      .def_property_readonly(
+          "axis", [](const Joint& j) { return to_numpy_vector(j.axis); },
+          "unit axis in the joint frame")
+      .def_readonly("lower", &Joint::lower, "rad or m; -inf for continuous joints")
+      .def_readonly("upper", &Joint::upper, "rad or m; +inf for continuous joints")
+      .def_readonly("mimic", &Joint::mimic, "a Mimic, or None")
+      .def_readonly("q_index", &Joint::q_index, "index into q; -1 for fixed and mimic joints")
+      .def("moves", &Joint::moves)
+      .def("__repr__", [](const Joint& j) {
+        return fmt::format("Joint('{}', {})", j.name, to_string(j.type));
+      });
+
+  py::class_<Frame>(m, "Frame", "One frame (a URDF link); frame 0 is the root")
+      .def_readonly("name", &Frame::name)
+      .def_readonly("parent_joint", &Frame::parent_joint, "-1 for the root")
+      .def_readonly("parent_frame", &Frame::parent_frame, "-1 for the root")
+      .def("__repr__", [](const Frame& f) { return fmt::format("Frame('{}')", f.name); });
+
+  py::class_<Parameter>(m, "Parameter", "A named model parameter with its SI value")
+      .def_readonly("name", &Parameter::name)
+      .def_readonly("value", &Parameter::value)
+      .def_readonly("unit", &Parameter::unit, "'m', 'rad' or ''")
+      .def("__repr__", [](const Parameter& p) {
+        return fmt::format("Parameter('{}', {} {})", p.name, p.value, p.unit);
+      });
+
+  py::class_<Model>(m, "Model", "Immutable robot description: frames and joints, parents first")
+      .def_property_readonly("name", &Model::name)
+      .def_property_readonly("frames", &Model::frames)
+      .def_property_readonly("joints", &Model::joints)
+      .def_property_readonly("parameters", &Model::parameters)
+      .def("dof", &Model::dof, "number of degrees of freedom: the size of q")
+      .def("dof_joint", &Model::dof_joint, py::arg("i"), "index into joints of the joint of q[i]")
+      .def("dof_names", &Model::dof_names, "names of the joints of q, in q order")
+      .def("frame_names", &frame_names, "names of the frames, in index order")
+      .def("tool_frame", &Model::tool_frame, "the default tool frame: the last frame")
+      .def("frame_index", &Model::frame_index, py::arg("name"))
+      .def("joint_index", &Model::joint_index, py::arg("name"))
+      .def("find_frame", &Model::find_frame, py::arg("name"))
+      .def("find_joint", &Model::find_joint, py::arg("name"))
+      .def("lower_limits", [](const Model& model) { return to_numpy_vector(model.lower_limits()); })
+      .def("upper_limits", [](const Model& model) { return to_numpy_vector(model.upper_limits()); })
+      .def("__repr__", [](const Model& model) {
+        return fmt::format("Model('{}', dof={}, frames={})", model.name(), model.dof(),
+                           model.frames().size());
+      });
+
+  py::class_<Data>(m, "Data", "Workspace of one model; forward_kinematics fills it in place")
+      .def(py::init<const Model&>(), py::arg("model"))
+      .def_property_readonly(
+          "T_root_frame",
+          [](const Data& data) {
+            py::list poses;
+            for (const auto& T : data.T_root_frame) poses.append(Pose{T});
+            return poses;
+          },
+          "pose of every frame in the root frame (a list of Pose)")
+      .def_property_readonly(
+          "joint_values", [](const Data& data) { return to_numpy_vector(data.joint_values); },
+          "value of every joint (rad or m), mimic joints included, fixed joints 0");
+}
+
+void bind_kinematics(py::module_& m) {
+  py::enum_<JacobianFrame>(m, "JacobianFrame", "Axes the Jacobian rows are expressed in")
+      .value("root", JacobianFrame::root)
+      .value("local", JacobianFrame::local);
+
+  m.def(
+      "check_configuration",
+      [](const Model& model, py::handle q, const std::string& where) {
+        check_configuration(model, vector_arg(q, model.dof(), where), where);
+      },
+      py::arg("model"), py::arg("q"), py::arg("where") = "configuration",
+      "Raises armkin.Error unless q has model.dof() finite entries");
+  m.def(
+      "forward_kinematics",
+      [](const Model& model, Data& data, py::handle q) {
+        check_data(model, data, "forward_kinematics");
+        forward_kinematics(model, data, configuration_arg(model, q, "forward_kinematics q"));
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"),
+      "Fills data.T_root_frame and data.joint_values for q (rad, m)");
+  m.def(
+      "relative_pose",
+      [](const Data& data, int from, int to) {
+        const int frames = static_cast<int>(data.T_root_frame.size());
+        for (const int i : {from, to}) {
+          if (i < 0 || i >= frames) {
+            throw Error(
+                fmt::format("relative_pose: frame index {} is out of range (expected 0 "
+                            "to {})",
+                            i, frames - 1));
+          }
+        }
+        return Pose{relative_pose(data, from, to)};
+      },
+      py::arg("data"), py::arg("from_frame"), py::arg("to_frame"),
+      "Pose of frame to_frame in frame from_frame (T_from_to), after forward_kinematics");
+  m.def(
+      "frame_jacobian",
+      [](const Model& model, const Data& data, py::handle frame, JacobianFrame expressed_in) {
+        check_data(model, data, "frame_jacobian");
+        const int f = frame_arg(model, frame, model.tool_frame(), "frame_jacobian frame");
+        return to_numpy(frame_jacobian(model, data, f, expressed_in));
+      },
+      py::arg("model"), py::arg("data"), py::arg("frame"),
+      py::arg("expressed_in") = JacobianFrame::root,
+      "(6, dof) geometric Jacobian of a frame, rows [v; w], after forward_kinematics");
+  m.def(
+      "within_limits",
+      [](const Model& model, py::handle q, double tolerance) {
+        return within_limits(model, configuration_arg(model, q, "within_limits q"), tolerance);
+      },
+      py::arg("model"), py::arg("q"), py::arg("tolerance") = 1e-12,
+      "True when every entry of q is within its limits, up to tolerance (rad or m)");
+}
+
+void bind_manipulability(py::module_& m) {
+  py::class_<Manipulability>(m, "Manipulability",
+                             "Singular values and measures of a 6 x N Jacobian and its position "
+                             "block")
+      .def_property_readonly(
+          "singular_values",
+          [](const Manipulability& mm) { return to_numpy_vector(mm.singular_values); },
+          "of J, descending")
+      .def_property_readonly(
+          "position_singular_values",
+          [](const Manipulability& mm) { return to_numpy_vector(mm.position_singular_values); },
+          "of the position block, descending")
+      .def_readonly("yoshikawa", &Manipulability::yoshikawa)
+      .def_readonly("position_yoshikawa", &Manipulability::position_yoshikawa)
+      .def_readonly("condition", &Manipulability::condition, "largest / smallest singular value")
+      .def_readonly("position_condition", &Manipulability::position_condition)
+      .def_readonly("rank", &Manipulability::rank)
+      .def_readonly("position_rank", &Manipulability::position_rank)
+      .def_readonly("singular", &Manipulability::singular)
+      .def_readonly("position_singular", &Manipulability::position_singular);
+  m.attr("kSingularRelativeTolerance") = kSingularRelativeTolerance;
+  m.def(
+      "manipulability",
+      [](py::handle J) {
+        const RealArray a = real_array(J, "manipulability J");
+        require_shape(a, {6, -1}, "(6, N)", "manipulability J");
+        const auto view = a.unchecked<2>();
+        Jacobian jacobian(6, a.shape(1));
+        for (py::ssize_t i = 0; i < 6; ++i) {
+          for (py::ssize_t j = 0; j < a.shape(1); ++j) jacobian(i, j) = view(i, j);
+        }
+        return manipulability(jacobian);
+      },
+      py::arg("J"), "Measures of a (6, N) Jacobian, rows [v; w]");
+}
+
+void bind_robot_sources(py::module_& m) {
+  py::class_<BuiltinRobot>(m, "BuiltinRobot", "One built-in robot and its parameters")
+      .def_readonly("name", &BuiltinRobot::name)
+      .def_readonly("description", &BuiltinRobot::description)
+      .def_readonly("defaults", &BuiltinRobot::defaults, "parameters with their SI defaults");
+  m.def("builtin_robots", &builtin_robots, "every built-in robot, 'rrp' first");
+  m.def(
+      "make_builtin_robot",
+      [](const std::string& name, const std::map<std::string, double>& overrides) {
+        return make_builtin_robot(name, overrides);
+      },
+      py::arg("name"), py::arg("overrides") = std::map<std::string, double>{},
+      "Model of the built-in robot `name` with parameter overrides (SI) by name");
+
+  py::class_<ChainSelection>(m, "ChainSelection", "Which chain base -> tip of a URDF to load")
+      .def(py::init([](std::string base, std::string tip) {
+             return ChainSelection{std::move(base), std::move(tip)};
+           }),
+           py::arg("base") = "", py::arg("tip") = "")
+      .def_readwrite("base", &ChainSelection::base, "root link; '' for the URDF root")
+      .def_readwrite("tip", &ChainSelection::tip, "last link; '' for the default tip");
+  m.def(
+      "load_urdf_file",
+      [](const std::string& path, const ChainSelection& chain, py::object notes) {
+        std::vector<std::string> found;
+        Model model = load_urdf_file(path, chain, &found);
+        if (!notes.is_none()) {
+          for (const auto& note : found) notes.attr("append")(note);
+        }
+        return model;
+      },
+      py::arg("path"), py::arg("chain") = ChainSelection{}, py::arg("notes") = py::none(),
+      "Model of the chain base -> tip of a URDF file; `notes` (a list) receives the loader's "
+      "notes");
+  m.def("urdf_leaf_links", &urdf_leaf_links, py::arg("path"),
+        "names of the leaf links of a URDF file: the candidate tips");
+}
+
+}  // namespace
+
+int frame_arg(const Model& model, py::handle obj, int fallback, std::string_view what) {
+  if (obj.is_none()) return fallback;
+  if (py::isinstance<py::str>(obj)) return model.frame_index(obj.cast<std::string>());
+  if (py::isinstance<py::bool_>(obj) || !py::isinstance<py::int_>(obj)) {
+    throw Error(
+        fmt::format("{}: expected a frame name or index, got a {}", what,
+                    py::str(py::type::handle_of(obj).attr("__name__")).cast<std::string>()));
+  }
+  const auto index = obj.cast<long long>();
+  const auto frames = static_cast<long long>(model.frames().size());
+  if (index < 0 || index >= frames) {
+    throw Error(fmt::format("{}: frame index {} is out of range (expected 0 to {})", what, index,
+                            frames - 1));
+  }
+  return static_cast<int>(index);
+}
+
+void bind_model(py::module_& m) {
+  bind_model_parts(m);
+  bind_kinematics(m);
+  bind_manipulability(m);
+  bind_robot_sources(m);
+}
+
+}  // namespace armkin::python

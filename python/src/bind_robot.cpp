@@ -1,0 +1,201 @@
+// armkin.Robot: a model with its workspace and solvers, taking and giving numpy arrays.
+#include <fmt/format.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+
+#include "armkin/error.hpp"
+#include "armkin/kinematics.hpp"
+#include "armkin/manipulability.hpp"
+#include "arrays.hpp"
+#include "bindings.hpp"
+#include "robot.hpp"
+
+namespace armkin::python {
+
+namespace {
+
+Robot make_robot(const Model& model, py::handle tool, py::object options) {
+  const int tool_frame = frame_arg(model, tool, model.tool_frame(), "Robot tool");
+  if (options.is_none()) return Robot(model, tool_frame);
+  return Robot(model, tool_frame, options.cast<NumericIkOptions>());
+}
+
+py::array_t<double> fk_batch(const Robot& robot, py::handle q, py::handle frame, bool pose) {
+  const int dof = robot.model().dof();
+  const RealArray a = real_array(q, "Robot.fk_batch q");
+  require_shape(a, {-1, dof}, fmt::format("(N, {})", dof), "Robot.fk_batch q");
+  const int f = frame_arg(robot.model(), frame, robot.tool_frame(), "Robot.fk_batch frame");
+  const py::ssize_t n = a.shape(0);
+  py::array_t<double> out = pose ? new_array({n, 4, 4}) : new_array({n, 3});
+  const Rows rows{out.mutable_data(), n, pose ? 16 : 3};
+  const ConstRows in = const_rows(a);
+  {
+    py::gil_scoped_release release;
+    robot.fk_rows(in, f, rows);
+  }
+  return out;
+}
+
+py::tuple ik_batch(const Robot& robot, py::handle targets, py::handle seed) {
+  constexpr std::string_view what = "Robot.ik_batch targets";
+  const int dof = robot.model().dof();
+  RealArray a = real_array(targets, what);
+  const bool positions = a.ndim() == 2 && a.shape(1) == 3;
+  const bool poses = a.ndim() == 3 && a.shape(1) == 4 && a.shape(2) == 4;
+  if (!positions && !poses) {
+    throw Error(
+        fmt::format("{}: expected an array of shape (N, 3) (positions) or (N, 4, 4) "
+                    "(poses), got shape {}",
+                    what, shape_text(a)));
+  }
+  const py::ssize_t n = a.shape(0);
+  if (poses) a = RealArray::ensure(a.attr("reshape")(n, 16));
+
+  std::optional<RealArray> seeds;
+  if (!seed.is_none()) {
+    RealArray s = real_array(seed, "Robot.ik_batch seed");
+    if (s.ndim() == 1 && s.shape(0) == dof) s = RealArray::ensure(s.attr("reshape")(1, dof));
+    if (!(s.ndim() == 2 && s.shape(1) == dof && (s.shape(0) == n || s.shape(0) == 1))) {
+      throw Error(
+          fmt::format("Robot.ik_batch seed: expected an array of shape ({},) or ({}, {}), "
+                      "got shape {}",
+                      dof, n, dof, shape_text(s)));
+    }
+    seeds = s;
+  }
+
+  py::array_t<double> q = new_array({n, dof});
+  py::array_t<std::int8_t> status(n);
+  const ConstRows in = const_rows(a);
+  const std::optional<ConstRows> seed_rows =
+      seeds ? std::optional<ConstRows>(const_rows(*seeds)) : std::nullopt;
+  const Rows out = mutable_rows(q);
+  std::int8_t* codes = status.mutable_data();
+  {
+    py::gil_scoped_release release;
+    robot.ik_rows(in, seed_rows ? &*seed_rows : nullptr, out, codes);
+  }
+  return py::make_tuple(q, status);
+}
+
+}  // namespace
+
+void bind_robot(py::module_& m) {
+  py::class_<Robot>(m, "Robot",
+                    "A model with its workspace and IK solvers: the closed-form RRP solver when "
+                    "the chain root -> tool is an RRP arm, the numerical one for every chain.")
+      .def(py::init(&make_robot), py::arg("model"), py::arg("tool") = py::none(),
+           py::arg("ik_options") = py::none(),
+           "tool: the frame (name or index) IK solves for, the model's last frame by default; "
+           "ik_options: a NumericIkOptions")
+      .def_property_readonly("model", &Robot::model, py::return_value_policy::reference_internal)
+      .def_property_readonly("name", [](const Robot& r) { return r.model().name(); })
+      .def_property_readonly(
+          "dof", [](const Robot& r) { return r.model().dof(); }, "number of joint values in q")
+      .def_property_readonly(
+          "joint_names", [](const Robot& r) { return r.model().dof_names(); },
+          "names of the joints of q, in q order")
+      .def_property_readonly(
+          "frame_names",
+          [](const Robot& r) {
+            std::vector<std::string> names;
+            for (const Frame& f : r.model().frames()) names.push_back(f.name);
+            return names;
+          },
+          "names of the frames, root first")
+      .def_property_readonly("tool_frame", &Robot::tool_frame, "index of the tool frame")
+      .def_property_readonly(
+          "tool",
+          [](const Robot& r) {
+            return r.model().frames()[static_cast<size_t>(r.tool_frame())].name;
+          },
+          "name of the tool frame")
+      .def_property_readonly(
+          "lower_limits", [](const Robot& r) { return to_numpy_vector(r.model().lower_limits()); },
+          "(dof,) lower joint limits, rad or m (-inf for continuous joints)")
+      .def_property_readonly(
+          "upper_limits", [](const Robot& r) { return to_numpy_vector(r.model().upper_limits()); },
+          "(dof,) upper joint limits, rad or m (+inf for continuous joints)")
+      .def_property_readonly(
+          "parameters",
+          [](const Robot& r) {
+            py::dict values;
+            for (const Parameter& p : r.model().parameters()) values[py::str(p.name)] = p.value;
+            return values;
+          },
+          "the model's parameters by name, SI values")
+      .def_property_readonly(
+          "solver", [](const Robot& r) { return std::string(r.solver()); },
+          "'rrp', 'numeric' or 'none': the solver of position targets")
+      .def_property_readonly("rrp", &Robot::rrp, py::return_value_policy::reference_internal,
+                             "the closed-form RrpIk, or None")
+      .def_property_readonly("ik_options", &Robot::ik_options)
+      .def(
+          "frame_index",
+          [](const Robot& r, const std::string& name) { return r.model().frame_index(name); },
+          py::arg("name"))
+      .def(
+          "fk",
+          [](Robot& r, py::handle q, py::handle frame, py::handle relative_to) {
+            const Model& model = r.model();
+            const int f = frame_arg(model, frame, r.tool_frame(), "Robot.fk frame");
+            const int from = frame_arg(model, relative_to, 0, "Robot.fk relative_to");
+            return Pose{r.fk(vector_arg(q, model.dof(), "Robot.fk q"), f, from)};
+          },
+          py::arg("q"), py::arg("frame") = py::none(), py::arg("relative_to") = py::none(),
+          "Pose of `frame` (the tool by default) in `relative_to` (the root by default) at q")
+      .def("fk_batch", &fk_batch, py::arg("q"), py::arg("frame") = py::none(),
+           py::arg("pose") = false,
+           "(N, 3) positions (m) of `frame` for (N, dof) configurations; (N, 4, 4) poses with "
+           "pose=True")
+      .def(
+          "jacobian",
+          [](Robot& r, py::handle q, py::handle frame, bool local) {
+            const Model& model = r.model();
+            const int f = frame_arg(model, frame, r.tool_frame(), "Robot.jacobian frame");
+            return to_numpy(r.jacobian(vector_arg(q, model.dof(), "Robot.jacobian q"), f,
+                                       local ? JacobianFrame::local : JacobianFrame::root));
+          },
+          py::arg("q"), py::arg("frame") = py::none(), py::arg("local") = false,
+          "(6, dof) geometric Jacobian, rows [v; w], in the root axes (the frame's with local)")
+      .def(
+          "manipulability",
+          [](Robot& r, py::handle q, py::handle frame) {
+            const Model& model = r.model();
+            const int f = frame_arg(model, frame, r.tool_frame(), "Robot.manipulability frame");
+            return manipulability(r.jacobian(vector_arg(q, model.dof(), "Robot.manipulability q"),
+                                             f, JacobianFrame::root));
+          },
+          py::arg("q"), py::arg("frame") = py::none(),
+          "Singular values, Yoshikawa measure, condition and rank of the Jacobian at q")
+      .def(
+          "ik",
+          [](Robot& r, py::handle target, py::handle seed, bool all) {
+            const IkTarget t = target_arg(target, "Robot.ik target");
+            std::optional<Eigen::VectorXd> s;
+            if (!seed.is_none()) s = vector_arg(seed, r.model().dof(), "Robot.ik seed");
+            return r.ik(t, s, all);
+          },
+          py::arg("target"), py::arg("seed") = py::none(), py::arg("all") = false,
+          "IK of the tool for a (3,) position or a (4, 4) / Pose / IkTarget; every solution with "
+          "all=True, else the preferred one")
+      .def("ik_batch", &ik_batch, py::arg("targets"), py::arg("seed") = py::none(),
+           "(q (N, dof), status (N,) int8 IkStatus codes) for (N, 3) positions or (N, 4, 4) "
+           "poses; q 0 where no solution was found")
+      .def(
+          "within_limits",
+          [](const Robot& r, py::handle q, double tolerance) {
+            const Model& model = r.model();
+            return within_limits(model, vector_arg(q, model.dof(), "Robot.within_limits q"),
+                                 tolerance);
+          },
+          py::arg("q"), py::arg("tolerance") = 1e-12)
+      .def("__repr__", [](const Robot& r) {
+        return fmt::format(
+            "Robot('{}', dof={}, tool='{}', solver='{}')", r.model().name(), r.model().dof(),
+            r.model().frames()[static_cast<size_t>(r.tool_frame())].name, r.solver());
+      });
+}
+
+}  // namespace armkin::python

@@ -1,0 +1,76 @@
+#pragma once
+// Robot: a Model with its workspace and its IK solvers, the C++ object behind Python's
+// armkin.Robot. Plain C++ (no Python types), so the batch methods can run without the GIL.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "armkin/data.hpp"
+#include "armkin/ik/numeric.hpp"
+#include "armkin/ik/rrp.hpp"
+#include "armkin/jacobian.hpp"
+#include "armkin/model.hpp"
+#include "batch.hpp"
+
+namespace armkin::python {
+
+class Robot {
+ public:
+  /// Wraps `model` with `tool_frame` (a frame index) as the frame IK solves for. Throws Error for
+  /// a bad frame index or bad options.
+  Robot(Model model, int tool_frame, const NumericIkOptions& options = {});
+
+  const Model& model() const { return model_; }
+  int tool_frame() const { return tool_frame_; }
+  const NumericIkOptions& ik_options() const { return options_; }
+  /// The closed-form solver, when detect_rrp found an RRP arm from the root to the tool; or null.
+  const RrpIk* rrp() const { return rrp_ ? &*rrp_ : nullptr; }
+  /// "rrp", "numeric" or "none": which solver answers position targets.
+  std::string_view solver() const;
+
+  /// Pose of `frame` in frame `relative_to` (T_relative_frame, m) at q (rad, m). Throws Error on
+  /// a q of the wrong size or with a non-finite entry.
+  Eigen::Isometry3d fk(const Eigen::Ref<const Eigen::VectorXd>& q, int frame, int relative_to);
+
+  /// Geometric Jacobian of `frame` at q: 6 x dof, rows [v; w] (m/s, rad/s per unit of q).
+  Jacobian jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, int frame,
+                    JacobianFrame expressed_in);
+
+  /// IK of the tool frame. Position-only targets with unit weights go to the RRP solver when there
+  /// is one, every other target to the numerical solver. `seed` has dof() entries (rad, m). With
+  /// `all`, every solution found (the numerical solver then collects distinct ones); else the
+  /// preferred one. Throws Error when the robot has no solver for the target.
+  IkResult ik(const IkTarget& target, const std::optional<Eigen::VectorXd>& seed, bool all);
+
+  /// Positions (out: N x 3, m) or poses (out: N x 16, row-major T_root_frame) of `frame` for
+  /// each row of q (N x dof); the tool positions of a canonical RRP arm by rrp_fk_batch's closed
+  /// form. Throws Error naming the first row with a non-finite value. Uses its own workspace:
+  /// safe to call without the GIL.
+  void fk_rows(const ConstRows& q, int frame, const Rows& out) const;
+
+  /// Preferred IK solution of each target row (N x 3 positions, or N x 16 row-major poses, root
+  /// frame, m) into q (N x dof) and its IkStatus code into status[i]; 0 where no solution was
+  /// found. A row that is not finite or not a rigid transform gets invalid_input. `seeds`, when
+  /// given, holds one row (for every target) or N rows of dof() values. Safe without the GIL.
+  void ik_rows(const ConstRows& targets, const ConstRows* seeds, const Rows& q,
+               std::int8_t* status) const;
+
+ private:
+  /// The numerical solver, or Error saying why there is none.
+  NumericIk& numeric(bool all);
+  void require_numeric() const;
+
+  Model model_;
+  Data data_;
+  int tool_frame_ = 0;
+  NumericIkOptions options_;
+  std::optional<RrpIk> rrp_;
+  std::unique_ptr<NumericIk> numeric_;      ///< first-solution solver; null without moving joints
+  std::unique_ptr<NumericIk> numeric_all_;  ///< all_solutions solver, built on first use
+  std::string no_numeric_reason_;           ///< why numeric_ is null
+};
+
+}  // namespace armkin::python

@@ -1,0 +1,286 @@
+// NumericIk: input checks, the reach test, the restart loop and the result.
+#include "armkin/ik/numeric.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "armkin/error.hpp"
+#include "armkin/ik/random.hpp"
+#include "armkin/kinematics.hpp"
+#include "numeric_lm.hpp"
+
+namespace armkin {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double wrap_angle(double a) {
+  double w = std::remainder(a, 2.0 * kPi);
+  if (w <= -kPi) w += 2.0 * kPi;
+  return w;
+}
+
+const NumericIkOptions& checked(const NumericIkOptions& o) {
+  auto fail = [](const char* what, double value) {
+    throw Error(fmt::format("NumericIkOptions: expected {}, got {}", what, value));
+  };
+  if (o.max_iterations < 1) fail("max_iterations >= 1", o.max_iterations);
+  if (o.max_restarts < 0) fail("max_restarts >= 0", o.max_restarts);
+  if (o.max_attempt_iterations < 1) fail("max_attempt_iterations >= 1", o.max_attempt_iterations);
+  if (!(o.max_time_s > 0.0)) fail("max_time_s > 0 (s)", o.max_time_s);
+  if (!(o.position_tolerance > 0.0) || !std::isfinite(o.position_tolerance)) {
+    fail("a finite position_tolerance > 0 (m)", o.position_tolerance);
+  }
+  if (!(o.orientation_tolerance > 0.0) || !std::isfinite(o.orientation_tolerance)) {
+    fail("a finite orientation_tolerance > 0 (rad)", o.orientation_tolerance);
+  }
+  if (!(o.convergence_tolerance > 0.0) || !std::isfinite(o.convergence_tolerance)) {
+    fail("a finite convergence_tolerance > 0", o.convergence_tolerance);
+  }
+  if (o.max_solutions < 1) fail("max_solutions >= 1", o.max_solutions);
+  if (!(o.distinct_distance >= 0.0) || !std::isfinite(o.distinct_distance)) {
+    fail("a finite distinct_distance >= 0", o.distinct_distance);
+  }
+  return o;
+}
+
+IkResult invalid(std::string message) {
+  IkResult r;
+  r.status = IkStatus::invalid_input;
+  r.message = std::move(message);
+  return r;
+}
+
+}  // namespace
+
+IkTarget IkTarget::pose(const Eigen::Isometry3d& T_root_tip) {
+  IkTarget t;
+  t.T_root_tip = T_root_tip;
+  return t;
+}
+
+IkTarget IkTarget::position(const Eigen::Vector3d& p_root_tip) {
+  IkTarget t;
+  t.T_root_tip.translation() = p_root_tip;
+  t.position_only = true;
+  return t;
+}
+
+NumericIk::NumericIk(const Model& model, int tip_frame, NumericIkOptions options)
+    : model_(model),
+      chain_(model_, tip_frame),
+      options_(checked(options)),
+      data_(model_),
+      kernel_(make_numeric_ik_kernel(
+          chain_, LmTolerances{options_.position_tolerance, options_.orientation_tolerance,
+                               std::min({options_.convergence_tolerance,
+                                         options_.position_tolerance,
+                                         options_.orientation_tolerance})})),
+      x_(chain_.variables()),
+      sample_lo_(chain_.variables()),
+      sample_hi_(chain_.variables()) {
+  // Restart ranges: the limits; 2 pi (revolute) or 1 m (prismatic) from a one-sided limit;
+  // [-pi, pi] for unbounded joints.
+  for (int v = 0; v < chain_.variables(); ++v) {
+    bool prismatic = false;
+    for (const auto& link : chain_.links()) prismatic |= link.variable == v && link.prismatic;
+    const double span = prismatic ? 1.0 : 2.0 * kPi;
+    const double lo = chain_.lower()[v], hi = chain_.upper()[v];
+    sample_lo_[v] = std::isfinite(lo) ? lo : (std::isfinite(hi) ? hi - span : -0.5 * span);
+    sample_hi_[v] = std::isfinite(hi) ? hi : sample_lo_[v] + span;
+  }
+}
+
+NumericIk::~NumericIk() = default;
+NumericIk::NumericIk(NumericIk&&) noexcept = default;
+NumericIk& NumericIk::operator=(NumericIk&&) noexcept = default;
+
+Eigen::VectorXd NumericIk::default_seed() const {
+  Eigen::VectorXd q(model_.dof());
+  auto mid = [](double lo, double hi) {
+    if (std::isfinite(lo) && std::isfinite(hi)) return 0.5 * (lo + hi);
+    if (std::isfinite(lo)) return lo;
+    if (std::isfinite(hi)) return hi;
+    return 0.0;
+  };
+  const Eigen::VectorXd lo = model_.lower_limits(), hi = model_.upper_limits();
+  for (int i = 0; i < model_.dof(); ++i) q[i] = mid(lo[i], hi[i]);
+  for (int v = 0; v < chain_.variables(); ++v) {
+    q[chain_.dofs()[static_cast<size_t>(v)]] = mid(chain_.lower()[v], chain_.upper()[v]);
+  }
+  return q;
+}
+
+double NumericIk::variable_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+  double d = 0.0;
+  for (int v = 0; v < chain_.variables(); ++v) {
+    const double diff = chain_.wraps(v) ? wrap_angle(a[v] - b[v]) : a[v] - b[v];
+    d = std::max(d, std::abs(diff));
+  }
+  return d;
+}
+
+IkSolution NumericIk::make_solution(const Eigen::VectorXd& x, const Eigen::VectorXd& q_base,
+                                    const Eigen::Isometry3d& T_target,
+                                    const Eigen::Matrix<double, 6, 1>& weights) {
+  IkSolution s;
+  s.q = q_base;
+  for (int v = 0; v < chain_.variables(); ++v) {
+    s.q[chain_.dofs()[static_cast<size_t>(v)]] = chain_.wraps(v) ? wrap_angle(x[v]) : x[v];
+  }
+  forward_kinematics(model_, data_, s.q);
+  const Eigen::Isometry3d& T = data_.T_root_frame[static_cast<size_t>(chain_.tip_frame())];
+  const Eigen::Matrix3d Rt = T_target.linear().transpose();
+  const Eigen::Vector3d ep = Rt * (T.translation() - T_target.translation());
+  const Eigen::Vector3d eo = rotation_log(Rt * T.linear());
+  double pos2 = 0.0, ori2 = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    if (weights[i] > 0.0) pos2 += ep[i] * ep[i];
+    if (weights[i + 3] > 0.0) ori2 += eo[i] * eo[i];
+  }
+  s.position_error = std::sqrt(pos2);
+  s.orientation_error = std::sqrt(ori2);
+  s.valid = within_limits(model_, s.q);
+  for (const auto& link : chain_.links()) {
+    const Joint& joint = model_.joints()[static_cast<size_t>(link.joint)];
+    if (!joint.mimic) continue;
+    const double value = data_.joint_values[link.joint];
+    s.valid = s.valid && value >= joint.lower - 1e-12 && value <= joint.upper + 1e-12;
+  }
+  return s;
+}
+
+IkResult NumericIk::solve(const IkTarget& target, const Eigen::VectorXd* q_seed) {
+  const double start_s = thread_cpu_seconds();
+  const Eigen::Isometry3d& T = target.T_root_tip;
+  if (!T.matrix().allFinite()) return invalid("IK target: the pose is not finite");
+  const Eigen::Matrix3d R = T.linear();
+  const double orthonormality = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (orthonormality > 1e-6 || R.determinant() < 0.0) {
+    return invalid(fmt::format("IK target: the rotation is not a rotation (|R^T R - I| = {:.3g}, "
+                               "det = {:.6g})", orthonormality, R.determinant()));
+  }
+  Eigen::Matrix<double, 6, 1> weights = target.weights;
+  if (target.position_only) weights.tail<3>().setZero();
+  if (!weights.allFinite() || weights.minCoeff() < 0.0 || weights.maxCoeff() <= 0.0) {
+    return invalid(fmt::format("IK target: expected finite weights >= 0, not all 0, got [{}]",
+                               fmt::join(weights.data(), weights.data() + 6, ", ")));
+  }
+  if (q_seed) {
+    if (q_seed->size() != model_.dof()) {
+      throw Error(fmt::format("NumericIk::solve: expected a seed of {} joint values for model "
+                              "'{}', got {}", model_.dof(), model_.name(), q_seed->size()));
+    }
+    for (int i = 0; i < model_.dof(); ++i) {
+      if (!std::isfinite((*q_seed)[i])) {
+        return invalid(fmt::format("IK seed: joint '{}' value {} is not a finite number",
+                                   model_.joints()[static_cast<size_t>(model_.dof_joint(i))].name,
+                                   (*q_seed)[i]));
+      }
+    }
+  }
+  const Eigen::VectorXd q_base = q_seed ? *q_seed : default_seed();
+  const int n = chain_.variables();
+  Eigen::VectorXd x_seed(n);
+  for (int v = 0; v < n; ++v) x_seed[v] = q_base[chain_.dofs()[static_cast<size_t>(v)]];
+
+  kernel_->set_target(LmTarget{R, T.translation(), weights});
+  const double deadline = start_s + options_.max_time_s;  // +inf without a cap
+
+  IkResult result;
+  // Reach test: with every position axis weighted, a target beyond the reach sphere is out.
+  if (weights.head<3>().minCoeff() > 0.0) {
+    const double distance = (T.translation() - chain_.reach_centre()).norm();
+    const double outside = distance - chain_.reach_radius();
+    if (outside > options_.position_tolerance) {
+      x_ = x_seed;
+      const LmReport report = kernel_->run(x_, options_.max_attempt_iterations, deadline);
+      result.status = IkStatus::unreachable;
+      result.distance_outside = outside;
+      result.iterations = report.iterations;
+      result.solutions.push_back(make_solution(x_, q_base, T, weights));
+      result.message = fmt::format(
+          "the target lies {:.6g} m from the first joint, {:.6g} m beyond the chain's reach of "
+          "{:.6g} m; the solution is the closest approach found", distance, outside,
+          chain_.reach_radius());
+      return result;
+    }
+  }
+
+  Xoshiro256 rng(options_.rng_seed);
+  std::vector<Eigen::VectorXd> found;  // chain variables of distinct solutions
+  Eigen::VectorXd best_x = x_seed;
+  double best_cost = kInf;
+  int iterations = 0, restarts = 0;
+  bool timed_out = false;
+  for (int attempt = 0;; ++attempt) {
+    if (attempt == 0) {
+      x_ = x_seed;
+    } else {
+      for (int v = 0; v < n; ++v) x_[v] = rng.uniform(sample_lo_[v], sample_hi_[v]);
+    }
+    const int budget = std::min(options_.max_attempt_iterations, options_.max_iterations - iterations);
+    const LmReport report = kernel_->run(x_, budget, deadline);
+    iterations += report.iterations;
+    timed_out = report.timed_out;
+    if (report.success) {
+      for (int v = 0; v < n; ++v) {
+        if (chain_.wraps(v)) x_[v] = wrap_angle(x_[v]);
+      }
+      bool distinct = true;
+      for (const auto& other : found) {
+        distinct = distinct && variable_distance(x_, other) > options_.distinct_distance;
+      }
+      if (distinct) found.push_back(x_);
+      if (!options_.all_solutions || static_cast<int>(found.size()) >= options_.max_solutions) break;
+    } else if (found.empty() && report.cost < best_cost) {
+      best_cost = report.cost;
+      best_x = x_;
+    }
+    if (iterations >= options_.max_iterations || restarts >= options_.max_restarts) break;
+    if (timed_out || thread_cpu_seconds() >= deadline) {
+      timed_out = true;
+      break;
+    }
+    ++restarts;
+  }
+  result.iterations = iterations;
+  result.restarts = restarts;
+
+  if (found.empty()) {
+    result.status = IkStatus::not_converged;
+    result.solutions.push_back(make_solution(best_x, q_base, T, weights));
+    const auto& s = result.solutions.front();
+    result.message = fmt::format(
+        "no solution within {:.3g} m and {:.3g} rad after {} iterations and {} restarts{}; "
+        "best approach: position error {:.3g} m, orientation error {:.3g} rad",
+        options_.position_tolerance, options_.orientation_tolerance, iterations, restarts,
+        timed_out ? fmt::format(" (stopped by the {:.3g} s time cap)", options_.max_time_s) : "",
+        s.position_error, s.orientation_error);
+    return result;
+  }
+  // Closest to the seed first (distance over the chain variables, wrapped joints modulo 2 pi).
+  std::stable_sort(found.begin(), found.end(), [&](const auto& a, const auto& b) {
+    return variable_distance(a, x_seed) < variable_distance(b, x_seed);
+  });
+  for (const auto& x : found) result.solutions.push_back(make_solution(x, q_base, T, weights));
+  std::stable_partition(result.solutions.begin(), result.solutions.end(), [&](const IkSolution& s) {
+    return s.valid && s.position_error <= options_.position_tolerance &&
+           s.orientation_error <= options_.orientation_tolerance;
+  });
+  const auto& first = result.solutions.front();
+  const bool ok = first.valid && first.position_error <= options_.position_tolerance &&
+                  first.orientation_error <= options_.orientation_tolerance;
+  result.status = ok ? IkStatus::solved : IkStatus::not_converged;
+  if (!ok) result.message = "the solver's solution misses the tolerance when checked with FK";
+  return result;
+}
+
+}  // namespace armkin

@@ -1,0 +1,58 @@
+#pragma once
+// The Levenberg-Marquardt core of NumericIk: one attempt from one start, on the chain variables.
+// Internal to armkin (src/ik/numeric*.cpp).
+#include <Eigen/Geometry>
+#include <memory>
+
+#include "armkin/ik/serial_chain.hpp"
+
+namespace armkin {
+
+/// The target in the kernel's form.
+struct LmTarget {
+  Eigen::Matrix3d R_root_target = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_root_target = Eigen::Vector3d::Zero();  ///< m
+  Eigen::Matrix<double, 6, 1> weights = Eigen::Matrix<double, 6, 1>::Ones();  ///< effective
+};
+
+/// Tolerances of an attempt (m, rad).
+struct LmTolerances {
+  double position = 1e-5;
+  double orientation = 1e-5;
+  double convergence = 1e-10;
+};
+
+/// How one attempt ended.
+struct LmReport {
+  int iterations = 0;            ///< FK + Jacobian evaluations
+  bool success = false;          ///< residuals within the success tolerances
+  bool timed_out = false;        ///< stopped by the deadline
+  double cost = 0.0;             ///< 0.5 |W r|^2 at the final point
+  double position_error = 0.0;   ///< m, over the weighted position axes
+  double orientation_error = 0.0;  ///< rad, over the weighted orientation axes
+};
+
+/// One LM attempt. Implementations are sized at construction and do not allocate in run().
+class NumericIkKernel {
+ public:
+  virtual ~NumericIkKernel() = default;
+  /// Sets the target for the following runs.
+  virtual void set_target(const LmTarget& target) = 0;
+  /// Runs from x (chain variables; clamped into the bounds first) for at most max_iterations,
+  /// stopping once thread_cpu_seconds() >= deadline_s (checked every 32 iterations); x returns
+  /// the final point.
+  virtual LmReport run(Eigen::Ref<Eigen::VectorXd> x, int max_iterations, double deadline_s) = 0;
+};
+
+/// CPU time of the calling thread, s (POSIX CLOCK_THREAD_CPUTIME_ID; a monotonic wall clock
+/// where that is missing). Time the thread spends preempted does not count.
+double thread_cpu_seconds();
+
+/// A kernel for `chain`, specialised for 6 and 7 variables.
+std::unique_ptr<NumericIkKernel> make_numeric_ik_kernel(const SerialChain& chain,
+                                                        const LmTolerances& tolerances);
+
+/// Rotation vector (axis * angle, angle in [0, pi]) of a rotation matrix; exact near 0 and pi.
+Eigen::Vector3d rotation_log(const Eigen::Matrix3d& R);
+
+}  // namespace armkin

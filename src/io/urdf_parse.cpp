@@ -1,0 +1,122 @@
+#include "urdf_parse.hpp"
+
+#include <console_bridge/console.h>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <mutex>
+
+#include "armkin/error.hpp"
+
+namespace armkin::detail {
+
+namespace {
+
+// Collects console_bridge messages instead of printing them.
+class CapturingHandler final : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char* /*file*/,
+           int /*line*/) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
+      errors.push_back(text);
+    } else if (level == console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+      warnings.push_back(text);
+    }
+  }
+  std::vector<std::string> errors;
+  std::vector<std::string> warnings;
+};
+
+// console_bridge has one global output handler: swap it under a lock.
+std::mutex& console_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+}  // namespace
+
+std::string urdf_joint_type_name(int type) {
+  switch (type) {
+    case urdf::Joint::REVOLUTE:
+      return "revolute";
+    case urdf::Joint::CONTINUOUS:
+      return "continuous";
+    case urdf::Joint::PRISMATIC:
+      return "prismatic";
+    case urdf::Joint::FLOATING:
+      return "floating";
+    case urdf::Joint::PLANAR:
+      return "planar";
+    case urdf::Joint::FIXED:
+      return "fixed";
+    default:
+      return "unknown";
+  }
+}
+
+urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& source,
+                                         std::vector<std::string>* warnings) {
+  CapturingHandler capture;
+  urdf::ModelInterfaceSharedPtr model;
+  std::string exception_text;
+  {
+    const std::lock_guard<std::mutex> lock(console_mutex());
+    console_bridge::useOutputHandler(&capture);
+    try {
+      model = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      exception_text = e.what();
+      model.reset();
+    }
+    console_bridge::restorePreviousOutputHandler();
+  }
+  if (!exception_text.empty()) capture.errors.push_back(exception_text);
+  if (!model || !model->getRoot()) {
+    const std::string why = capture.errors.empty()
+                                ? std::string("it gave no reason")
+                                : fmt::format("{}", fmt::join(capture.errors, "; "));
+    throw Error(fmt::format("{}: not a valid URDF, urdfdom says: {}", source, why));
+  }
+  if (warnings != nullptr) {
+    for (const auto& text : capture.warnings) warnings->push_back("urdfdom: " + text);
+  }
+  return model;
+}
+
+UrdfTree make_urdf_tree(const urdf::ModelInterface& model, const std::string& source) {
+  UrdfTree tree;
+  tree.source = source;
+  tree.robot_name = model.getName();
+  tree.root_link = model.getRoot()->name;
+  struct Pending {
+    urdf::LinkConstSharedPtr link;
+    int depth;
+    int moving_depth;
+  };
+  std::vector<Pending> stack{{model.getRoot(), 0, 0}};
+  while (!stack.empty()) {
+    const Pending item = stack.back();
+    stack.pop_back();
+    UrdfLink link;
+    link.name = item.link->name;
+    link.depth = item.depth;
+    link.moving_depth = item.moving_depth;
+    link.leaf = item.link->child_links.empty();
+    if (const auto& joint = item.link->parent_joint) {
+      link.parent = joint->parent_link_name;
+      link.parent_joint = joint->name;
+      link.joint_type = urdf_joint_type_name(joint->type);
+    }
+    tree.links.push_back(link);
+    // Push children in reverse so that the first child is visited first.
+    const auto& children = item.link->child_links;
+    for (auto it = children.rbegin(); it != children.rend(); ++it) {
+      const bool moving = (*it)->parent_joint && (*it)->parent_joint->type != urdf::Joint::FIXED;
+      stack.push_back({*it, item.depth + 1, item.moving_depth + (moving ? 1 : 0)});
+    }
+  }
+  return tree;
+}
+
+}  // namespace armkin::detail
