@@ -18,6 +18,18 @@ if(ARMKIN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer targets under fuzz/ (scripts/fuzz.sh): clang only; everything is instrumented for
+# coverage and built with AddressSanitizer and UndefinedBehaviorSanitizer.
+option(ARMKIN_BUILD_FUZZ "Build the libFuzzer targets under fuzz/ (needs clang and libclang-rt-dev)" OFF)
+if(ARMKIN_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ARMKIN_BUILD_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14), "
+                        "got ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
@@ -37,16 +49,34 @@ target_include_directories(armkin PUBLIC
 target_link_libraries(armkin PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)
 # URDF parsing (src/io/urdf*.cpp) is urdfdom's; it stays out of armkin's public headers.
 target_link_libraries(armkin PRIVATE urdfdom::urdfdom_model)
-target_compile_options(armkin PRIVATE ${ARMKIN_WARNINGS})
+target_compile_options(armkin PRIVATE ${ARMKIN_WARNINGS} -fopenmp-simd)  # `omp simd` loops, no runtime
 target_compile_definitions(armkin PUBLIC ARMKIN_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
-# The command-line tool: main plus one file per subcommand under cli/.
+# The command-line tool: main plus one file per subcommand under cli/. The subcommands form a
+# static library, armkin_cli_core, that the tests link too (the viewer's API handlers live there).
+# `armkin serve` uses cpp-httplib (Debian's libcpp-httplib-dev: a header plus libcpp-httplib.so).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(Threads REQUIRED)
 file(GLOB ARMKIN_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.cpp)
-add_executable(armkin_cli ${ARMKIN_CLI_SOURCES})
+list(FILTER ARMKIN_CLI_SOURCES EXCLUDE REGEX "/cli/main\\.cpp$")
+add_library(armkin_cli_core STATIC ${ARMKIN_CLI_SOURCES})
+target_include_directories(armkin_cli_core PUBLIC ${PROJECT_SOURCE_DIR}/cli)
+target_link_libraries(armkin_cli_core PUBLIC armkin::armkin fmt::fmt nlohmann_json::nlohmann_json
+                                             CLI11::CLI11 PkgConfig::HTTPLIB Threads::Threads)
+target_compile_options(armkin_cli_core PRIVATE ${ARMKIN_WARNINGS})
+add_executable(armkin_cli ${PROJECT_SOURCE_DIR}/cli/main.cpp)
 set_target_properties(armkin_cli PROPERTIES OUTPUT_NAME armkin)
-target_link_libraries(armkin_cli PRIVATE armkin::armkin fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(armkin_cli PRIVATE armkin_cli_core)
 target_compile_options(armkin_cli PRIVATE ${ARMKIN_WARNINGS})
 target_compile_definitions(armkin_cli PRIVATE ARMKIN_VERSION="${PROJECT_VERSION}")
+# The page of `armkin serve`, copied next to the binary (<build>/viewer) at every build; three.js
+# comes from viewer/node_modules, which `npm ci` in viewer/ installs (viewer/setup.sh).
+add_custom_target(armkin_viewer ALL
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/viewer
+          -DOUT=$<TARGET_FILE_DIR:armkin_cli>/viewer -P ${PROJECT_SOURCE_DIR}/viewer/copy_assets.cmake
+  COMMENT "Copying the viewer page and three.js next to armkin"
+  VERBATIM)
 
 if(ARMKIN_WITH_KDL AND (ARMKIN_BUILD_TESTS OR ARMKIN_BUILD_BENCH))
   include(${PROJECT_SOURCE_DIR}/cmake/kdl.cmake)
@@ -61,6 +91,9 @@ if(ARMKIN_BUILD_TESTS)
 endif()
 if(ARMKIN_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(ARMKIN_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # The Python package armkin (pybind11, numpy): see docs/python.md.

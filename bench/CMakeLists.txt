@@ -15,3 +15,11 @@ if(TARGET armkin_kdl_oracle)
   target_link_libraries(ik_eval PRIVATE armkin::armkin armkin_kdl_oracle fmt::fmt CLI11::CLI11)
   target_compile_options(ik_eval PRIVATE ${ARMKIN_WARNINGS})
 endif()
+
+# compare_kdl: FK and Jacobian of armkin and KDL on the same chains, one run, with ratios.
+if(TARGET armkin_kdl_oracle)
+  add_executable(compare_kdl compare_kdl.cpp)
+  target_link_libraries(compare_kdl PRIVATE armkin::armkin armkin_kdl_oracle benchmark::benchmark
+                                            fmt::fmt)
+  target_compile_options(compare_kdl PRIVATE ${ARMKIN_WARNINGS})
+endif()

@@ -5,17 +5,19 @@
 // default options (no seed: mid-limits); KDL starts at mid-limits (0 for unbounded joints) with
 // the loosest stop that still implies the test: NR_JL (pinv velocity solver, 100 iterations) at
 // 5e-6 per twist component, LMA (unit weights, 500 iterations) at 1e-5 on the twist norm.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <time.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_lma.hpp>
 #include <kdl/chainiksolverpos_nr_jl.hpp>
 #include <kdl/chainiksolvervel_pinv.hpp>
 #include <kdl_parser/kdl_parser.hpp>
-
-#include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -52,7 +54,8 @@ std::vector<Robot> default_robots() {
 /// Success rate and time figures of one solver on one robot.
 struct Figures {
   int solved = 0, count = 0;
-  std::vector<double> times_us;
+  std::vector<double> times_us;  // wall clock per solve
+  double cpu_us = 0.0;           // CPU time of the thread over all solves (and their timing)
   double mean() const {
     double s = 0.0;
     for (double t : times_us) s += t;
@@ -66,9 +69,16 @@ struct Figures {
   }
 };
 
+/// CPU time of this thread, s: unlike the wall clock, it does not count time spent preempted.
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 /// The comparison's test: armkin FK of q within tolerance of the target and q within limits.
-bool meets_target(const armkin::Model& model, armkin::Data& data, int tip,
-                  const Eigen::VectorXd& q, const Eigen::Isometry3d& T_target) {
+bool meets_target(const armkin::Model& model, armkin::Data& data, int tip, const Eigen::VectorXd& q,
+                  const Eigen::Isometry3d& T_target) {
   if (!q.allFinite() || !armkin::within_limits(model, q)) return false;
   armkin::forward_kinematics(model, data, q);
   const Eigen::Isometry3d& T = data.T_root_frame[static_cast<size_t>(tip)];
@@ -148,27 +158,36 @@ Row evaluate(const Robot& robot, int count, std::uint64_t seed) {
       for (int i = 0; i < n; ++i) qk(static_cast<unsigned>(i)) = q[i];
       KDL::Frame F;
       fk.JntToCart(qk, F);
-      const double d = (Eigen::Vector3d(F.p.x(), F.p.y(), F.p.z()) - targets.back().translation()).norm();
-      if (d > 1e-9) throw armkin::Error(fmt::format("{}: KDL and armkin FK differ by {} m", robot.name, d));
+      const double d =
+          (Eigen::Vector3d(F.p.x(), F.p.y(), F.p.z()) - targets.back().translation()).norm();
+      if (d > 1e-9)
+        throw armkin::Error(fmt::format("{}: KDL and armkin FK differ by {} m", robot.name, d));
     }
   }
 
   Row row{robot.name, n, {}, {}, {}};
-  Eigen::VectorXd q(n);
+  std::vector<Eigen::VectorXd> answers(targets.size());
   long iterations = 0, restarts = 0;
-  for (const auto& T : targets) {
+  double cpu0 = thread_cpu_s();
+  for (size_t t = 0; t < targets.size(); ++t) {
     const auto t0 = Clock::now();
-    const armkin::IkResult r = ik.solve(armkin::IkTarget::pose(T));
+    const armkin::IkResult r = ik.solve(armkin::IkTarget::pose(targets[t]));
     const auto t1 = Clock::now();
     row.armkin.times_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    row.armkin.solved += r.ok() && meets_target(model, data, tip, r.solutions.front().q, T);
+    if (r.ok()) answers[t] = r.solutions.front().q;
     iterations += r.iterations;
     restarts += r.restarts;
   }
+  row.armkin.cpu_us = 1e6 * (thread_cpu_s() - cpu0);
+  for (size_t t = 0; t < targets.size(); ++t) {
+    row.armkin.solved +=
+        answers[t].size() == n && meets_target(model, data, tip, answers[t], targets[t]);
+  }
   for (int which = 0; which < 2; ++which) {
     Figures& f = which == 0 ? row.nr_jl : row.lma;
-    for (const auto& T : targets) {
-      const KDL::Frame F = to_kdl(T);
+    cpu0 = thread_cpu_s();
+    for (size_t t = 0; t < targets.size(); ++t) {
+      const KDL::Frame F = to_kdl(targets[t]);
       const auto t0 = Clock::now();
       if (which == 0) {
         nr_jl.CartToJnt(q_mid, F, q_out);
@@ -177,9 +196,13 @@ Row evaluate(const Robot& robot, int count, std::uint64_t seed) {
       }
       const auto t1 = Clock::now();
       f.times_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-      for (int i = 0; i < n; ++i) q[i] = q_out(static_cast<unsigned>(i));
-      normalise_turns(model, q);
-      f.solved += meets_target(model, data, tip, q, T);
+      answers[t].resize(n);
+      for (int i = 0; i < n; ++i) answers[t][i] = q_out(static_cast<unsigned>(i));
+    }
+    f.cpu_us = 1e6 * (thread_cpu_s() - cpu0);
+    for (size_t t = 0; t < targets.size(); ++t) {
+      normalise_turns(model, answers[t]);
+      f.solved += meets_target(model, data, tip, answers[t], targets[t]);
     }
   }
   row.armkin.count = row.nr_jl.count = row.lma.count = count;
@@ -195,18 +218,27 @@ int main(int argc, char** argv) {
   std::string robot_name, urdf, base, tip;
   int count = 10000;
   std::uint64_t seed = 1;
-  app.add_option("--robot", robot_name, "one of the default arms (ur5, panda, iiwa14, kinova_gen3, "
-                                        "kuka_kr210, jaco2_j2s7s300); default: all six");
-  app.add_option("--urdf", urdf, "a URDF file instead (with --base and --tip)");
-  app.add_option("--base", base, "base link of the chain (with --urdf)");
-  app.add_option("--tip", tip, "tip link of the chain (with --urdf)");
+  app.add_option("--robot", robot_name,
+                 "one of the default arms (ur5, panda, iiwa14, kinova_gen3, "
+                 "kuka_kr210, jaco2_j2s7s300); default: all six");
+  app.add_option("--urdf", urdf, "a URDF file instead of the six arms");
+  app.add_option("--base", base, "base link of the chain (with --urdf; default: the root link)");
+  app.add_option("--tip", tip, "tip link of the chain (with --urdf; default: the default tip)");
   app.add_option("--count", count, "targets per robot")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed of the target generator");
   CLI11_PARSE(app, argc, argv);
 
   std::vector<Robot> robots;
   if (!urdf.empty()) {
-    robots.push_back({robot_name.empty() ? urdf : robot_name, urdf, base, tip});
+    try {  // empty base or tip: the URDF's root and default tip, named for KDL
+      const armkin::ChainSelection chain = armkin::inspect_urdf_file(urdf).resolve({base, tip});
+      const std::string name =
+          robot_name.empty() ? std::filesystem::path(urdf).stem().string() : robot_name;
+      robots.push_back({name, urdf, chain.base, chain.tip});
+    } catch (const armkin::Error& e) {
+      fmt::print(stderr, "{}\n", e.what());
+      return 2;
+    }
   } else {
     for (const auto& r : default_robots()) {
       if (robot_name.empty() || r.name == robot_name) robots.push_back(r);
@@ -216,21 +248,24 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  fmt::print("{} targets per robot, seed {}; success = within {} m and {} rad (armkin FK) and "
-             "within limits; times per solve in us\n\n",
-             count, seed, kPositionTolerance, kOrientationTolerance);
-  fmt::print("{:<16} {:>3}  {:<12} {:>9} {:>9} {:>9} {:>9}   {}\n", "robot", "dof", "solver",
-             "success%", "mean", "median", "p99", "notes");
+  fmt::print(
+      "{} targets per robot, seed {}; success = within {} m and {} rad (armkin FK) and "
+      "within limits; times per solve in us (mean, median, p99: wall clock; cpu_mean: thread CPU "
+      "time)\n\n",
+      count, seed, kPositionTolerance, kOrientationTolerance);
+  fmt::print("{:<16} {:>3}  {:<10} {:>9} {:>8} {:>8} {:>8} {:>8}   {}\n", "robot", "dof", "solver",
+             "success%", "mean", "median", "p99", "cpu_mean", "notes");
   for (const auto& robot : robots) {
     try {
       Row row = evaluate(robot, count, seed);
       auto line = [&](const char* solver, Figures& f, const std::string& note) {
-        fmt::print("{:<16} {:>3}  {:<12} {:>9.2f} {:>9.1f} {:>9.1f} {:>9.1f}   {}\n", row.robot,
-                   row.dof, solver, 100.0 * f.solved / f.count, f.mean(), f.quantile(0.5),
-                   f.quantile(0.99), note);
+        fmt::print("{:<16} {:>3}  {:<10} {:>9.2f} {:>8.1f} {:>8.1f} {:>8.1f} {:>8.1f}   {}\n",
+                   row.robot, row.dof, solver, 100.0 * f.solved / f.count, f.mean(),
+                   f.quantile(0.5), f.quantile(0.99), f.cpu_us / f.count, note);
       };
-      line("armkin", row.armkin, fmt::format("{:.1f} iterations, {:.2f} restarts on average",
-                                             row.mean_iterations, row.mean_restarts));
+      line("armkin", row.armkin,
+           fmt::format("{:.1f} iterations, {:.2f} restarts on average", row.mean_iterations,
+                       row.mean_restarts));
       line("kdl_nr_jl", row.nr_jl, "");
       line("kdl_lma", row.lma, "");
     } catch (const armkin::Error& e) {

@@ -62,6 +62,12 @@ class ViewerApi {
   const Units& units() const { return units_; }
 
  private:
+  // The handlers proper: they throw Error for a bad request; the public ones turn that into 400.
+  Json model_json() const;
+  Json fk_json(std::string_view body) const;
+  Json ik_json(std::string_view body) const;
+  Json workspace_json(const ApiQuery& query) const;
+
   RobotSetup setup_;
   Units units_;
   double reach_m_ = 0.0;  ///< largest distance of a frame origin from the root over samples, m

@@ -1,11 +1,13 @@
 // armkin ik: inverse kinematics of the tool position, for one target or a CSV batch.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <map>
 #include <memory>
 
 #include "armkin/error.hpp"
 #include "armkin/io/csv.hpp"
+#include "armkin/pose.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 #include "output.hpp"
@@ -17,6 +19,7 @@ namespace {
 struct IkOptions {
   CommonOptions common;
   std::vector<std::string> target;
+  std::vector<std::string> rpy;
   std::vector<std::string> seed;
   bool all = false;
   std::string csv;
@@ -50,7 +53,65 @@ Json solution_json(const Model& model, const IkSolution& s, const Units& units) 
   out["q"] = q_json(model, s.q, units);
   out["valid"] = s.valid;
   out["position_error"] = json_number(units.length_from_si(s.position_error));
+  out["orientation_error"] = json_number(units.angle_from_si(s.orientation_error));
   return out;
+}
+
+/// A target from the command line or a CSV row: a position, or a pose.
+struct Target {
+  Eigen::Isometry3d T_root_tool = Eigen::Isometry3d::Identity();
+  bool pose = false;
+};
+
+/// Orientation from quaternion components x, y, z, w (any non-zero scale); throws Error naming
+/// `where` for a zero quaternion.
+Eigen::Matrix3d rotation_from_quaternion(double x, double y, double z, double w,
+                                         const std::string& where) {
+  Eigen::Quaterniond q(w, x, y, z);
+  const double norm = q.norm();
+  if (!(norm > 1e-12) || !std::isfinite(norm)) {
+    throw Error(fmt::format("{}: expected a non-zero finite quaternion QX QY QZ QW, got ({}, {}, "
+                            "{}, {})",
+                            where, x, y, z, w));
+  }
+  return q.normalized().toRotationMatrix();
+}
+
+IkResult solve(const RobotSetup& setup, const Target& target,
+               const std::optional<Eigen::VectorXd>& seed) {
+  return target.pose ? setup.solve_ik_pose(target.T_root_tool, seed)
+                     : setup.solve_ik(target.T_root_tool.translation(), seed);
+}
+
+Target parse_target(const IkOptions& o, const Units& units) {
+  const size_t n = o.target.size();
+  if ((n != 3 && n != 7) || (n == 7 && !o.rpy.empty())) {
+    throw Error(fmt::format("ik: expected a target X Y Z ({}), optionally followed by a "
+                            "quaternion QX QY QZ QW or given --rpy R P Y, or --csv FILE; got {} "
+                            "value{}",
+                            units.length_name(), n, n == 1 ? "" : "s"));
+  }
+  std::vector<double> v;
+  const char* names[7] = {"x", "y", "z", "qx", "qy", "qz", "qw"};
+  for (size_t i = 0; i < n; ++i) {
+    v.push_back(parse_number_argument(o.target[i], fmt::format("ik: target {}", names[i])));
+  }
+  Target target;
+  target.T_root_tool.translation() = Eigen::Vector3d(
+      units.length_to_si(v[0]), units.length_to_si(v[1]), units.length_to_si(v[2]));
+  if (n == 7) {
+    target.pose = true;
+    target.T_root_tool.linear() = rotation_from_quaternion(v[3], v[4], v[5], v[6], "ik: target");
+  } else if (!o.rpy.empty()) {
+    Eigen::Vector3d rpy;
+    for (int i = 0; i < 3; ++i) {
+      rpy[i] = units.angle_to_si(parse_number_argument(o.rpy[static_cast<size_t>(i)],
+                                                       fmt::format("ik: --rpy value {}", i + 1)));
+    }
+    target.pose = true;
+    target.T_root_tool.linear() = rotation_from_rpy(rpy);
+  }
+  return target;
 }
 
 std::optional<Eigen::VectorXd> parse_seed(const IkOptions& o, const Model& model,
@@ -68,18 +129,9 @@ std::optional<Eigen::VectorXd> parse_seed(const IkOptions& o, const Model& model
 int run_single(const IkOptions& o, const RobotSetup& setup, const Units& units,
                const std::optional<Eigen::VectorXd>& seed) {
   const Model& model = setup.model;
-  if (o.target.size() != 3) {
-    throw Error(fmt::format("ik: expected a target X Y Z ({}) as arguments, or --csv FILE; got "
-                            "{} value{}",
-                            units.length_name(), o.target.size(), o.target.size() == 1 ? "" : "s"));
-  }
-  Eigen::Vector3d p;
-  const char* names[3] = {"x", "y", "z"};
-  for (int i = 0; i < 3; ++i) {
-    p[i] = units.length_to_si(
-        parse_number_argument(o.target[static_cast<size_t>(i)], fmt::format("ik: target {}", names[i])));
-  }
-  const IkResult result = setup.solve_ik(p, seed);
+  const Target target = parse_target(o, units);
+  const Eigen::Vector3d p = target.T_root_tool.translation();
+  const IkResult result = solve(setup, target, seed);
   const std::string& root = model.frames()[0].name;
   const std::string& tool = model.frames()[static_cast<size_t>(setup.tool_frame)].name;
 
@@ -95,7 +147,13 @@ int run_single(const IkOptions& o, const RobotSetup& setup, const Units& units,
       solutions.push_back(solution_json(model, s, units));
       if (!o.all) break;
     }
+    if (target.pose) {
+      const Eigen::Quaterniond q = quaternion_from_rotation(target.T_root_tool.linear());
+      out["target_quaternion"] = Json::array({q.x(), q.y(), q.z(), q.w()});
+    }
     out["solutions"] = std::move(solutions);
+    out["iterations"] = result.iterations;
+    out["restarts"] = result.restarts;
     out["distance_outside"] = json_number(units.length_from_si(result.distance_outside));
     out["model"] = model.name();
     out["frame"] = tool;
@@ -124,6 +182,11 @@ int run_single(const IkOptions& o, const RobotSetup& setup, const Units& units,
     print_line(fmt::format("position error: {} {}",
                            scientific(units.length_from_si(s.position_error), 2),
                            units.length_name()));
+    if (target.pose) {
+      print_line(fmt::format("orientation error: {} {}",
+                             scientific(units.angle_from_si(s.orientation_error), 2),
+                             units.angle_name()));
+    }
     if (result.solutions.size() > 1) {
       print_line(fmt::format("({} solutions in all; --all lists them)", result.solutions.size()));
     }
@@ -158,7 +221,9 @@ int run_batch(const IkOptions& o, const RobotSetup& setup, const Units& units,
               const std::optional<Eigen::VectorXd>& seed) {
   const Model& model = setup.model;
   CsvInput input = open_csv_input(o.csv);
-  NumericCsvReader reader(*input.stream, {"x", "y", "z"}, {"qx", "qy", "qz", "qw", "status"});
+  // x, y, z alone: a position target; with qx, qy, qz, qw (as fk --csv writes): a pose.
+  NumericCsvReader reader(*input.stream, {"x", "y", "z", "qx", "qy", "qz", "qw"}, 3,
+                          {"status", "solution"});
   NumericRow row;
   bool have_row = read_csv_row(reader, row, input);  // a bad header throws before any output
   std::string header = o.all ? "status,solution" : "status";
@@ -182,9 +247,26 @@ int run_batch(const IkOptions& o, const RobotSetup& setup, const Units& units,
       note(fmt::format("{}: {}", input.name, row.error));
       continue;
     }
-    const Eigen::Vector3d p(units.length_to_si(row.values[0]), units.length_to_si(row.values[1]),
-                            units.length_to_si(row.values[2]));
-    const IkResult result = setup.solve_ik(p, seed);
+    Target target;
+    target.T_root_tool.translation() =
+        Eigen::Vector3d(units.length_to_si(row.values[0]), units.length_to_si(row.values[1]),
+                        units.length_to_si(row.values[2]));
+    if (row.values.size() == 7) {
+      const double norm = std::sqrt(row.values[3] * row.values[3] + row.values[4] * row.values[4] +
+                                    row.values[5] * row.values[5] + row.values[6] * row.values[6]);
+      if (!(norm > 1e-12)) {
+        bad = true;
+        ++counts["invalid_input"];
+        print_line("invalid_input" + empty_cells);
+        note(fmt::format("{}: line {}: expected a non-zero quaternion qx, qy, qz, qw", input.name,
+                         row.line));
+        continue;
+      }
+      target.pose = true;
+      target.T_root_tool.linear() = rotation_from_quaternion(row.values[3], row.values[4],
+                                                             row.values[5], row.values[6], "");
+    }
+    const IkResult result = solve(setup, target, seed);
     const std::string status(to_string(result.status));
     ++counts[status];
     if (!result.ok()) {
@@ -222,8 +304,7 @@ int run_ik(const IkOptions& o) {
   const Units units = o.common.units.resolve();
   const RobotSetup setup = make_robot_setup(o.common.robot, units);
   if (!setup.has_ik()) {
-    throw Error(fmt::format("ik: no IK solver is available yet for model '{}' (tool frame '{}'); "
-                            "only spherical RRP arms have one so far",
+    throw Error(fmt::format("ik: no IK solver for model '{}' (tool frame '{}'): no joint moves it",
                             setup.model.name(),
                             setup.model.frames()[static_cast<size_t>(setup.tool_frame)].name));
   }
@@ -237,11 +318,16 @@ int run_ik(const IkOptions& o) {
 Subcommand add_ik_command(CLI::App& parent) {
   auto o = std::make_shared<IkOptions>();
   CLI::App* app = parent.add_subcommand(
-      "ik", "Inverse kinematics: joint values that put the tool at a position");
+      "ik", "Inverse kinematics: joint values that put the tool at a position or pose");
   auto* target = app->add_option("target", o->target,
                                  "target position X Y Z of the tool frame in the root frame, in "
-                                 "--length units")
-                     ->type_name("X Y Z");
+                                 "--length units, optionally followed by an orientation as a "
+                                 "quaternion QX QY QZ QW")
+                     ->type_name("X Y Z [QX QY QZ QW]");
+  app->add_option("--rpy", o->rpy,
+                  "target orientation as roll pitch yaw (fixed axes x, y, z, in --angle units)")
+      ->type_name("R P Y")
+      ->expected(3);
   app->add_flag("--all", o->all,
                 "print every solution with its validity and position error (preferred first)");
   app->add_option("--seed", o->seed,
@@ -258,18 +344,21 @@ Subcommand add_ik_command(CLI::App& parent) {
   csv->excludes(target);
   csv->excludes(app->get_option("--json"));
   app->footer(
+      "Solvers: closed form for spherical RRP arms (position; a pose target keeps the solutions\n"
+      "whose orientation matches), numerical (Levenberg-Marquardt inside the joint limits, seeded\n"
+      "restarts, deterministic) for every other chain.\n"
       "Status: solved; singular (solved, but a joint is free: it takes the seed value or 0);\n"
       "unreachable (the message says by how much); outside_limits (reachable only outside the\n"
-      "joint limits); not_converged. Text output prints the status, the message and the\n"
+      "joint limits); not_converged (the numerical solver's budget ran out). Text output prints the status, the message and the\n"
       "preferred solution (--all: every solution with its validity and position error).\n"
       "--json keys: status, message, target, solutions (preferred first; every one with --all:\n"
       "joints, q, valid, position_error), distance_outside, model, frame, relative_to, solver,\n"
       "units.\n"
       "Batch (--csv FILE): writes a header and one row per input row: status then one column\n"
       "per joint (--all: status, solution index, joints; one row per valid solution). The first\n"
-      "row may be a header naming x, y, z in any order (qx, qy, qz, qw and status, as fk --csv\n"
-      "writes them, are ignored: the target is a position; any other name is an error); without\n"
-      "one the cells are x, y, z. Blank lines and lines starting with # are skipped. A bad row\n"
+      "row may be a header naming x, y, z and optionally qx, qy, qz, qw in any order (a pose\n"
+      "target, as fk --csv writes it; its status column is ignored; any other name is an\n"
+      "error); without one a row has 3 cells (x, y, z) or 7 (x, y, z, qx, qy, qz, qw). Blank lines and lines starting with # are skipped. A bad row\n"
       "gets status invalid_input and a message on stderr naming its line and column; a target\n"
       "without solution gets its status; both have empty joint cells and the batch goes on.\n"
       "Exit 2 if any row was bad, else 1 if any target had no solution, else 0.\n" +

@@ -20,5 +20,13 @@ Subcommand add_ik_command(CLI::App& parent);
 Subcommand add_table_command(CLI::App& parent);
 /// `armkin info`: what the model is made of (cmd_info.cpp).
 Subcommand add_info_command(CLI::App& parent);
+/// `armkin robots`: the built-in models (cmd_robots.cpp).
+Subcommand add_robots_command(CLI::App& parent);
+/// `armkin jacobian`: Jacobian and singularity measures of a frame (cmd_jacobian.cpp).
+Subcommand add_jacobian_command(CLI::App& parent);
+/// `armkin serve`: the web viewer and its JSON API (cmd_serve.cpp).
+Subcommand add_serve_command(CLI::App& parent);
+/// `armkin render`: an SVG figure of one pose (cmd_render.cpp).
+Subcommand add_render_command(CLI::App& parent);
 
 }  // namespace armkin::cli

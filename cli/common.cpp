@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 
 #include "armkin/error.hpp"
@@ -79,7 +81,9 @@ CsvInput open_csv_input(const std::string& path) {
     throw Error(fmt::format("--csv: '{}' is a directory, expected a CSV file", path));
   }
   input.file = std::make_unique<std::ifstream>(path);
-  if (!*input.file) throw Error(fmt::format("--csv: cannot open '{}' for reading", path));
+  if (!*input.file) {
+    throw Error(fmt::format("--csv: cannot open '{}' for reading: {}", path, std::strerror(errno)));
+  }
   input.stream = input.file.get();
   return input;
 }

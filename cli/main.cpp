@@ -27,6 +27,10 @@ int main(int argc, char** argv) {
 
   std::vector<Subcommand> commands = {add_fk_command(app), add_ik_command(app),
                                       add_table_command(app), add_info_command(app)};
+  commands.push_back(add_robots_command(app));
+  commands.push_back(add_jacobian_command(app));
+  commands.push_back(add_serve_command(app));
+  commands.push_back(add_render_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

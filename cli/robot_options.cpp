@@ -6,9 +6,15 @@
 #include <algorithm>
 #include <map>
 
+#include "armkin/data.hpp"
 #include "armkin/error.hpp"
 #include "armkin/io/csv.hpp"
+#include "armkin/io/dh.hpp"
+#include "armkin/io/urdf.hpp"
+#include "armkin/kinematics.hpp"
+#include "armkin/pose.hpp"
 #include "armkin/robots/registry.hpp"
+#include "output.hpp"
 
 namespace armkin::cli {
 
@@ -37,10 +43,10 @@ const Parameter& find_parameter(const BuiltinRobot& robot, std::string_view name
 }  // namespace
 
 void add_robot_options(CLI::App& app, RobotOptions& options) {
-  app.add_option("--robot", options.robot,
-                 "built-in robot model (default rrp); `armkin info --robot NAME` describes one")
-      ->type_name("NAME")
-      ->group("Model");
+  auto* robot = app.add_option("--robot", options.robot,
+                               "built-in robot model (default rrp; `armkin robots` lists them)")
+                    ->type_name("NAME")
+                    ->group("Model");
   app.add_option("--param", options.params,
                  "override a model parameter, e.g. --param L1=400 (lengths in --length units, "
                  "angles in --angle units); repeatable")
@@ -49,64 +55,170 @@ void add_robot_options(CLI::App& app, RobotOptions& options) {
       ->allow_extra_args(false)  // one NAME=VALUE per --param: joint values may follow
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->group("Model");
+  auto* urdf = app.add_option("--urdf", options.urdf, "load the robot from a URDF file")
+                   ->type_name("FILE")
+                   ->group("Model");
+  auto* dh = app.add_option("--dh", options.dh,
+                            "load the robot from a DH table file (docs/models.md)")
+                 ->type_name("FILE")
+                 ->group("Model");
+  app.add_option("--base", options.base, "URDF chain base link (default: the root link)")
+      ->type_name("LINK")
+      ->group("Model");
+  app.add_option("--tip", options.tip,
+                 "chain tip link, the tool frame (default: the single deepest leaf)")
+      ->type_name("LINK")
+      ->group("Model");
+  urdf->excludes(robot)->excludes(dh);
+  dh->excludes(robot);
 }
 
-bool RobotSetup::has_ik() const { return rrp_ik.has_value(); }
+bool RobotSetup::has_ik() const { return rrp_ik.has_value() || numeric_ik != nullptr; }
 
 std::string RobotSetup::ik_solver_name() const {
   if (rrp_ik) return "closed form (spherical RRP arm)";
+  if (numeric_ik) return "numerical (Levenberg-Marquardt with joint limits and restarts)";
   return "none";
 }
 
-IkResult RobotSetup::solve_ik(const Eigen::Vector3d& p_root_tool,
-                              const std::optional<Eigen::VectorXd>& seed) const {
+namespace {
+
+void check_seed(const Model& model, const std::optional<Eigen::VectorXd>& seed) {
   if (seed && seed->size() != model.dof()) {
     throw Error(fmt::format("--seed: expected {} joint values ({}), got {}", model.dof(),
                             fmt::join(model.dof_names(), ", "), seed->size()));
   }
+}
+
+NumericIk& numeric_solver(const RobotSetup& setup) {
+  if (!setup.numeric_ik) {
+    throw Error(fmt::format("no IK solver for model '{}' (tool frame '{}'): the chain has no "
+                            "moving joint",
+                            setup.model.name(),
+                            setup.model.frames()[static_cast<size_t>(setup.tool_frame)].name));
+  }
+  return *setup.numeric_ik;
+}
+
+}  // namespace
+
+IkResult RobotSetup::solve_ik(const Eigen::Vector3d& p_root_tool,
+                              const std::optional<Eigen::VectorXd>& seed) const {
+  check_seed(model, seed);
   if (rrp_ik) {
     std::optional<Eigen::Vector3d> seed3;
     if (seed) seed3 = Eigen::Vector3d((*seed)[0], (*seed)[1], (*seed)[2]);
     return rrp_ik->solve(p_root_tool, seed3);
   }
-  // A numerical solver for general chains belongs here, when the library has one.
-  throw Error(fmt::format("no IK solver is available yet for model '{}' (tool frame '{}'): only "
-                          "spherical RRP arms have a closed-form solver so far",
-                          model.name(), model.frames()[static_cast<size_t>(tool_frame)].name));
+  return numeric_solver(*this).solve(IkTarget::position(p_root_tool),
+                                     seed ? &*seed : nullptr);
 }
 
-RobotSetup make_robot_setup(const RobotOptions& options, const Units& units) {
-  const BuiltinRobot& robot = find_builtin(options.robot);
-  std::map<std::string, double> overrides_si;
-  std::vector<ParameterOverride> overrides;
-  for (const std::string& item : options.params) {
-    const size_t eq = item.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw Error(fmt::format("--param: expected NAME=VALUE, got '{}'", item));
-    }
-    const std::string name = item.substr(0, eq);
-    const Parameter& parameter = find_parameter(robot, name);
-    const std::string text = item.substr(eq + 1);
-    const std::optional<double> value = parse_csv_number(text);
-    if (!value) {
-      throw Error(fmt::format("--param {}: {}", name, describe_bad_number(text)));
-    }
-    const double si = units.parameter_to_si(parameter, *value);
-    overrides_si[name] = si;
+IkResult RobotSetup::solve_ik_pose(const Eigen::Isometry3d& T_root_tool,
+                                   const std::optional<Eigen::VectorXd>& seed) const {
+  check_seed(model, seed);
+  if (!rrp_ik) {
+    return numeric_solver(*this).solve(IkTarget::pose(T_root_tool), seed ? &*seed : nullptr);
   }
-  for (const auto& [name, si] : overrides_si) {
-    const Parameter& parameter = find_parameter(robot, name);
-    if (si != parameter.value) {
-      Parameter changed = parameter;
-      changed.value = si;
-      overrides.push_back({changed, parameter.value});
-    }
+  // The RRP arm sets the position; its orientation follows. Keep the solutions that also match
+  // the target orientation (within the numerical solver's default tolerance).
+  IkResult result = solve_ik(T_root_tool.translation(), seed);
+  if (!result.ok()) return result;
+  const double tolerance = NumericIkOptions{}.orientation_tolerance;
+  Data data(model);
+  for (IkSolution& s : result.solutions) {
+    forward_kinematics(model, data, s.q);
+    s.orientation_error = rotation_distance(
+        data.T_root_frame[static_cast<size_t>(tool_frame)].linear(), T_root_tool.linear());
+    s.valid = s.valid && s.orientation_error <= tolerance;
   }
+  std::stable_sort(result.solutions.begin(), result.solutions.end(),
+                   [](const IkSolution& a, const IkSolution& b) { return a.valid && !b.valid; });
+  if (!result.solutions.front().valid) {
+    double closest = result.solutions.front().orientation_error;
+    for (const IkSolution& s : result.solutions) closest = std::min(closest, s.orientation_error);
+    result.status = IkStatus::unreachable;
+    result.message = fmt::format(
+        "the arm reaches the position but not the orientation: the closest solution is {:.6g} "
+        "deg off (this arm's orientation follows its position)",
+        closest * 180.0 / 3.14159265358979323846);
+  }
+  return result;
+}
 
-  RobotSetup setup{robot.build(overrides_si), {}, 0, std::nullopt, std::move(overrides)};
-  setup.description = fmt::format("built-in robot '{}': {}", robot.name, robot.description);
-  setup.tool_frame = setup.model.tool_frame();
-  if (auto structure = detect_rrp(setup.model, setup.tool_frame)) setup.rrp_ik.emplace(*structure);
+namespace {
+
+/// The model named by the options, with the notes of its loader.
+Model load_model(const RobotOptions& options, const Units& units,
+                 std::vector<ParameterOverride>& overrides, std::string& description) {
+  if (!options.urdf.empty() || !options.dh.empty()) {
+    if (!options.params.empty()) {
+      throw Error("--param: parameters belong to built-in robots; edit the file instead");
+    }
+  }
+  if (!options.urdf.empty()) {
+    std::vector<std::string> notes;
+    Model model = load_urdf_file(options.urdf, ChainSelection{options.base, options.tip}, &notes);
+    for (const std::string& n : notes) note(fmt::format("{}: {}", options.urdf, n));
+    description = fmt::format("URDF file '{}', chain {} -> {}", options.urdf,
+                              model.frames().front().name, model.frames().back().name);
+    return model;
+  }
+  if (!options.base.empty()) throw Error("--base: only a URDF model (--urdf FILE) has a base link");
+  Model model = [&] {
+    if (!options.dh.empty()) {
+      description = fmt::format("DH table '{}'", options.dh);
+      return load_dh_file(options.dh);
+    }
+    const BuiltinRobot& robot = find_builtin(options.robot.empty() ? "rrp" : options.robot);
+    std::map<std::string, double> overrides_si;
+    for (const std::string& item : options.params) {
+      const size_t eq = item.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        throw Error(fmt::format("--param: expected NAME=VALUE, got '{}'", item));
+      }
+      const std::string name = item.substr(0, eq);
+      const Parameter& parameter = find_parameter(robot, name);
+      const std::string text = item.substr(eq + 1);
+      const std::optional<double> value = parse_csv_number(text);
+      if (!value) throw Error(fmt::format("--param {}: {}", name, describe_bad_number(text)));
+      overrides_si[name] = units.parameter_to_si(parameter, *value);
+    }
+    for (const auto& [name, si] : overrides_si) {
+      const Parameter& parameter = find_parameter(robot, name);
+      if (si != parameter.value) {
+        Parameter changed = parameter;
+        changed.value = si;
+        overrides.push_back({changed, parameter.value});
+      }
+    }
+    description = fmt::format("built-in robot '{}': {}", robot.name, robot.description);
+    return robot.build(overrides_si);
+  }();
+  return model;
+}
+
+}  // namespace
+
+RobotSetup make_robot_setup(const RobotOptions& options, const Units& units) {
+  std::vector<ParameterOverride> overrides;
+  std::string description;
+  Model model = load_model(options, units, overrides, description);
+  int tool_frame = model.tool_frame();
+  if (!options.tip.empty() && options.urdf.empty()) {
+    tool_frame = model.find_frame(options.tip).value_or(-1);
+    if (tool_frame < 0) (void)model.frame_index(options.tip);  // throws, listing the frames
+  }
+  RobotSetup setup{std::move(model), std::move(description), tool_frame, std::nullopt,
+                   std::move(overrides), nullptr};
+  if (auto structure = detect_rrp(setup.model, tool_frame)) setup.rrp_ik.emplace(*structure);
+  if (setup.model.dof() > 0) {
+    try {
+      setup.numeric_ik = std::make_shared<NumericIk>(setup.model, tool_frame);
+    } catch (const Error&) {
+      // No moving joint between the root and the tool: FK still works, IK says why it cannot.
+    }
+  }
   return setup;
 }
 

@@ -7,6 +7,10 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+#include <memory>
+
+#include "armkin/ik/numeric.hpp"
 #include "armkin/ik/result.hpp"
 #include "armkin/ik/rrp.hpp"
 #include "armkin/model.hpp"
@@ -16,11 +20,15 @@ namespace armkin::cli {
 
 /// The raw model-selection options, as parsed.
 struct RobotOptions {
-  std::string robot = "rrp";        ///< built-in robot name (robots/registry.hpp)
+  std::string robot;                ///< built-in robot name (robots/registry.hpp); default rrp
   std::vector<std::string> params;  ///< "NAME=VALUE", VALUE in display units
+  std::string urdf;                 ///< URDF file, instead of a built-in robot
+  std::string dh;                   ///< DH table file, instead of a built-in robot
+  std::string base;                 ///< URDF chain base link (default: the root link)
+  std::string tip;                  ///< chain tip link / tool frame (default: the deepest leaf)
 };
 
-/// Adds --robot NAME and --param NAME=VALUE (repeatable) to a subcommand.
+/// Adds --robot, --param (repeatable), --urdf, --dh, --base and --tip to a subcommand.
 void add_robot_options(CLI::App& app, RobotOptions& options);
 
 /// One overridden parameter, for headers that say what differs from the defaults.
@@ -36,6 +44,9 @@ struct RobotSetup {
   int tool_frame = 0;                        ///< index into model.frames(); IK targets this frame
   std::optional<RrpIk> rrp_ik;               ///< closed form when detect_rrp found an RRP arm
   std::vector<ParameterOverride> overrides;  ///< --param values that changed a default
+  /// Numerical solver of the root -> tool chain (pose targets; position targets without a closed
+  /// form). Shared so that a RobotSetup can be copied; not thread-safe.
+  std::shared_ptr<NumericIk> numeric_ik;
 
   /// True when some IK solver serves the tool frame.
   bool has_ik() const;
@@ -45,6 +56,10 @@ struct RobotSetup {
   /// (rad, m). Throws Error when no solver is available or the seed has the wrong size.
   IkResult solve_ik(const Eigen::Vector3d& p_root_tool,
                     const std::optional<Eigen::VectorXd>& seed = std::nullopt) const;
+  /// Full pose IK of the tool frame for T_root_tool. On a closed-form RRP arm, the position is
+  /// solved in closed form and each solution's orientation error decides its validity too.
+  IkResult solve_ik_pose(const Eigen::Isometry3d& T_root_tool,
+                         const std::optional<Eigen::VectorXd>& seed = std::nullopt) const;
 };
 
 /// Builds the robot from the options; parameter values are read in `units`. Throws Error for an

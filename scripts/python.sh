@@ -15,7 +15,7 @@ build_dir=${ARMKIN_BUILD_DIR:-build}
 python=${ARMKIN_PYTHON:-/usr/bin/python3}
 if [ ! -x "$python" ]; then python=$(command -v python3); fi
 
-scripts/setup.sh python3-dev pybind11-dev python3-numpy python3-pytest
+scripts/setup.sh
 
 configure() {
   cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DARMKIN_BUILD_PYTHON=ON \

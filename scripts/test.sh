@@ -3,5 +3,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-scripts/build.sh -DARMKIN_BUILD_TESTS=ON
+scripts/build.sh -DARMKIN_BUILD_TESTS=ON -DARMKIN_BUILD_PYTHON=ON
 ctest --test-dir build --output-on-failure -j"$(nproc)"

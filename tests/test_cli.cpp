@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "armkin/data.hpp"
+#include "cli_fixture.hpp"
 #include "armkin/ik/rrp.hpp"
 #include "armkin/kinematics.hpp"
 #include "armkin/robots/registry.hpp"
@@ -29,89 +30,8 @@ using nlohmann::json;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-struct Outcome {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
-
-/// A double as text that reads back exactly.
-std::string num(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
-
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    static std::atomic<int> counter{0};
-    dir_ = fs::temp_directory_path() /
-           ("armkin_cli_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path(name)) << text;
-    return path(name);
-  }
-
-  /// Runs a shell command line; `{cli}` is not expanded, use cli() to build it.
-  Outcome shell(const std::string& command, const std::string& stdin_text = "") const {
-    const std::string in = stdin_text.empty() ? "/dev/null" : write("stdin.txt", stdin_text);
-    const std::string full = "( " + command + " ) < " + quoted(in) + " > " +
-                             quoted(path("stdout.txt")) + " 2> " + quoted(path("stderr.txt"));
-    const int status = std::system(full.c_str());
-    Outcome r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(path("stdout.txt"));
-    r.err = slurp(path("stderr.txt"));
-    return r;
-  }
-
-  static std::string cli() { return quoted(ARMKIN_CLI); }
-
-  /// Runs `armkin ARGS`.
-  Outcome armkin(const std::string& args, const std::string& stdin_text = "") const {
-    Outcome r = shell(cli() + " " + args, stdin_text);
-    EXPECT_EQ(r.out.find("nan"), std::string::npos) << "stdout of `" << args << "`:\n" << r.out;
-    return r;
-  }
-
-  fs::path dir_;
-};
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
-std::vector<std::string> split(const std::string& line, char sep) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, sep)) cells.push_back(cell);
-  if (!line.empty() && line.back() == sep) cells.emplace_back();
-  return cells;
-}
+using namespace testing_cli;
+using Cli = CliTest;
 
 /// The whitespace-separated tokens after `label` on the first line of `text` starting with it.
 std::vector<std::string> row_tokens(const std::string& text, const std::string& label) {
@@ -493,16 +413,10 @@ TEST_F(Cli, IkSingularNamesTheFreeJointAndUsesTheSeed) {
 }
 
 TEST_F(Cli, IkWithoutASolverExits2) {
-  // Any built-in robot without a closed form (the numerical solver is not wired in yet).
-  for (const BuiltinRobot& robot : builtin_robots()) {
-    const Model model = robot.build({});
-    if (detect_rrp(model, model.tool_frame())) continue;
-    const Outcome r = armkin("ik --robot " + robot.name + " 100 0 100");
-    EXPECT_EQ(r.code, 2) << robot.name;
-    EXPECT_NE(r.err.find("no IK solver is available yet"), std::string::npos) << r.err;
-    return;
-  }
-  GTEST_SKIP() << "every built-in robot has a closed-form IK";
+  // No joint moves the base frame: no solver can serve it as the tool.
+  const Outcome r = armkin("ik --tip base 100 0 100");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no IK solver"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, FkBatchKeepsGoodRowsAroundABadOne) {
@@ -577,7 +491,7 @@ TEST_F(Cli, IkBatchBadRowWinsOverUnreachable) {
   ASSERT_EQ(lines.size(), 4u);
   EXPECT_EQ(lines[1], "invalid_input,,,");
   EXPECT_EQ(lines[2], "unreachable,,,");
-  EXPECT_NE(r.err.find("line 1: expected 3 cells (x, y, z), got 2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("line 1: expected 3 or 7 cells (x, y, z, qx, qy, qz, qw), got 2"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, IkBatchAllWritesOneRowPerValidSolution) {

@@ -246,7 +246,8 @@ TEST(NumericIk, SameInputsGiveBitIdenticalResults) {
   std::mt19937_64 rng(testing::test_seed());
   int with_restarts = 0;
   for (int t = 0; t < 40; ++t) {
-    const Eigen::Isometry3d T = tip_pose(model, model.tool_frame(), random_configuration(model, rng));
+    const Eigen::Isometry3d T =
+        tip_pose(model, model.tool_frame(), random_configuration(model, rng));
     const IkResult r1 = a.solve(IkTarget::pose(T));
     const IkResult r2 = a.solve(IkTarget::pose(T));  // same solver again
     const IkResult r3 = b.solve(IkTarget::pose(T));  // a fresh one
@@ -256,7 +257,8 @@ TEST(NumericIk, SameInputsGiveBitIdenticalResults) {
       EXPECT_EQ(r->iterations, r1.iterations);
       EXPECT_EQ(r->restarts, r1.restarts);
       EXPECT_EQ(std::memcmp(r->solutions.front().q.data(), r1.solutions.front().q.data(),
-                            sizeof(double) * 6), 0);
+                            sizeof(double) * 6),
+                0);
     }
     with_restarts += r1.restarts > 0;
   }
@@ -265,7 +267,8 @@ TEST(NumericIk, SameInputsGiveBitIdenticalResults) {
   NumericIkOptions other = test_options();
   other.rng_seed = 7;
   NumericIk c(model, model.tool_frame(), other);
-  const Eigen::Isometry3d T = tip_pose(model, model.tool_frame(), Eigen::VectorXd::Constant(6, 0.4));
+  const Eigen::Isometry3d T =
+      tip_pose(model, model.tool_frame(), Eigen::VectorXd::Constant(6, 0.4));
   const Eigen::VectorXd seed = Eigen::VectorXd::Constant(6, 0.35);
   const IkResult r1 = a.solve(IkTarget::pose(T), &seed);
   const IkResult r2 = c.solve(IkTarget::pose(T), &seed);
@@ -279,11 +282,13 @@ TEST(NumericIk, PositionOnlyTargets) {
   NumericIk ik(model, model.tool_frame(), test_options());
   std::mt19937_64 rng(testing::test_seed());
   for (int t = 0; t < 20; ++t) {
-    const Eigen::Vector3d p = tip_pose(model, model.tool_frame(), random_configuration(model, rng)).translation();
+    const Eigen::Vector3d p =
+        tip_pose(model, model.tool_frame(), random_configuration(model, rng)).translation();
     const IkResult r = ik.solve(IkTarget::position(p));
     ASSERT_TRUE(r.ok()) << r.message;
     EXPECT_EQ(r.solutions.front().orientation_error, 0.0);
-    EXPECT_LE((tip_pose(model, model.tool_frame(), r.solutions.front().q).translation() - p).norm(), 1e-5);
+    EXPECT_LE((tip_pose(model, model.tool_frame(), r.solutions.front().q).translation() - p).norm(),
+              1e-5);
   }
 }
 
@@ -330,10 +335,13 @@ TEST(NumericIk, UnreachablePositionBeyondTheReachBound) {
   NumericIk ik(stanford, stanford.tool_frame(), test_options());
   std::mt19937_64 rng(testing::test_seed());
   for (int t = 0; t < 200; ++t) {
-    const Eigen::Vector3d p = tip_pose(stanford, stanford.tool_frame(), random_configuration(stanford, rng)).translation();
+    const Eigen::Vector3d p =
+        tip_pose(stanford, stanford.tool_frame(), random_configuration(stanford, rng))
+            .translation();
     EXPECT_LE((p - ik.chain().reach_centre()).norm(), ik.chain().reach_radius());
   }
-  const Eigen::Vector3d far = ik.chain().reach_centre() + Eigen::Vector3d(0, 0, ik.chain().reach_radius() + 0.1);
+  const Eigen::Vector3d far =
+      ik.chain().reach_centre() + Eigen::Vector3d(0, 0, ik.chain().reach_radius() + 0.1);
   const IkResult r = ik.solve(IkTarget::position(far));
   EXPECT_EQ(r.status, IkStatus::unreachable);
   EXPECT_NEAR(r.distance_outside, 0.1, 1e-9);
@@ -349,7 +357,8 @@ TEST(NumericIk, InvalidInputIsAStatusOrAnError) {
   Eigen::Isometry3d bad = T;
   bad.translation().x() = nan;
   EXPECT_EQ(ik.solve(IkTarget::pose(bad)).status, IkStatus::invalid_input);
-  EXPECT_EQ(ik.solve(IkTarget::position(Eigen::Vector3d(nan, 0, 0))).status, IkStatus::invalid_input);
+  EXPECT_EQ(ik.solve(IkTarget::position(Eigen::Vector3d(nan, 0, 0))).status,
+            IkStatus::invalid_input);
   bad = T;
   bad.linear() *= 2.0;
   EXPECT_EQ(ik.solve(IkTarget::pose(bad)).status, IkStatus::invalid_input);
@@ -426,7 +435,8 @@ TEST(NumericIk, BudgetsAreRespected) {
   o.max_time_s = 2e-3;
   const auto t0 = std::chrono::steady_clock::now();
   r = NumericIk(model, model.tool_frame(), o).solve(IkTarget::pose(T));
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.status, IkStatus::not_converged);
   EXPECT_NE(r.message.find("time cap"), std::string::npos) << r.message;
   EXPECT_LT(wall_s, 1.0);  // stopped by the CPU-time cap, far below the other budgets

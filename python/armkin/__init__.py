@@ -1,7 +1,7 @@
 """armkin: kinematics of robot arms, from C++ (SI units throughout: metres, radians).
 
     import armkin
-    robot = armkin.robots.rrp(L1=0.31)            # or armkin.load_urdf("ur5.urdf", tip="tool0")
+    robot = armkin.robots.rrp(L1=0.31)            # or load_urdf("ur5.urdf", tip="tool0")
     pose = robot.fk([armkin.rad(130), armkin.rad(10), 0.020])
     result = robot.ik(pose.position)              # result.status, result.solutions[0].q
     q, status = robot.ik_batch(points)            # points: (N, 3) array, m
@@ -16,6 +16,9 @@ from ._armkin import (
     BuiltinRobot,
     ChainSelection,
     Data,
+    DhConvention,
+    DhRow,
+    DhTable,
     Error,
     Frame,
     IkResult,
@@ -39,13 +42,20 @@ from ._armkin import (
     builtin_robots,
     check_configuration,
     detect_rrp,
+    dh_link_transform,
     forward_kinematics,
     frame_jacobian,
+    load_dh_file,
+    load_dh_string,
     load_urdf_file,
+    load_urdf_string,
     make_builtin_robot,
+    make_dh_model,
     make_rrp_model,
     manipulability,
+    parse_dh_table,
     quaternion_from_rotation,
+    read_dh_file,
     relative_pose,
     rotation_distance,
     rotation_from_rpy,
@@ -67,6 +77,11 @@ def load_urdf(path, base=None, tip=None, ik_options=None, notes=None):
     chain = ChainSelection(base or "", tip or "")
     model = load_urdf_file(_os.fspath(path), chain, notes)
     return Robot(model, ik_options=ik_options)
+
+
+def load_dh(path, ik_options=None):
+    """Robot of a DH table file (the format of docs/models.md); ik_options: NumericIkOptions."""
+    return Robot(load_dh_file(_os.fspath(path)), ik_options=ik_options)
 
 
 __all__ = [name for name in dir() if not name.startswith("_")]

@@ -41,19 +41,6 @@ void bind_status(py::module_& m) {
   m.attr("IkStatus") = type;
 }
 
-/// Sets the attributes named by `kwargs` on a bound C++ object, by their Python setters.
-template <typename T>
-void set_fields(T& object, const py::kwargs& kwargs, std::string_view type_name) {
-  py::object ref = py::cast(&object, py::return_value_policy::reference);
-  for (const auto& [key, value] : kwargs) {
-    const auto name = py::str(key).template cast<std::string>();
-    if (!py::hasattr(ref, name.c_str())) {
-      throw Error(fmt::format("{}: unknown field '{}'", type_name, name));
-    }
-    ref.attr(name.c_str()) = value;
-  }
-}
-
 void bind_results(py::module_& m) {
   bind_status(m);
   py::class_<IkSolution>(m, "IkSolution", "One joint configuration reaching (or nearest) a target")
@@ -223,9 +210,7 @@ void bind_numeric(py::module_& m) {
 
   py::class_<NumericIkOptions>(m, "NumericIkOptions", "Budgets and tolerances of NumericIk")
       .def(py::init([](const py::kwargs& kwargs) {
-             NumericIkOptions options;
-             set_fields(options, kwargs, "NumericIkOptions");
-             return options;
+             return with_fields(NumericIkOptions{}, kwargs, "NumericIkOptions");
            }),
            "Defaults, with keywords overriding fields")
       .def_readwrite("max_iterations", &NumericIkOptions::max_iterations)

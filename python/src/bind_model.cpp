@@ -1,11 +1,10 @@
-// Model and its parts, Data, forward kinematics, Jacobians, limits, built-in robots, URDF loading.
+// Model and its parts, Data, forward kinematics, Jacobians, limits, manipulability, built-ins.
 #include <fmt/format.h>
 #include <pybind11/stl.h>
 
 #include <map>
 
 #include "armkin/error.hpp"
-#include "armkin/io/urdf.hpp"
 #include "armkin/jacobian.hpp"
 #include "armkin/kinematics.hpp"
 #include "armkin/manipulability.hpp"
@@ -208,7 +207,7 @@ void bind_manipulability(py::module_& m) {
       py::arg("J"), "Measures of a (6, N) Jacobian, rows [v; w]");
 }
 
-void bind_robot_sources(py::module_& m) {
+void bind_builtins(py::module_& m) {
   py::class_<BuiltinRobot>(m, "BuiltinRobot", "One built-in robot and its parameters")
       .def_readonly("name", &BuiltinRobot::name)
       .def_readonly("description", &BuiltinRobot::description)
@@ -221,29 +220,6 @@ void bind_robot_sources(py::module_& m) {
       },
       py::arg("name"), py::arg("overrides") = std::map<std::string, double>{},
       "Model of the built-in robot `name` with parameter overrides (SI) by name");
-
-  py::class_<ChainSelection>(m, "ChainSelection", "Which chain base -> tip of a URDF to load")
-      .def(py::init([](std::string base, std::string tip) {
-             return ChainSelection{std::move(base), std::move(tip)};
-           }),
-           py::arg("base") = "", py::arg("tip") = "")
-      .def_readwrite("base", &ChainSelection::base, "root link; '' for the URDF root")
-      .def_readwrite("tip", &ChainSelection::tip, "last link; '' for the default tip");
-  m.def(
-      "load_urdf_file",
-      [](const std::string& path, const ChainSelection& chain, py::object notes) {
-        std::vector<std::string> found;
-        Model model = load_urdf_file(path, chain, &found);
-        if (!notes.is_none()) {
-          for (const auto& note : found) notes.attr("append")(note);
-        }
-        return model;
-      },
-      py::arg("path"), py::arg("chain") = ChainSelection{}, py::arg("notes") = py::none(),
-      "Model of the chain base -> tip of a URDF file; `notes` (a list) receives the loader's "
-      "notes");
-  m.def("urdf_leaf_links", &urdf_leaf_links, py::arg("path"),
-        "names of the leaf links of a URDF file: the candidate tips");
 }
 
 }  // namespace
@@ -269,7 +245,7 @@ void bind_model(py::module_& m) {
   bind_model_parts(m);
   bind_kinematics(m);
   bind_manipulability(m);
-  bind_robot_sources(m);
+  bind_builtins(m);
 }
 
 }  // namespace armkin::python

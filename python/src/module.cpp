@@ -14,6 +14,7 @@ PYBIND11_MODULE(_armkin, m) {
 
   armkin::python::bind_pose(m);
   armkin::python::bind_model(m);
+  armkin::python::bind_io(m);
   armkin::python::bind_ik(m);
   armkin::python::bind_robot(m);
 }

@@ -1,6 +1,8 @@
 #pragma once
 // sin and cos of many angles at once, in a loop the compiler vectorises. Internal to armkin.
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 namespace armkin::detail {
 
@@ -24,11 +26,15 @@ inline void sincos_batch(const double* x, double* s, double* c, int n) {
   constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
                    C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
                    C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
-  bool any_large = false;
+  // Branch-free so that it vectorises: the quadrant comes from the low bits of the rounded
+  // k (1.5 * 2^52 + k holds k in its mantissa), and selects and signs by bit masks.
+  std::uint64_t any_large = 0;
+#pragma omp simd reduction(| : any_large)
   for (int i = 0; i < n; ++i) {
     const double xi = x[i];
-    any_large |= !(std::abs(xi) <= kSincosRangeLimit);
-    const double k = (xi * two_over_pi + round_magic) - round_magic;
+    any_large |= static_cast<std::uint64_t>(!(std::abs(xi) <= kSincosRangeLimit));
+    const double shifted = xi * two_over_pi + round_magic;
+    const double k = shifted - round_magic;
     const double head = xi - k * pio2_1;
     const double tail_part = k * pio2_1t;
     const double r = head - tail_part;
@@ -41,13 +47,14 @@ inline void sincos_batch(const double* x, double* s, double* c, int n) {
     const double hz = 0.5 * z;
     const double w = 1.0 - hz;
     const double cos_r = w + (((1.0 - w) - hz) + (z * pc - r * r_tail));
-    // Quadrant k mod 4 selects and signs the pair, in double arithmetic so that it vectorises.
-    const double quadrant = k - 4.0 * std::floor(k * 0.25);
-    const bool odd = quadrant == 1.0 || quadrant == 3.0;
-    const double sin_sign = quadrant >= 2.0 ? -1.0 : 1.0;
-    const double cos_sign = (quadrant == 1.0 || quadrant == 2.0) ? -1.0 : 1.0;
-    s[i] = sin_sign * (odd ? cos_r : sin_r);
-    c[i] = cos_sign * (odd ? sin_r : cos_r);
+    const std::uint64_t quadrant = std::bit_cast<std::uint64_t>(shifted) & 3u;
+    const std::uint64_t swap = 0u - (quadrant & 1u);  // all ones in odd quadrants
+    const std::uint64_t sin_bits = std::bit_cast<std::uint64_t>(sin_r);
+    const std::uint64_t cos_bits = std::bit_cast<std::uint64_t>(cos_r);
+    const std::uint64_t sin_sign = (quadrant & 2u) << 62;
+    const std::uint64_t cos_sign = ((quadrant + 1u) & 2u) << 62;
+    s[i] = std::bit_cast<double>(((sin_bits & ~swap) | (cos_bits & swap)) ^ sin_sign);
+    c[i] = std::bit_cast<double>(((cos_bits & ~swap) | (sin_bits & swap)) ^ cos_sign);
   }
   if (any_large) {
     for (int i = 0; i < n; ++i) {

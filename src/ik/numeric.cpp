@@ -79,10 +79,10 @@ NumericIk::NumericIk(const Model& model, int tip_frame, NumericIkOptions options
       options_(checked(options)),
       data_(model_),
       kernel_(make_numeric_ik_kernel(
-          chain_, LmTolerances{options_.position_tolerance, options_.orientation_tolerance,
-                               std::min({options_.convergence_tolerance,
-                                         options_.position_tolerance,
-                                         options_.orientation_tolerance})})),
+          chain_,
+          LmTolerances{options_.position_tolerance, options_.orientation_tolerance,
+                       std::min({options_.convergence_tolerance, options_.position_tolerance,
+                                 options_.orientation_tolerance})})),
       x_(chain_.variables()),
       sample_lo_(chain_.variables()),
       sample_hi_(chain_.variables()) {
@@ -162,10 +162,13 @@ IkResult NumericIk::solve(const IkTarget& target, const Eigen::VectorXd* q_seed)
   const Eigen::Isometry3d& T = target.T_root_tip;
   if (!T.matrix().allFinite()) return invalid("IK target: the pose is not finite");
   const Eigen::Matrix3d R = T.linear();
-  const double orthonormality = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  const double orthonormality =
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (orthonormality > 1e-6 || R.determinant() < 0.0) {
-    return invalid(fmt::format("IK target: the rotation is not a rotation (|R^T R - I| = {:.3g}, "
-                               "det = {:.6g})", orthonormality, R.determinant()));
+    return invalid(
+        fmt::format("IK target: the rotation is not a rotation (|R^T R - I| = {:.3g}, "
+                    "det = {:.6g})",
+                    orthonormality, R.determinant()));
   }
   Eigen::Matrix<double, 6, 1> weights = target.weights;
   if (target.position_only) weights.tail<3>().setZero();
@@ -175,8 +178,10 @@ IkResult NumericIk::solve(const IkTarget& target, const Eigen::VectorXd* q_seed)
   }
   if (q_seed) {
     if (q_seed->size() != model_.dof()) {
-      throw Error(fmt::format("NumericIk::solve: expected a seed of {} joint values for model "
-                              "'{}', got {}", model_.dof(), model_.name(), q_seed->size()));
+      throw Error(
+          fmt::format("NumericIk::solve: expected a seed of {} joint values for model "
+                      "'{}', got {}",
+                      model_.dof(), model_.name(), q_seed->size()));
     }
     for (int i = 0; i < model_.dof(); ++i) {
       if (!std::isfinite((*q_seed)[i])) {
@@ -208,8 +213,8 @@ IkResult NumericIk::solve(const IkTarget& target, const Eigen::VectorXd* q_seed)
       result.solutions.push_back(make_solution(x_, q_base, T, weights));
       result.message = fmt::format(
           "the target lies {:.6g} m from the first joint, {:.6g} m beyond the chain's reach of "
-          "{:.6g} m; the solution is the closest approach found", distance, outside,
-          chain_.reach_radius());
+          "{:.6g} m; the solution is the closest approach found",
+          distance, outside, chain_.reach_radius());
       return result;
     }
   }
@@ -226,7 +231,8 @@ IkResult NumericIk::solve(const IkTarget& target, const Eigen::VectorXd* q_seed)
     } else {
       for (int v = 0; v < n; ++v) x_[v] = rng.uniform(sample_lo_[v], sample_hi_[v]);
     }
-    const int budget = std::min(options_.max_attempt_iterations, options_.max_iterations - iterations);
+    const int budget =
+        std::min(options_.max_attempt_iterations, options_.max_iterations - iterations);
     const LmReport report = kernel_->run(x_, budget, deadline);
     iterations += report.iterations;
     timed_out = report.timed_out;
@@ -239,7 +245,8 @@ IkResult NumericIk::solve(const IkTarget& target, const Eigen::VectorXd* q_seed)
         distinct = distinct && variable_distance(x_, other) > options_.distinct_distance;
       }
       if (distinct) found.push_back(x_);
-      if (!options_.all_solutions || static_cast<int>(found.size()) >= options_.max_solutions) break;
+      if (!options_.all_solutions || static_cast<int>(found.size()) >= options_.max_solutions)
+        break;
     } else if (found.empty() && report.cost < best_cost) {
       best_cost = report.cost;
       best_x = x_;

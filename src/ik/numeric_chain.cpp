@@ -54,21 +54,23 @@ SerialChain::SerialChain(const Model& model, int tip_frame) : tip_frame_(tip_fra
                        : joint.q_index;
   };
   for (int j : path) {
-    if (joints[static_cast<size_t>(j)].moves()) dofs_.push_back(dof_of(joints[static_cast<size_t>(j)]));
+    if (joints[static_cast<size_t>(j)].moves())
+      dofs_.push_back(dof_of(joints[static_cast<size_t>(j)]));
   }
   std::sort(dofs_.begin(), dofs_.end());
   dofs_.erase(std::unique(dofs_.begin(), dofs_.end()), dofs_.end());
   if (dofs_.empty()) {
-    throw Error(fmt::format("IK chain of model '{}': no moving joint between the root '{}' and "
-                            "the tip '{}'",
-                            model.name(), frames.front().name,
-                            frames[static_cast<size_t>(tip_frame)].name));
+    throw Error(fmt::format(
+        "IK chain of model '{}': no moving joint between the root '{}' and "
+        "the tip '{}'",
+        model.name(), frames.front().name, frames[static_cast<size_t>(tip_frame)].name));
   }
   const int n = variables();
   lower_.resize(n);
   upper_.resize(n);
   for (int v = 0; v < n; ++v) {
-    const Joint& joint = joints[static_cast<size_t>(model.dof_joint(dofs_[static_cast<size_t>(v)]))];
+    const Joint& joint =
+        joints[static_cast<size_t>(model.dof_joint(dofs_[static_cast<size_t>(v)]))];
     lower_[v] = joint.lower;
     upper_[v] = joint.upper;
   }
@@ -87,7 +89,8 @@ SerialChain::SerialChain(const Model& model, int tip_frame) : tip_frame_(tip_fra
     std::tie(link.axis_index, link.axis_sign) = unit_axis(joint.axis);
     link.prismatic = joint.type == JointType::prismatic;
     const int dof = dof_of(joint);
-    link.variable = static_cast<int>(std::lower_bound(dofs_.begin(), dofs_.end(), dof) - dofs_.begin());
+    link.variable =
+        static_cast<int>(std::lower_bound(dofs_.begin(), dofs_.end(), dof) - dofs_.begin());
     if (joint.mimic) {
       link.gain = joint.mimic->multiplier;
       link.offset = joint.mimic->offset;

@@ -85,8 +85,8 @@ class LmKernel final : public NumericIkKernel {
   };
 
   struct Eval {
-    Jac Jw;         // weighted Jacobian of the residual
-    Vec6 r;         // weighted residual
+    Jac Jw;  // weighted Jacobian of the residual
+    Vec6 r;  // weighted residual
     double cost = 0.0;
     double position_error = 0.0;
     double orientation_error = 0.0;
@@ -107,11 +107,27 @@ class LmKernel final : public NumericIkKernel {
         values_(static_cast<size_t>(m_)),
         sin_(static_cast<size_t>(m_)),
         cos_(static_cast<size_t>(m_)),
-        x_(n_), x_new_(n_), g_(n_), dx_(n_), d_(n_), H_(n_, n_), A_(n_, n_), fixed_(n_) {
+        x_(n_),
+        x_new_(n_),
+        g_(n_),
+        dx_(n_),
+        d_(n_),
+        H_(n_, n_),
+        A_(n_, n_),
+        fixed_(n_) {
     for (Eval* e : {&cur_, &trial_}) e->Jw.resize(6, n_);
     for (const auto& link : chain.links()) {
-      KLink k{link.R_prev_joint, link.p_prev_joint, link.axis, link.gain, link.offset,
-              link.axis_sign, link.variable, link.axis_index, 0, 0, link.rotation_is_identity,
+      KLink k{link.R_prev_joint,
+              link.p_prev_joint,
+              link.axis,
+              link.gain,
+              link.offset,
+              link.axis_sign,
+              link.variable,
+              link.axis_index,
+              0,
+              0,
+              link.rotation_is_identity,
               link.prismatic};
       if (k.axis_index >= 0) {
         k.col_a = (k.axis_index + 1) % 3;
@@ -271,9 +287,9 @@ class LmKernel final : public NumericIkKernel {
       const size_t ks = static_cast<size_t>(k);
       p.noalias() += R * link.p_prev_joint;
       if (!link.rotation_is_identity) R = R * link.R_prev_joint;
-      const Eigen::Vector3d z =
-          link.axis_index >= 0 ? Eigen::Vector3d(link.axis_sign * R.col(link.axis_index))
-                               : Eigen::Vector3d(R * link.axis);
+      const Eigen::Vector3d z = link.axis_index >= 0
+                                    ? Eigen::Vector3d(link.axis_sign * R.col(link.axis_index))
+                                    : Eigen::Vector3d(R * link.axis);
       z_[ks] = link.gain * z;
       if (link.prismatic) {
         p += values_[ks] * z;
@@ -400,9 +416,12 @@ Eigen::Vector3d rotation_log(const Eigen::Matrix3d& R) {
 std::unique_ptr<NumericIkKernel> make_numeric_ik_kernel(const SerialChain& chain,
                                                         const LmTolerances& tolerances) {
   switch (chain.variables()) {
-    case 6: return std::make_unique<LmKernel<6>>(chain, tolerances);
-    case 7: return std::make_unique<LmKernel<7>>(chain, tolerances);
-    default: return std::make_unique<LmKernel<Eigen::Dynamic>>(chain, tolerances);
+    case 6:
+      return std::make_unique<LmKernel<6>>(chain, tolerances);
+    case 7:
+      return std::make_unique<LmKernel<7>>(chain, tolerances);
+    default:
+      return std::make_unique<LmKernel<Eigen::Dynamic>>(chain, tolerances);
   }
 }
 

@@ -11,7 +11,7 @@ namespace armkin {
 /// The target in the kernel's form.
 struct LmTarget {
   Eigen::Matrix3d R_root_target = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d p_root_target = Eigen::Vector3d::Zero();  ///< m
+  Eigen::Vector3d p_root_target = Eigen::Vector3d::Zero();                    ///< m
   Eigen::Matrix<double, 6, 1> weights = Eigen::Matrix<double, 6, 1>::Ones();  ///< effective
 };
 
@@ -24,11 +24,11 @@ struct LmTolerances {
 
 /// How one attempt ended.
 struct LmReport {
-  int iterations = 0;            ///< FK + Jacobian evaluations
-  bool success = false;          ///< residuals within the success tolerances
-  bool timed_out = false;        ///< stopped by the deadline
-  double cost = 0.0;             ///< 0.5 |W r|^2 at the final point
-  double position_error = 0.0;   ///< m, over the weighted position axes
+  int iterations = 0;              ///< FK + Jacobian evaluations
+  bool success = false;            ///< residuals within the success tolerances
+  bool timed_out = false;          ///< stopped by the deadline
+  double cost = 0.0;               ///< 0.5 |W r|^2 at the final point
+  double position_error = 0.0;     ///< m, over the weighted position axes
   double orientation_error = 0.0;  ///< rad, over the weighted orientation axes
 };
 

@@ -20,16 +20,28 @@ double wrap(double angle) {
   return a;
 }
 
-/// The representations angle + 2 pi k within [lower, upper] (tolerance tol), at most `max`;
-/// the wrapped angle alone when none is.
+/// Largest |angle| (rad) given as a representation: up to it, angle + 2 pi k keeps its digits to
+/// about 1e-10 rad; limits beyond it (such as +-1e16, "unlimited") are searched within it.
+constexpr double kMaxRepresentation = 1e6;
+
+/// The representations angle + 2 pi k within [lower, upper] (tolerance tol), at most `max`, in
+/// increasing order; when more lie within, `max` of them from the wrapped angle up (or as near to
+/// it as the limits allow). The wrapped angle alone when none is.
 int representations(double angle, double lower, double upper, double tol, double* out, int max) {
   const double base = wrap(angle);
+  const double lo = std::max(lower, -kMaxRepresentation) - tol;
+  const double hi = std::min(upper, kMaxRepresentation) + tol;
   int count = 0;
-  const double k_min = std::ceil((lower - tol - base) / (2.0 * kPi));
-  for (double k = k_min; count < max; k += 1.0) {
-    const double value = base + 2.0 * kPi * k;
-    if (value > upper + tol) break;
-    out[count++] = std::clamp(value, lower, upper);
+  if (lo <= hi) {
+    const double k_lo = std::ceil((lo - base) / (2.0 * kPi));
+    const double k_hi = std::floor((hi - base) / (2.0 * kPi));
+    const double k_start =
+        k_hi - k_lo + 1.0 > max ? std::clamp(0.0, k_lo, k_hi - (max - 1)) : k_lo;
+    for (double k = k_start; k <= k_hi && count < max; k += 1.0) {
+      const double value = base + 2.0 * kPi * k;
+      if (value < lo || value > hi) continue;  // rounding at either end
+      out[count++] = std::clamp(value, lower, upper);
+    }
   }
   if (count == 0) out[count++] = base;
   return count;
@@ -149,7 +161,8 @@ IkResult RrpIk::solve_canonical(const Eigen::Vector3d& target,
         s.valid = t1[i] >= p_.theta1_lower - lim_tol && t1[i] <= p_.theta1_upper + lim_tol &&
                   t2[j] >= p_.theta2_lower - lim_tol && t2[j] <= p_.theta2_upper + lim_tol &&
                   d >= p_.d_lower - lim_tol && d <= p_.d_upper + lim_tol;
-        s.position_error = (rrp_tool_position(p_, s.q) - target).norm();
+        const Eigen::Vector3d miss = rrp_tool_position(p_, s.q) - target;
+        s.position_error = std::hypot(miss.x(), miss.y(), miss.z());  // no overflow on huge arms
         result.solutions.push_back(std::move(s));
       }
     }
@@ -173,7 +186,7 @@ IkResult RrpIk::solve_canonical(const Eigen::Vector3d& target,
         "target is reachable only outside the joint limits (closest: theta1 = {:.6g} deg, "
         "theta2 = {:.6g} deg, d = {:.6g} mm; limits theta1 [{:.6g}, {:.6g}] deg, theta2 "
         "[{:.6g}, {:.6g}] deg, d [{:.6g}, {:.6g}] mm)",
-        s.q[0] * kDeg, s.q[1] * kDeg, s.q[2] * 1e3, p_.theta1_lower * kDeg,
+        s.q[0] * kDeg + 0.0, s.q[1] * kDeg + 0.0, s.q[2] * 1e3 + 0.0, p_.theta1_lower * kDeg,
         p_.theta1_upper * kDeg, p_.theta2_lower * kDeg, p_.theta2_upper * kDeg, p_.d_lower * 1e3,
         p_.d_upper * 1e3);
   } else if (at_shoulder) {

@@ -164,8 +164,14 @@ bool is_csv_header(const CsvRecord& record) {
 
 NumericCsvReader::NumericCsvReader(std::istream& in, std::vector<std::string> columns,
                                    std::vector<std::string> ignored, CsvOptions options)
+    : NumericCsvReader(in, columns, columns.size(), std::move(ignored), options) {}
+
+NumericCsvReader::NumericCsvReader(std::istream& in, std::vector<std::string> columns,
+                                   size_t required, std::vector<std::string> ignored,
+                                   CsvOptions options)
     : reader_(in, options), columns_(std::move(columns)), ignored_(std::move(ignored)) {
   if (columns_.empty()) throw Error("csv: expected at least one column to read, got none");
+  required_ = std::min(required, columns_.size());
   expected_cells_ = columns_.size();
   cell_of_column_.resize(columns_.size());
   for (size_t i = 0; i < columns_.size(); ++i) cell_of_column_[i] = static_cast<int>(i);
@@ -197,10 +203,20 @@ void NumericCsvReader::bind_header(const CsvRecord& header) {
                             header.line, name, fmt::join(columns_, ", "),
                             fmt::join(ignored_, ", ")));
   }
-  std::vector<std::string> missing;
+  std::vector<std::string> missing, optional_missing;
   for (size_t i = 0; i < columns_.size(); ++i) {
-    if (cell_of_column_[i] < 0) missing.push_back(columns_[i]);
+    if (cell_of_column_[i] < 0) (i < required_ ? missing : optional_missing).push_back(columns_[i]);
   }
+  const size_t optional_count = columns_.size() - required_;
+  if (missing.empty() && !optional_missing.empty() && optional_missing.size() != optional_count) {
+    throw Error(fmt::format("line {}: the header names some of the columns {} but lacks {}: "
+                            "expected all of them or none",
+                            header.line,
+                            fmt::join(columns_.begin() + static_cast<long>(required_),
+                                      columns_.end(), ", "),
+                            fmt::join(optional_missing, ", ")));
+  }
+  optional_in_header_ = optional_count > 0 && optional_missing.empty();
   if (!missing.empty()) {
     throw Error(fmt::format("line {}: the header lacks the column{} {} (it has {})", header.line,
                             missing.size() > 1 ? "s" : "", fmt::join(missing, ", "),
@@ -217,15 +233,23 @@ void NumericCsvReader::convert(const CsvRecord& record, NumericRow& row) const {
     row.error = fmt::format("line {}, {}", record.line, record.error);
     return;
   }
-  if (record.cells.size() != expected_cells_) {
-    row.error = fmt::format("line {}: expected {} cells{}, got {}", record.line, expected_cells_,
+  // Without a header, a row may leave out the optional columns.
+  const bool short_row = !has_header_ && required_ < columns_.size() &&
+                         record.cells.size() == required_;
+  const size_t wanted = has_header_ ? (optional_in_header_ ? columns_.size() : required_)
+                                    : (short_row ? required_ : columns_.size());
+  if (!short_row && record.cells.size() != expected_cells_) {
+    const std::string count = !has_header_ && required_ < columns_.size()
+                                  ? fmt::format("{} or {}", required_, columns_.size())
+                                  : fmt::format("{}", expected_cells_);
+    row.error = fmt::format("line {}: expected {} cells{}, got {}", record.line, count,
                             has_header_ ? " as in the header"
                                         : fmt::format(" ({})", fmt::join(columns_, ", ")),
                             record.cells.size());
     return;
   }
-  row.values.resize(columns_.size());
-  for (size_t i = 0; i < columns_.size(); ++i) {
+  row.values.resize(wanted);
+  for (size_t i = 0; i < wanted; ++i) {
     const std::string& cell = record.cells[static_cast<size_t>(cell_of_column_[i])];
     const std::optional<double> value = parse_csv_number(cell);
     if (!value) {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -47,6 +48,13 @@ void RrpParameters::validate() const {
   check_range("theta1", theta1_lower, theta1_upper);
   check_range("theta2", theta2_lower, theta2_upper);
   check_range("d", d_lower, d_upper);
+  // |L1| + the longest boom bounds every coordinate of the tool: it must not overflow.
+  const double size = std::abs(L1) + std::max(std::abs(L2 + d_lower), std::abs(L2 + d_upper));
+  if (!std::isfinite(size)) {
+    throw Error(fmt::format("rrp parameters: the arm's size overflows (L1 = {} m, L2 + d_min = {} "
+                            "m, L2 + d_max = {} m): expected lengths with a finite sum",
+                            L1, L2 + d_lower, L2 + d_upper));
+  }
   if (L2 + d_upper <= 0.0) {
     throw Error(fmt::format("rrp parameters: the boom never reaches out (L2 + d_max = {} m, "
                             "expected > 0)",

@@ -31,8 +31,8 @@ struct IkTarget {
 /// Budgets, tolerances and randomness of NumericIk. Iteration and restart budgets are the primary
 /// stop; max_time_s is a safety cap for abnormal cases (a very slow or loaded machine).
 struct NumericIkOptions {
-  int max_iterations = 2000;       ///< total over all attempts; one iteration = one FK + Jacobian
-  int max_restarts = 1000;         ///< random restarts after the first attempt
+  int max_iterations = 2000;         ///< total over all attempts; one iteration = one FK + Jacobian
+  int max_restarts = 1000;           ///< random restarts after the first attempt
   int max_attempt_iterations = 100;  ///< iterations of one attempt before a restart
   /// Cap per solve on the calling thread's CPU time, s (checked every 32 iterations and between
   /// attempts; time spent preempted does not count); +inf for none.
@@ -45,7 +45,7 @@ struct NumericIkOptions {
   std::uint64_t rng_seed = 0x61726d6b696eULL;  ///< seed of the restart generator (Xoshiro256)
   /// Spend the whole budget collecting distinct solutions instead of stopping at the first.
   bool all_solutions = false;
-  int max_solutions = 100;         ///< with all_solutions: stop after this many
+  int max_solutions = 100;  ///< with all_solutions: stop after this many
   /// Two solutions are distinct when some chain variable differs by more than this (rad or m;
   /// wrapped joints compared modulo 2 pi).
   double distinct_distance = 1e-3;

@@ -30,7 +30,8 @@ std::optional<RrpStructure> detect_rrp(const Model& model, int tip_frame);
 ///   1. theta1 = atan2(-x, y), theta2 = atan2(z - L1, hypot(x, y)), d = r - L2 (the seed's answer);
 ///   2. theta1 + pi, theta2 mirrored to pi - theta2, same d;
 ///   3, 4. the same with the boom reversed (L2 + d = -r), only when d_min < -L2 allows it.
-/// Each angle is given in every representation within its limits (wrapped to (-pi, pi] otherwise).
+/// Each angle is given in every representation within its limits (at most 4, lowest first; when
+/// more fit, 4 from the wrapped angle up; none beyond +-1e6 rad), wrapped to (-pi, pi] otherwise.
 /// Singular cases: the target on the base axis (theta1 free: taken from the seed, else 0) and at
 /// the shoulder with the boom fully retracted (L2 + d = 0: theta1 and theta2 free).
 class RrpIk {

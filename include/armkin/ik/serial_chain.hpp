@@ -19,14 +19,14 @@ class SerialChain {
                                    ///< previous link's moved frame (the root for the first link)
     Eigen::Vector3d p_prev_joint;  ///< origin of that frame in the previous moved frame, m
     bool rotation_is_identity = false;  ///< R_prev_joint is exactly the identity
-    Eigen::Vector3d axis;          ///< unit axis in the joint frame
-    int axis_index = -1;           ///< 0, 1, 2 when axis is exactly +-x, +-y, +-z; else -1
-    double axis_sign = 1.0;        ///< the sign of that unit axis
-    bool prismatic = false;        ///< translation (m) rather than rotation (rad)
-    int variable = -1;             ///< index into the chain's variables
-    double gain = 1.0;             ///< joint value = gain * x[variable] + offset (mimic), SI
+    Eigen::Vector3d axis;               ///< unit axis in the joint frame
+    int axis_index = -1;                ///< 0, 1, 2 when axis is exactly +-x, +-y, +-z; else -1
+    double axis_sign = 1.0;             ///< the sign of that unit axis
+    bool prismatic = false;             ///< translation (m) rather than rotation (rad)
+    int variable = -1;                  ///< index into the chain's variables
+    double gain = 1.0;                  ///< joint value = gain * x[variable] + offset (mimic), SI
     double offset = 0.0;
-    int joint = -1;                ///< index into Model::joints()
+    int joint = -1;  ///< index into Model::joints()
   };
 
   /// Builds the chain from `model`'s root to `tip_frame`. Throws Error when tip_frame is not a

@@ -60,7 +60,7 @@ bool is_csv_header(const CsvRecord& record);
 /// One data row read by NumericCsvReader.
 struct NumericRow {
   int line = 0;                ///< 1-based line number in the stream
-  std::vector<double> values;  ///< one per requested column, in request order; empty on error
+  std::vector<double> values;  ///< one per requested column present, in request order; empty on error
   std::string error;           ///< "line 7, column 'y': expected a number, got 'abc'"; "" if fine
   bool ok() const { return error.empty(); }
 };
@@ -74,6 +74,11 @@ class NumericCsvReader {
  public:
   /// `columns`: the names of the numbers wanted; `ignored`: names allowed in a header and skipped.
   NumericCsvReader(std::istream& in, std::vector<std::string> columns,
+                   std::vector<std::string> ignored = {}, CsvOptions options = {});
+  /// As above, but only the first `required` columns must be there; the others are optional as a
+  /// group: a header names all of them or none, and a row without a header has either `required`
+  /// cells or one per column. Rows then carry `required` or all values.
+  NumericCsvReader(std::istream& in, std::vector<std::string> columns, size_t required,
                    std::vector<std::string> ignored = {}, CsvOptions options = {});
 
   /// Reads the next data row; false at the end of the stream. Throws Error for a bad header
@@ -95,6 +100,8 @@ class NumericCsvReader {
   bool started_ = false;
   bool has_header_ = false;
   size_t expected_cells_ = 0;
+  size_t required_ = 0;             ///< columns that must be there; the rest are optional
+  bool optional_in_header_ = false;  ///< the header names the optional columns
   std::vector<int> cell_of_column_;  ///< cell index of each requested column
 };
 

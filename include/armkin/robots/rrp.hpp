@@ -21,7 +21,8 @@ struct RrpParameters {
   double d_lower = 0.0;                        ///< boom extension limits, m
   double d_upper = 0.300;
 
-  /// Throws Error unless every value is finite, L2 + d_upper > 0 and each lower <= upper.
+  /// Throws Error unless every value is finite, |L1| + |L2 + d| stays finite, L2 + d_upper > 0
+  /// and each lower <= upper.
   void validate() const;
   /// Sets a parameter by its name (L1, L2, theta1_min, theta1_max, theta2_min, theta2_max, d_min,
   /// d_max) to an SI value; throws Error for an unknown name.

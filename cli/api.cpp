@@ -1,0 +1,409 @@
+#include "api.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <numbers>
+#include <utility>
+#include <vector>
+
+#include "armkin/data.hpp"
+#include "armkin/error.hpp"
+#include "armkin/ik/random.hpp"
+#include "armkin/kinematics.hpp"
+#include "json_request.hpp"
+
+namespace armkin::cli {
+
+namespace {
+
+using nlohmann::json;
+
+/// JSON text of `value`; invalid UTF-8 (echoed from a query string) is replaced, never thrown.
+std::string dump(const Json& value) {
+  return value.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+
+/// A 501: the request is well formed but the model has no IK solver.
+struct NoSolver : Error {
+  using Error::Error;
+};
+
+/// The joint names with their units, "theta1 [deg]", in q order.
+std::vector<std::string> joint_labels(const Model& model, const Units& units) {
+  std::vector<std::string> out;
+  for (int i = 0; i < model.dof(); ++i) {
+    const Joint& joint = dof_joint(model, i);
+    out.push_back(fmt::format("{} [{}]", joint.name, units.joint_unit(joint)));
+  }
+  return out;
+}
+
+Eigen::VectorXd q_from_display(const Model& model, const std::vector<double>& values,
+                               const Units& units) {
+  Eigen::VectorXd q(model.dof());
+  for (int i = 0; i < model.dof(); ++i) {
+    q[i] = units.joint_to_si(dof_joint(model, i), values[static_cast<size_t>(i)]);
+  }
+  return q;
+}
+
+/// The interval a joint is sampled and slid in, SI: its limits, or one turn / +-1 m when unlimited.
+std::pair<double, double> finite_range(const Joint& joint) {
+  const bool angle = joint.type != JointType::prismatic;
+  const double lo = std::isfinite(joint.lower) ? joint.lower : (angle ? -std::numbers::pi : -1.0);
+  const double hi = std::isfinite(joint.upper) ? joint.upper : (angle ? std::numbers::pi : 1.0);
+  return {lo, hi};
+}
+
+Eigen::VectorXd random_configuration(const Model& model, Xoshiro256& random) {
+  Eigen::VectorXd q(model.dof());
+  for (int i = 0; i < model.dof(); ++i) {
+    const auto [lo, hi] = finite_range(dof_joint(model, i));
+    q[i] = random.uniform(lo, hi);
+  }
+  return q;
+}
+
+/// q with every joint at 0, clamped into its limits (the home pose the page starts from).
+Eigen::VectorXd home_configuration(const Model& model) {
+  Eigen::VectorXd q(model.dof());
+  for (int i = 0; i < model.dof(); ++i) {
+    const Joint& joint = dof_joint(model, i);
+    q[i] = std::clamp(0.0, joint.lower, joint.upper);
+  }
+  return q;
+}
+
+Json vector_json(const Eigen::Vector3d& v) {
+  return Json::array({json_number(v.x()), json_number(v.y()), json_number(v.z())});
+}
+
+Json length_vector_json(const Eigen::Vector3d& v, const Units& units) {
+  return vector_json(Eigen::Vector3d(units.length_from_si(v.x()), units.length_from_si(v.y()),
+                                     units.length_from_si(v.z())));
+}
+
+std::string frame_name(const Model& model, int frame) {
+  return model.frames()[static_cast<size_t>(frame)].name;
+}
+
+/// The status in words, for the page to show as it is.
+std::string ik_summary(const IkResult& result, const Units& units) {
+  const size_t valid = static_cast<size_t>(std::count_if(
+      result.solutions.begin(), result.solutions.end(), [](const IkSolution& s) { return s.valid; }));
+  const std::string count = fmt::format("{} solution{}, {} within the joint limits",
+                                        result.solutions.size(),
+                                        result.solutions.size() == 1 ? "" : "s", valid);
+  switch (result.status) {
+    case IkStatus::solved: return fmt::format("Solved: {}.", count);
+    case IkStatus::singular:
+      return fmt::format("Solved at a singular configuration (a joint is free): {}.", count);
+    case IkStatus::unreachable:
+      return fmt::format("Unreachable: the target lies {} {} outside the workspace.",
+                         fixed(units.length_from_si(result.distance_outside),
+                               units.length_decimals(1)),
+                         units.length_name());
+    case IkStatus::outside_limits:
+      return "Outside the joint limits: the target is reachable only with a joint beyond its "
+             "limits; the closest such solution is listed, the arm stays where it is.";
+    case IkStatus::not_converged:
+      return "Not converged: the numerical solver found no configuration that reaches the "
+             "target; the arm stays where it is.";
+    case IkStatus::invalid_input: return "Invalid target: a coordinate is not a finite number.";
+  }
+  return std::string(to_string(result.status));
+}
+
+}  // namespace
+
+ApiResponse api_error(int status, std::string_view message) {
+  Json body = Json::object();
+  body["error"] = std::string(message);
+  body["status"] = status;
+  return {status, dump(body)};
+}
+
+namespace {
+
+/// Runs a handler: 200 with its JSON, or the error response for what it threw.
+template <typename Handler>
+ApiResponse guarded(Handler&& handler) {
+  try {
+    return {200, dump(handler())};
+  } catch (const NoSolver& e) {
+    return api_error(501, e.what());
+  } catch (const Error& e) {
+    return api_error(400, e.what());
+  } catch (const std::exception& e) {
+    return api_error(500, fmt::format("internal error: {}", e.what()));
+  }
+}
+
+}  // namespace
+
+ApiResponse ViewerApi::model() const {
+  return guarded([&] { return model_json(); });
+}
+
+ApiResponse ViewerApi::fk(std::string_view body) const {
+  return guarded([&] { return fk_json(body); });
+}
+
+ApiResponse ViewerApi::ik(std::string_view body) const {
+  return guarded([&] { return ik_json(body); });
+}
+
+ApiResponse ViewerApi::workspace(const ApiQuery& query) const {
+  return guarded([&] { return workspace_json(query); });
+}
+
+ViewerApi::ViewerApi(RobotSetup setup, Units units) : setup_(std::move(setup)), units_(units) {
+  const Model& model = setup_.model;
+  Data data(model);
+  Xoshiro256 random(0);
+  for (int k = 0; k <= 512; ++k) {
+    forward_kinematics(model, data, k == 0 ? home_configuration(model)
+                                           : random_configuration(model, random));
+    for (const Eigen::Isometry3d& T : data.T_root_frame) {
+      reach_m_ = std::max(reach_m_, T.translation().norm());
+    }
+  }
+  if (!(reach_m_ > 1e-6)) reach_m_ = 1.0;  // a model whose frames all stay at the root
+}
+
+Json ViewerApi::model_json() const {
+  const Model& model = setup_.model;
+  const Eigen::VectorXd home = home_configuration(model);
+  Json out = Json::object();
+  out["name"] = model.name();
+  out["description"] = setup_.description;
+  out["units"] = units_.to_json();
+  out["decimals"] = {{"length", units_.length_decimals(3)}, {"angle", units_.angle_decimals(3)}};
+  out["dof"] = model.dof();
+  Json joints = Json::array();
+  for (int i = 0; i < model.dof(); ++i) {
+    const Joint& joint = dof_joint(model, i);
+    auto [lo, hi] = finite_range(joint);
+    if (joint.type == JointType::prismatic) {
+      if (!std::isfinite(joint.lower)) lo = -reach_m_;
+      if (!std::isfinite(joint.upper)) hi = reach_m_;
+    }
+    Json entry = Json::object();
+    entry["name"] = joint.name;
+    entry["type"] = std::string(to_string(joint.type));
+    entry["unit"] = std::string(units_.joint_unit(joint));
+    entry["limits"] = limits_json(joint, units_);
+    entry["range"] = Json::array({json_number(units_.joint_from_si(joint, lo)),
+                                  json_number(units_.joint_from_si(joint, hi))});
+    entry["home"] = json_number(units_.joint_from_si(joint, home[i]));
+    entry["decimals"] = units_.joint_decimals(joint, 3);
+    joints.push_back(std::move(entry));
+  }
+  out["joints"] = std::move(joints);
+  Json frames = Json::array();
+  for (const Frame& frame : model.frames()) {
+    Json entry = Json::object();
+    entry["name"] = frame.name;
+    entry["parent"] = frame.parent_frame < 0 ? Json(nullptr) : Json(frame_name(model, frame.parent_frame));
+    frames.push_back(std::move(entry));
+  }
+  out["frames"] = std::move(frames);
+  out["root_frame"] = frame_name(model, 0);
+  out["tool_frame"] = frame_name(model, setup_.tool_frame);
+  out["ik"] = {{"available", setup_.has_ik()}, {"solver", setup_.ik_solver_name()}};
+  out["reach"] = json_number(units_.length_from_si(reach_m_));
+  Json parameters = Json::array();
+  for (const Parameter& p : model.parameters()) {
+    parameters.push_back({{"name", p.name},
+                          {"value", json_number(units_.parameter_from_si(p, p.value))},
+                          {"unit", std::string(units_.parameter_unit(p))}});
+  }
+  out["parameters"] = std::move(parameters);
+  return out;
+}
+
+Json ViewerApi::fk_json(std::string_view body) const {
+  const Model& model = setup_.model;
+  const json request = parse_json_object(body, "fk", {"q"}, kApiMaxBodyBytes, kApiMaxDepth);
+  if (!request.contains("q")) {
+    throw Error(fmt::format("fk: missing key 'q': expected {{\"q\": [{}]}}",
+                            fmt::join(joint_labels(model, units_), ", ")));
+  }
+  const Eigen::VectorXd q = q_from_display(
+      model, json_number_array(request, "q", joint_labels(model, units_), "fk"), units_);
+  Data data(model);
+  forward_kinematics(model, data, q);
+
+  Json out = Json::object();
+  out["model"] = model.name();
+  out["frame"] = frame_name(model, setup_.tool_frame);
+  out["relative_to"] = frame_name(model, 0);
+  add_pose_json(out, data.T_root_frame[static_cast<size_t>(setup_.tool_frame)], units_);
+  out["joints"] = joints_json(model, q, units_);
+  out["q"] = q_json(model, q, units_);
+  Json violations = Json::array();
+  for (const LimitViolation& v : limit_violations(model, q)) {
+    const Joint& joint = dof_joint(model, v.dof);
+    violations.push_back({{"joint", joint.name},
+                          {"value", json_number(units_.joint_from_si(joint, v.value))},
+                          {"limits", limits_json(joint, units_)}});
+  }
+  out["within_limits"] = violations.empty();
+  out["limit_violations"] = std::move(violations);
+
+  Json frames = Json::array();
+  for (size_t f = 0; f < model.frames().size(); ++f) {
+    Json entry = Json::object();
+    entry["name"] = model.frames()[f].name;
+    add_pose_json(entry, data.T_root_frame[f], units_);
+    frames.push_back(std::move(entry));
+  }
+  out["frames"] = std::move(frames);
+  // Where each moving joint sits: its anchor is fixed on the parent (the child's origin at
+  // q = 0), its axis is expressed in the root frame.
+  Json axes = Json::array();
+  for (const Joint& joint : model.joints()) {
+    if (!joint.moves()) continue;
+    const Eigen::Isometry3d T_root_joint =
+        data.T_root_frame[static_cast<size_t>(joint.parent_frame)] * joint.origin;
+    Json entry = Json::object();
+    entry["name"] = joint.name;
+    entry["type"] = std::string(to_string(joint.type));
+    entry["parent"] = frame_name(model, joint.parent_frame);
+    entry["child"] = frame_name(model, joint.child_frame);
+    entry["anchor"] = length_vector_json(T_root_joint.translation(), units_);
+    entry["axis"] = vector_json(T_root_joint.linear() * joint.axis);
+    const size_t index = static_cast<size_t>(&joint - model.joints().data());
+    entry["value"] = json_number(units_.joint_from_si(joint, data.joint_values[static_cast<long>(index)]));
+    axes.push_back(std::move(entry));
+  }
+  out["joint_axes"] = std::move(axes);
+  out["units"] = units_.to_json();
+  return out;
+}
+
+Json ViewerApi::ik_json(std::string_view body) const {
+  const Model& model = setup_.model;
+  const json request = parse_json_object(body, "ik", {"seed", "target"}, kApiMaxBodyBytes, kApiMaxDepth);
+  const std::string L(units_.length_name());
+  if (!request.contains("target")) {
+    throw Error(fmt::format("ik: missing key 'target': expected {{\"target\": [x, y, z]}} in {}", L));
+  }
+  const std::vector<double> target = json_number_array(
+      request, "target", {"x [" + L + "]", "y [" + L + "]", "z [" + L + "]"}, "ik");
+  std::optional<Eigen::VectorXd> seed;
+  if (request.contains("seed") && !request.at("seed").is_null()) {
+    seed = q_from_display(model, json_number_array(request, "seed", joint_labels(model, units_), "ik"),
+                          units_);
+  }
+  if (!setup_.has_ik()) {
+    throw NoSolver(fmt::format("ik: no IK solver is available for model '{}' (tool frame '{}')",
+                               model.name(), frame_name(model, setup_.tool_frame)));
+  }
+  const Eigen::Vector3d p(units_.length_to_si(target[0]), units_.length_to_si(target[1]),
+                          units_.length_to_si(target[2]));
+  const IkResult result = setup_.solve_ik(p, seed);
+
+  Json out = Json::object();
+  out["status"] = std::string(to_string(result.status));
+  out["ok"] = result.ok();
+  out["summary"] = ik_summary(result, units_);
+  out["message"] = result.message;
+  out["target"] = length_vector_json(p, units_);
+  out["preferred"] = result.ok() && !result.solutions.empty() ? Json(0) : Json(nullptr);
+  Json solutions = Json::array();
+  for (const IkSolution& s : result.solutions) {
+    solutions.push_back({{"joints", joints_json(model, s.q, units_)},
+                         {"q", q_json(model, s.q, units_)},
+                         {"valid", s.valid},
+                         {"position_error", json_number(units_.length_from_si(s.position_error))}});
+  }
+  out["solutions"] = std::move(solutions);
+  out["distance_outside"] = json_number(units_.length_from_si(result.distance_outside));
+  out["frame"] = frame_name(model, setup_.tool_frame);
+  out["relative_to"] = frame_name(model, 0);
+  out["solver"] = setup_.ik_solver_name();
+  out["units"] = units_.to_json();
+  return out;
+}
+
+Json ViewerApi::workspace_json(const ApiQuery& query) const {
+  int samples = kApiDefaultWorkspaceSamples;
+  std::uint64_t seed = 1;
+  for (const auto& [name, value] : query) {
+    const char* begin = value.data();
+    const char* end = begin + value.size();
+    if (name == "samples") {
+      const auto [ptr, ec] = std::from_chars(begin, end, samples);
+      if (ec != std::errc() || ptr != end || samples < 1 || samples > kApiMaxWorkspaceSamples) {
+        throw Error(fmt::format("workspace: samples must be a whole number from 1 to {}, got '{}'",
+                                kApiMaxWorkspaceSamples, value));
+      }
+    } else if (name == "seed") {
+      const auto [ptr, ec] = std::from_chars(begin, end, seed);
+      if (ec != std::errc() || ptr != end) {
+        throw Error(fmt::format("workspace: seed must be a whole number from 0 to {}, got '{}'",
+                                UINT64_MAX, value));
+      }
+    } else {
+      throw Error(fmt::format("workspace: unknown query parameter '{}': expected samples, seed", name));
+    }
+  }
+  const Model& model = setup_.model;
+  Data data(model);
+  Xoshiro256 random(seed);
+  const int decimals = units_.length_decimals(3);
+  const double scale = std::pow(10.0, decimals);
+  auto rounded = [&](double m) { return std::round(units_.length_from_si(m) * scale) / scale; };
+  Json points = Json::array();
+  for (int k = 0; k < samples; ++k) {
+    forward_kinematics(model, data, random_configuration(model, random));
+    const Eigen::Vector3d p = data.T_root_frame[static_cast<size_t>(setup_.tool_frame)].translation();
+    points.push_back(Json::array({json_number(rounded(p.x())), json_number(rounded(p.y())),
+                                  json_number(rounded(p.z()))}));
+  }
+  Json out = Json::object();
+  out["frame"] = frame_name(model, setup_.tool_frame);
+  out["relative_to"] = frame_name(model, 0);
+  out["samples"] = samples;
+  out["seed"] = seed;
+  out["points"] = std::move(points);
+  out["units"] = units_.to_json();
+  return out;
+}
+
+ApiResponse ViewerApi::handle(std::string_view method, std::string_view path,
+                              std::string_view body, const ApiQuery& query) const {
+  struct Route {
+    std::string_view path;
+    std::string_view method;
+  };
+  static constexpr Route routes[] = {{"/api/model", "GET"},
+                                     {"/api/fk", "POST"},
+                                     {"/api/ik", "POST"},
+                                     {"/api/workspace", "GET"}};
+  const Route* route = nullptr;
+  for (const Route& r : routes) {
+    if (r.path == path) route = &r;
+  }
+  if (route == nullptr) {
+    return api_error(404, fmt::format("no API endpoint {}: expected GET /api/model, POST /api/fk, "
+                                      "POST /api/ik or GET /api/workspace", path));
+  }
+  if (method != route->method && !(method == "HEAD" && route->method == "GET")) {
+    return api_error(405, fmt::format("{} takes {}, not {}", path, route->method, method));
+  }
+  if (path == "/api/model") return model();
+  if (path == "/api/fk") return fk(body);
+  if (path == "/api/ik") return ik(body);
+  return workspace(query);
+}
+
+}  // namespace armkin::cli

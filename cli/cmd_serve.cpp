@@ -1,0 +1,246 @@
+// armkin serve: the web viewer. Serves the page (built from viewer/) and the JSON API of api.hpp
+// on a local address until SIGINT (Ctrl-C) or SIGTERM.
+#include <fmt/format.h>
+#include <pthread.h>
+#include <signal.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "api.hpp"
+#include "armkin/error.hpp"
+#include "commands.hpp"
+#include "common.hpp"
+#include "output.hpp"
+#include "viewer_assets.hpp"
+
+// Last: httplib.h pulls in <resolv.h>, whose macro _res breaks Eigen headers parsed after it.
+#include <httplib.h>
+
+namespace armkin::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Largest request body the HTTP layer reads at all (a longer one gets 413 before any handler);
+/// the API's own, smaller limit (kApiMaxBodyBytes) answers 400 with a message.
+constexpr size_t kHttpMaxBodyBytes = 1024 * 1024;
+
+struct ServeOptions {
+  UnitOptions units;
+  RobotOptions robot;
+  std::string host = "127.0.0.1";
+  int port = 8080;
+  std::string assets;
+  bool log = false;
+};
+
+bool is_loopback(const std::string& host) {
+  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
+
+fs::path find_assets(const ServeOptions& o) {
+  if (!o.assets.empty()) return o.assets;
+  const std::vector<fs::path> dirs = default_asset_dirs(executable_path());
+  std::error_code ec;
+  for (const fs::path& dir : dirs) {
+    if (fs::is_regular_file(dir / "index.html", ec)) return dir;
+  }
+  std::string tried;
+  for (const fs::path& dir : dirs) tried += (tried.empty() ? "" : ", ") + dir.string();
+  throw Error(fmt::format("serve: the viewer page was not found (looked in {}): build armkin with "
+                          "`cmake --build` (it copies viewer/ next to the binary) or pass "
+                          "--assets DIR",
+                          tried.empty() ? std::string("no folder: the executable's path is unknown")
+                                        : tried));
+}
+
+/// Blocks SIGINT and SIGTERM in this thread and every thread it starts, restoring the old mask
+/// when destroyed; a dedicated thread takes them with sigtimedwait.
+class BlockedStopSignals {
+ public:
+  BlockedStopSignals() {
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    sigaddset(&set_, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set_, &old_);
+  }
+  ~BlockedStopSignals() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+  BlockedStopSignals(const BlockedStopSignals&) = delete;
+  BlockedStopSignals& operator=(const BlockedStopSignals&) = delete;
+
+  /// Waits up to `ms` milliseconds for one of the signals; its number, or 0.
+  int wait(long ms) const {
+    const timespec timeout{ms / 1000, (ms % 1000) * 1000000L};
+    const int signal = sigtimedwait(&set_, nullptr, &timeout);
+    return signal > 0 ? signal : 0;
+  }
+
+ private:
+  sigset_t set_{};
+  sigset_t old_{};
+};
+
+httplib::Server::Handler make_handler(const ViewerApi& api, std::mutex& api_mutex,
+                                      const ViewerAssets& assets) {
+  return [&api, &api_mutex, &assets](const httplib::Request& req, httplib::Response& res) {
+    if (req.path.rfind("/api/", 0) == 0) {
+      ApiQuery query;
+      for (const auto& [name, value] : req.params) query[name] = value;
+      ApiResponse response;
+      {
+        std::lock_guard<std::mutex> lock(api_mutex);
+        response = api.handle(req.method, req.path, req.body, query);
+      }
+      res.status = response.status;
+      res.set_header("Cache-Control", "no-store");
+      res.set_content(response.body, "application/json");
+      return;
+    }
+    if (req.method != "GET" && req.method != "HEAD") {
+      res.status = 405;
+      res.set_header("Allow", "GET, HEAD");
+      res.set_content(fmt::format("{} is not served: the viewer's pages take GET\n", req.method),
+                      "text/plain; charset=utf-8");
+      return;
+    }
+    const Asset* asset = assets.find(req.path);
+    if (asset == nullptr) {
+      res.status = 404;
+      res.set_content("not found: armkin serve serves only its own viewer page and /api/\n",
+                      "text/plain; charset=utf-8");
+      return;
+    }
+    res.set_header("Cache-Control", "no-cache");
+    res.set_content(asset->content, asset->mime_type.c_str());
+  };
+}
+
+int run_serve(const ServeOptions& o) {
+  const Units units = o.units.resolve();
+  RobotSetup setup = make_robot_setup(o.robot, units);
+  const ViewerAssets assets = ViewerAssets::load(find_assets(o));
+  const ViewerApi api(std::move(setup), units);
+  std::mutex api_mutex;
+  if (!is_loopback(o.host)) {
+    warn(fmt::format("serving on {}: anyone who can reach this machine on that address can use "
+                     "the viewer and its API (there is no authentication); the default, "
+                     "127.0.0.1, serves this machine only",
+                     o.host));
+  }
+
+  signal(SIGPIPE, SIG_IGN);  // a browser closing a connection must not end the server
+  const BlockedStopSignals stop_signals;  // before the server starts its threads
+
+  httplib::Server server;
+  server.set_payload_max_length(kHttpMaxBodyBytes);
+  // An idle browser connection is dropped after 1 s, so that Ctrl-C does not wait for it long.
+  server.set_keep_alive_timeout(1);
+  server.set_default_headers({{"X-Content-Type-Options", "nosniff"}});
+  const auto handler = make_handler(api, api_mutex, assets);
+  server.Get(".*", handler);
+  server.Post(".*", handler);
+  server.Put(".*", handler);
+  server.Patch(".*", handler);
+  server.Delete(".*", handler);
+  server.Options(".*", handler);
+  server.set_exception_handler(
+      [](const httplib::Request&, httplib::Response& res, std::exception_ptr error) {
+        std::string what = "unknown";
+        try {
+          if (error) std::rethrow_exception(error);
+        } catch (const std::exception& e) {
+          what = e.what();
+        } catch (...) {
+        }
+        const ApiResponse response = api_error(500, "internal error: " + what);
+        res.status = 500;
+        res.set_content(response.body, "application/json");
+      });
+  server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    if (!res.body.empty()) return;
+    const std::string message =
+        res.status == 413 ? fmt::format("the request body is larger than {} bytes", kHttpMaxBodyBytes)
+                          : fmt::format("HTTP error {}", res.status);
+    res.set_content(api_error(res.status, message).body, "application/json");
+  });
+  if (o.log) {
+    server.set_logger([](const httplib::Request& req, const httplib::Response& res) {
+      note(fmt::format("{} {} -> {}", req.method, req.path, res.status));
+    });
+  }
+
+  int port = o.port;
+  if (port == 0) {
+    port = server.bind_to_any_port(o.host);
+    if (port <= 0) throw Error(fmt::format("serve: cannot listen on {} (any port)", o.host));
+  } else if (!server.bind_to_port(o.host, port)) {
+    throw Error(fmt::format("serve: cannot listen on {} port {} (is it in use? --port 0 picks a "
+                            "free one)",
+                            o.host, port));
+  }
+  const std::string host = o.host.find(':') != std::string::npos ? "[" + o.host + "]" : o.host;
+  print_line(fmt::format("http://{}:{}/", host, port));
+  std::fflush(stdout);
+  const Model& model = api.setup().model;
+  note(fmt::format("serving the viewer of model '{}' ({} joints; IK: {}) from {}; Ctrl-C stops",
+                   model.name(), model.dof(), api.setup().ik_solver_name(),
+                   assets.dir().string()));
+
+  std::atomic<bool> listening_done{false};
+  std::atomic<int> stop_signal{0};
+  std::thread waiter([&] {
+    while (!listening_done) {
+      const int s = stop_signals.wait(200);
+      if (s != 0) stop_signal = s;
+      // stop() only acts once the server runs, so repeat it until listen returns.
+      if (stop_signal != 0) server.stop();
+    }
+  });
+  const bool listened = server.listen_after_bind();
+  listening_done = true;
+  waiter.join();
+  if (stop_signal != 0) {
+    note(fmt::format("stopped ({})", stop_signal == SIGINT ? "SIGINT" : "SIGTERM"));
+    return kExitOk;
+  }
+  if (!listened) throw Error(fmt::format("serve: the server on {}:{} stopped with an error", host, port));
+  return kExitOk;
+}
+
+}  // namespace
+
+Subcommand add_serve_command(CLI::App& parent) {
+  auto o = std::make_shared<ServeOptions>();
+  CLI::App* app = parent.add_subcommand(
+      "serve", "Web viewer: the robot in 3D with live FK, IK, recording and workspace");
+  app->add_option("--host", o->host,
+                  "address to listen on (default 127.0.0.1: this machine only; another address "
+                  "lets other machines in, with a warning)")
+      ->type_name("ADDRESS");
+  app->add_option("--port", o->port, "port to listen on (default 8080; 0 picks a free port)")
+      ->check(CLI::Range(0, 65535).description(""))
+      ->type_name("PORT");
+  app->add_option("--assets", o->assets,
+                  "folder of the built viewer page (default: viewer/ next to the armkin binary)")
+      ->type_name("DIR");
+  app->add_flag("--log", o->log, "print one line per request on stderr");
+  add_unit_options(*app, o->units);
+  add_robot_options(*app, o->robot);
+  app->footer(
+      "Prints the viewer's address (http://HOST:PORT/) as the first line of stdout, then serves\n"
+      "until Ctrl-C (SIGINT) or SIGTERM, and exits 0. The page calls a JSON API: GET /api/model,\n"
+      "POST /api/fk, POST /api/ik, GET /api/workspace (docs/viewer.md). Every value in it is in\n"
+      "the --length and --angle units.\n" +
+      help_footer());
+  return {app, [o] { return run_serve(*o); }};
+}
+
+}  // namespace armkin::cli

@@ -1,0 +1,198 @@
+// armkin viewer: wires the API, the 3D view and the panels together.
+import { getModel, getWorkspace, postFk, postIk } from './api.js';
+import { IkPanel, JointPanel, PoseReadout, RecordTable, fmt } from './panels.js';
+
+const $ = (id) => document.getElementById(id);
+
+function setStatus(text, error = false) {
+  const status = $('status');
+  status.textContent = text;
+  status.classList.toggle('error', error);
+}
+
+/** The 3D view, or null (with the reason on the page) when WebGL or three.js is unavailable. */
+async function createScene(model, callbacks) {
+  try {
+    const { RobotScene } = await import('./scene.js');
+    return new RobotScene($('canvas-host'), model, callbacks);
+  } catch (e) {
+    const message = $('view-message');
+    message.hidden = false;
+    message.textContent = `The 3D view could not start (${e.message}). The sliders, the pose ` +
+      'readout, inverse kinematics and recording still work.';
+    return null;
+  }
+}
+
+async function start() {
+  const model = await getModel();
+  document.title = `armkin viewer: ${model.name}`;
+  $('model-name').textContent = model.name;
+  $('model-description').textContent = model.description;
+  $('model-units').textContent = `lengths in ${model.units.length}, angles in ${model.units.angle}`;
+  $('ik-unit').textContent = model.units.length;
+  $('ik-solver').textContent = model.ik.available ? model.ik.solver : 'no solver for this model';
+
+  let q = model.joints.map((j) => j.home);
+  let scene = null;  // the 3D view, once it starts
+  let lastFk = null;
+  let ik = null;  // the last IK answer
+
+  // FK: one request in flight at a time; the newest joint values always get drawn last.
+  let fkBusy = false;
+  let fkAgain = false;
+  async function refresh() {
+    if (fkBusy) { fkAgain = true; return; }
+    fkBusy = true;
+    try {
+      do {
+        fkAgain = false;
+        const fk = await postFk(q);
+        lastFk = fk;
+        readout.show(fk);
+        joints.markOutside(fk.limit_violations.map((v) => v.joint));
+        scene?.update(fk);
+        setStatus(`connected: ${location.host}, model ${model.name}`);
+      } while (fkAgain);
+    } catch (e) {
+      setStatus(e.message, true);
+    } finally {
+      fkBusy = false;
+      document.body.dataset.fkDone = String(Number(document.body.dataset.fkDone || 0) + 1);
+    }
+  }
+
+  const joints = new JointPanel($('joints'), model, (values) => {
+    q = values;
+    ikPanel.mark(-1);
+    refresh();
+  });
+  const readout = new PoseReadout(model);
+  const records = new RecordTable(model);
+  const ikPanel = new IkPanel(model, (k) => {
+    q = [...ik.solutions[k].q];
+    joints.set(q);
+    ikPanel.mark(k);
+    refresh();
+  });
+
+  // IK: from the typed target, or from dragging the target in the view.
+  const targetInputs = ['ik-x', 'ik-y', 'ik-z'].map($);
+  let ikBusy = false;
+  let ikAgain = null;
+  async function solve(target) {
+    if (!model.ik.available) {
+      ikPanel.say('error', `This model has no IK solver (${model.ik.solver}); move the joints with the sliders.`);
+      return;
+    }
+    if (ikBusy) { ikAgain = target; return; }
+    ikBusy = true;
+    try {
+      for (let t = target; t; t = ikAgain, ikAgain = null) {
+        const answer = await postIk(t, $('ik-seed').checked ? q : undefined);
+        ik = answer;
+        ikPanel.show(answer);
+        scene?.setTarget(answer.target, answer.status);
+        if (answer.preferred !== null) {
+          q = [...answer.solutions[answer.preferred].q];
+          joints.set(q);
+          ikPanel.mark(answer.preferred);
+          await refresh();
+        }
+      }
+    } catch (e) {
+      ikPanel.say('error', e.message);
+    } finally {
+      ikBusy = false;
+      ikAgain = null;
+      document.body.dataset.ikDone = String(Number(document.body.dataset.ikDone || 0) + 1);
+    }
+  }
+
+  scene = await createScene(model, {
+    onTargetMoved(p) {
+      targetInputs.forEach((input, i) => { input.value = fmt(p[i], model.decimals.length); });
+      solve(p);
+    },
+    onTargetReleased(p) { solve(p); },
+  });
+
+  $('ik-form').addEventListener('submit', (event) => {
+    event.preventDefault();
+    const target = targetInputs.map((input) => Number(input.value));
+    if (targetInputs.some((input) => input.value.trim() === '') || !target.every(Number.isFinite)) {
+      ikPanel.say('error', 'Type the target as three numbers x, y, z.');
+      return;
+    }
+    solve(target);
+  });
+  $('ik-from-tool').addEventListener('click', () => {
+    if (!lastFk) return;
+    targetInputs.forEach((input, i) => { input.value = fmt(lastFk.position[i], model.decimals.length); });
+    scene?.setTarget(lastFk.position, null);
+  });
+  $('ik-drag').addEventListener('change', (e) => {
+    if (e.target.checked && lastFk && !ik) scene?.setTarget(lastFk.position, null);
+    scene?.setDragEnabled(e.target.checked);
+  });
+  $('home').addEventListener('click', () => {
+    q = model.joints.map((j) => j.home);
+    joints.set(q);
+    ikPanel.mark(-1);
+    refresh();
+  });
+
+  // Recording: the seed's `pos` vector, one row per press.
+  $('record').addEventListener('click', () => {
+    if (!lastFk) return;
+    records.add(lastFk);
+    $('download-csv').disabled = false;
+    $('clear-records').disabled = false;
+  });
+  $('clear-records').addEventListener('click', () => {
+    records.clear();
+    $('download-csv').disabled = true;
+    $('clear-records').disabled = true;
+  });
+  $('download-csv').addEventListener('click', () => {
+    const blob = new Blob([records.csv()], { type: 'text/csv' });
+    const link = document.createElement('a');
+    link.href = URL.createObjectURL(blob);
+    link.download = `armkin-${model.name}-poses.csv`;
+    link.click();
+    setTimeout(() => URL.revokeObjectURL(link.href), 1000);
+  });
+
+  // View options.
+  $('show-frames').addEventListener('change', (e) => scene?.setFramesVisible(e.target.checked));
+  // Many joints make many labels: frames are named only on small arms unless asked for.
+  $('show-labels').value = model.dof <= 4 ? 'all' : 'joints';
+  scene?.setLabels($('show-labels').value);
+  $('show-labels').addEventListener('change', (e) => scene?.setLabels(e.target.value));
+  $('reset-camera').addEventListener('click', () => scene?.resetCamera());
+  $('show-workspace').addEventListener('change', async (e) => {
+    if (!e.target.checked) { scene?.showWorkspace(null); return; }
+    try {
+      const ws = await getWorkspace(4000);
+      if ($('show-workspace').checked) scene?.showWorkspace(ws.points);
+      setStatus(`workspace: ${ws.samples} tool positions at random joint values within the limits`);
+    } catch (err) {
+      setStatus(err.message, true);
+    }
+  });
+  if (scene) {
+    const L = model.units.length;
+    $('view-legend').innerHTML = `axes <span class="x">x</span> <span class="y">y</span> ` +
+      `<span class="z">z</span> · grid ${fmt(scene.cell / scene.toMetres, 0)} ${L} · drag to turn, ` +
+      'wheel to zoom, right-drag to pan';
+  }
+
+  joints.set(q);
+  await refresh();
+  document.body.dataset.ready = 'true';
+}
+
+start().catch((e) => {
+  setStatus(`could not start: ${e.message}`, true);
+  document.body.dataset.ready = 'error';
+});
