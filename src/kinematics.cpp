@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "armkin/error.hpp"
+#include "detail/axis_rotation.hpp"
 #include "detail/sincos.hpp"
 
 namespace armkin {
@@ -37,17 +38,7 @@ void rotate_about(Eigen::Matrix3d& R, const Joint& joint, double s, double c) {
     R.col(b) = c * R.col(b) - s * col_a;
     return;
   }
-  // Rodrigues: Rot = c I + s [axis]x + (1 - c) axis axis^T.
-  const Eigen::Vector3d& u = joint.axis;
-  Eigen::Matrix3d rot = (1.0 - c) * (u * u.transpose());
-  rot.diagonal().array() += c;
-  rot(0, 1) -= s * u.z();
-  rot(1, 0) += s * u.z();
-  rot(0, 2) += s * u.y();
-  rot(2, 0) -= s * u.y();
-  rot(1, 2) -= s * u.x();
-  rot(2, 1) += s * u.x();
-  R = R * rot;
+  R = R * detail::axis_rotation(joint.axis, s, c);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "armkin/error.hpp"
 #include "armkin/model.hpp"
 
 namespace armkin::testing {
@@ -97,4 +98,21 @@ inline Eigen::VectorXd random_configuration(const Model& model, std::mt19937_64&
   return q;
 }
 
+/// The message of the Error that `f` throws ("" when it throws none).
+template <typename F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 }  // namespace armkin::testing
+
+/// Expects `part` within the text `text`, printing the text when it is not there.
+#define EXPECT_CONTAINS(text, part)                          \
+  EXPECT_NE(std::string(text).find(part), std::string::npos) \
+      << "expected to find \"" << (part) << "\" in:\n"       \
+      << (text)

@@ -22,20 +22,7 @@ using testing::random_configuration;
 using testing::robot_file;
 constexpr double pi = std::numbers::pi;
 
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
-#define EXPECT_CONTAINS(text, part)                          \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) \
-      << "expected to find \"" << (part) << "\" in:\n"       \
-      << (text)
+using testing::error_of;
 
 Eigen::Isometry3d tool_pose(const Model& model, const Eigen::VectorXd& q) {
   Data data(model);

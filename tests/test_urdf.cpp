@@ -23,21 +23,7 @@ namespace {
 using testing::robot_file;
 using testing::urdf_chain_cases;
 
-// The message of the Error that `f` throws ("" when it throws none).
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
-#define EXPECT_CONTAINS(text, part)                          \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) \
-      << "expected to find \"" << (part) << "\" in:\n"       \
-      << (text)
+using testing::error_of;
 
 // Files that must be rejected, with what the message must say.
 const std::map<std::string, std::vector<std::string>>& rejected_files() {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <vector>
 
+#include "../detail/axis_rotation.hpp"
 #include "../detail/sincos.hpp"
 
 namespace armkin {
@@ -304,16 +305,7 @@ class LmKernel final : public NumericIkKernel {
         R.col(a) = c * col_a + ss * R.col(b);
         R.col(b) = c * R.col(b) - ss * col_a;
       } else {
-        const Eigen::Vector3d& u = link.axis;
-        Eigen::Matrix3d rot = (1.0 - c) * (u * u.transpose());
-        rot.diagonal().array() += c;
-        rot(0, 1) -= s * u.z();
-        rot(1, 0) += s * u.z();
-        rot(0, 2) += s * u.y();
-        rot(2, 0) -= s * u.y();
-        rot(1, 2) -= s * u.x();
-        rot(2, 1) += s * u.x();
-        R = R * rot;
+        R = R * detail::axis_rotation(link.axis, s, c);
       }
     }
     const Eigen::Vector3d p_tip = p + R * p_last_tip_;
