@@ -220,7 +220,15 @@ TEST(BadInput, MalformedUrdf) {
              "planar.urdf: joint 'j' on the chain a -> b is planar: expected revolute, "
              "continuous, prismatic or fixed joints");
   expect_cli({"info", "--urdf", dir.write("zero.urdf", joint("revolute", R"(<axis xyz="0 0 0"/>)" + limit))},
-             2, "zero.urdf");
+             2, "zero.urdf: joint 'j' of model 'x': axis (0, 0, 0) must be a finite non-zero vector");
+  // Unknown and duplicate links, a truncated file.
+  expect_cli({"info", "--urdf",
+              dir.write("unknown.urdf", links + R"(<joint name="j" type="fixed"><parent link="a"/><child link="c"/></joint></robot>)")},
+             2, "unknown.urdf: not a valid URDF, urdfdom says: Failed to build tree: child link [c] of joint [j] not found");
+  expect_cli({"info", "--urdf", dir.write("dup.urdf", R"(<robot name="x"><link name="a"/><link name="a"/></robot>)")},
+             2, "dup.urdf: not a valid URDF, urdfdom says: link 'a' is not unique.");
+  expect_cli({"info", "--urdf", dir.write("cut.urdf", joint("revolute", limit).substr(0, 120))}, 2,
+             "cut.urdf: not a valid URDF, urdfdom says:");
 }
 
 TEST(BadInput, MalformedDhFile) {
@@ -235,6 +243,9 @@ TEST(BadInput, MalformedDhFile) {
   expect_cli({"info", "--dh", dir.write("rows.dh", head)}, 2, "rows.dh:3: the table has no rows");
   expect_cli({"info", "--dh", dir.write("nan.dh", head + "R,nan,0,0,0,-90,90\n")}, 2,
              "nan.dh:4: column 'a': expected a finite number, got 'nan'");
+  const std::string rad = "convention,standard\nangle_unit,rad\ntype,a,alpha,d,theta,lower,upper\n";
+  expect_cli({"info", "--dh", dir.write("pi.dh", rad + "R,0.1,1e308*pi,0,0,-1,1\n")}, 2,
+             "pi.dh:4: column 'alpha': '1e308*pi' overflows: expected a finite number");
 }
 
 TEST(BadInput, CsvBadCellsKeepEveryGoodRow) {

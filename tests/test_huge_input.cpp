@@ -4,8 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <sstream>
 #include <string>
+#include <vector>
 
+#include "armkin/io/csv.hpp"
+#include "armkin/io/urdf.hpp"
 #include "cli_run.hpp"
 
 namespace armkin {
@@ -94,6 +98,79 @@ TEST(HugeInput, MillionRowCsvStreamsInBoundedMemoryAndKeepsEveryGoodRow) {
         << rows << " rows: " << big.max_rss_kb << " KiB, 1000 rows: " << small.max_rss_kb
         << " KiB";
   }
+}
+
+TEST(HugeInput, OverlongLineIsABadRowNotAMemoryHog) {
+  // In the library: the long line becomes one record with an error; the lines around it read on.
+  std::istringstream in("1,2,3\n" + std::string(3 * kCsvMaxLineBytes, '7') + "\n4,5,6\n" +
+                        std::string(kCsvMaxLineBytes, '8'));
+  CsvReader reader(in);
+  CsvRecord r;
+  ASSERT_TRUE(reader.next(r));
+  EXPECT_EQ(r.line, 1);
+  EXPECT_TRUE(r.error.empty());
+  ASSERT_TRUE(reader.next(r));
+  EXPECT_EQ(r.line, 2);
+  EXPECT_EQ(r.error, "the line is longer than 1048576 bytes: not read");
+  ASSERT_TRUE(reader.next(r));
+  EXPECT_EQ(r.line, 3);
+  EXPECT_EQ(r.cells, (std::vector<std::string>{"4", "5", "6"}));
+  ASSERT_TRUE(reader.next(r));  // exactly the limit, no newline: still read
+  EXPECT_EQ(r.line, 4);
+  EXPECT_TRUE(r.error.empty());
+  EXPECT_EQ(r.cells.front().size(), kCsvMaxLineBytes);
+  EXPECT_FALSE(reader.next(r));
+
+  // Through the command: 64 MiB without a newline, then a good row.
+  const long line_bytes = 64L << 20;
+  long sent = 0;
+  bool tail_sent = false;
+  Tally tally;
+  auto chunk = [&](std::string& out) {
+    if (sent < line_bytes) {
+      out.assign(1 << 16, '9');
+      sent += 1 << 16;
+      return true;
+    }
+    if (tail_sent) return false;
+    out = "\n0,450,310\n";
+    tail_sent = true;
+    return true;
+  };
+  auto line = [&](const std::string& text) {
+    if (text.rfind("solved,", 0) == 0) ++tally.solved;
+    else if (text.rfind("invalid_input,", 0) == 0) ++tally.invalid;
+  };
+  const testing::CliRun r2 = testing::run_cli_streaming({"ik", "--csv", "-"}, chunk, line);
+  EXPECT_EQ(r2.code, 2);
+  EXPECT_EQ(tally.invalid, 1);
+  EXPECT_EQ(tally.solved, 1);
+  EXPECT_NE(r2.err.find("<stdin>: line 1, the line is longer than 1048576 bytes: not read"),
+            std::string::npos)
+      << r2.err.substr(0, 400);
+  if (!kSanitized) {
+    EXPECT_LT(r2.max_rss_kb, 32 * 1024);  // far below the 64 MiB it was sent
+  }
+}
+
+// A URDF chain of 20000 links (4 MB) loads in seconds: choosing the default tip and listing the
+// leaves walk the tree once, not once per link (which took minutes; the ctest timeout catches it).
+TEST(HugeInput, LongUrdfChainLoadsInLinearishTime) {
+  const int n = kSanitized ? 5000 : 20000;
+  std::string xml = "<robot name=\"long\"><link name=\"l0\"/>\n";
+  for (int i = 1; i <= n; ++i) {
+    const std::string s = std::to_string(i), p = std::to_string(i - 1);
+    xml += "<link name=\"l" + s + "\"/><joint name=\"j" + s + "\" type=\"revolute\"><parent link=\"l" +
+           p + "\"/><child link=\"l" + s +
+           "\"/><origin xyz=\"0 0 0.01\"/><axis xyz=\"0 1 0\"/><limit lower=\"-1\" upper=\"1\" "
+           "effort=\"1\" velocity=\"1\"/></joint>\n";
+  }
+  xml += "</robot>\n";
+  const UrdfTree tree = inspect_urdf_string(xml, "long.urdf");
+  EXPECT_EQ(tree.leaf_links(), std::vector<std::string>{"l" + std::to_string(n)});
+  const Model model = load_urdf_string(xml, {}, "long.urdf");
+  EXPECT_EQ(model.dof(), n);
+  EXPECT_EQ(model.frames().back().name, "l" + std::to_string(n));
 }
 
 }  // namespace

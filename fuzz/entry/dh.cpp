@@ -25,11 +25,12 @@ void fuzz_dh(const std::uint8_t* data, std::size_t size) {
     return;
   }
   expect(!table.rows.empty(), "a parsed DH table without rows");
+  // The parser checks every value, so the table it returns must make a model.
   Model model;
   try {
     model = make_dh_model(table);
-  } catch (const Error&) {
-    return;
+  } catch (const Error& e) {
+    expect(false, fmt::format("a parsed DH table is refused by make_dh_model: {}", e.what()));
   }
   expect(model.dof() == static_cast<int>(table.rows.size()), "DH model dof != rows");
   check_model(model, size < 2048);

@@ -145,8 +145,9 @@ IkSolution NumericIk::make_solution(const Eigen::VectorXd& x, const Eigen::Vecto
     if (weights[i] > 0.0) pos2 += ep[i] * ep[i];
     if (weights[i + 3] > 0.0) ori2 += eo[i] * eo[i];
   }
-  s.position_error = std::sqrt(pos2);
-  s.orientation_error = std::sqrt(ori2);
+  // A pose so far out that FK overflows (inf - inf) is infinitely far off, not NaN.
+  s.position_error = std::isnan(pos2) ? kInf : std::sqrt(pos2);
+  s.orientation_error = std::isnan(ori2) ? kInf : std::sqrt(ori2);
   s.valid = within_limits(model_, s.q);
   for (const auto& link : chain_.links()) {
     const Joint& joint = model_.joints()[static_cast<size_t>(link.joint)];
@@ -206,7 +207,8 @@ IkResult NumericIk::solve(const IkTarget& target, const Eigen::VectorXd* q_seed)
     const double outside = distance - chain_.reach_radius();
     if (outside > options_.position_tolerance) {
       x_ = x_seed;
-      const LmReport report = kernel_->run(x_, options_.max_attempt_iterations, deadline);
+      const LmReport report = kernel_->run(
+          x_, std::min(options_.max_attempt_iterations, options_.max_iterations), deadline);
       result.status = IkStatus::unreachable;
       result.distance_outside = outside;
       result.iterations = report.iterations;
@@ -221,7 +223,8 @@ IkResult NumericIk::solve(const IkTarget& target, const Eigen::VectorXd* q_seed)
 
   Xoshiro256 rng(options_.rng_seed);
   std::vector<Eigen::VectorXd> found;  // chain variables of distinct solutions
-  Eigen::VectorXd best_x = x_seed;
+  // The seed within the bounds, until an attempt ends with a lower (not NaN) cost.
+  Eigen::VectorXd best_x = x_seed.cwiseMax(chain_.lower()).cwiseMin(chain_.upper());
   double best_cost = kInf;
   int iterations = 0, restarts = 0;
   bool timed_out = false;

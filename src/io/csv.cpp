@@ -115,9 +115,42 @@ std::vector<std::string> split_csv_line(std::string_view line, char delimiter, s
 
 CsvReader::CsvReader(std::istream& in, CsvOptions options) : in_(in), options_(options) {}
 
+bool CsvReader::read_line(bool& too_long) {
+  buffer_.clear();
+  too_long = false;
+  bool any = false;
+  char chunk[4096];
+  while (true) {
+    // Up to '\n' (extracted, counted by gcount) or a full chunk (failbit without eofbit).
+    in_.getline(chunk, sizeof chunk);
+    const auto got = static_cast<std::size_t>(in_.gcount());
+    const bool chunk_full = in_.fail() && !in_.eof() && got == sizeof chunk - 1;
+    const bool delimited = !in_.fail() && !in_.eof();
+    const std::size_t stored = delimited ? got - 1 : got;
+    any = any || got > 0;
+    if (buffer_.size() + stored <= kCsvMaxLineBytes) {
+      buffer_.append(chunk, stored);
+    } else {
+      too_long = true;
+    }
+    if (chunk_full) {
+      in_.clear();
+      continue;
+    }
+    return delimited || any;
+  }
+}
+
 bool CsvReader::next(CsvRecord& record) {
-  while (std::getline(in_, buffer_)) {
+  bool too_long = false;
+  while (read_line(too_long)) {
     ++line_;
+    if (too_long) {
+      record.line = line_;
+      record.cells.assign(1, std::string());
+      record.error = fmt::format("the line is longer than {} bytes: not read", kCsvMaxLineBytes);
+      return true;
+    }
     if (!buffer_.empty() && buffer_.back() == '\r') buffer_.pop_back();
     const std::string_view content = trim(buffer_);
     if (content.empty() || content.front() == options_.comment) continue;

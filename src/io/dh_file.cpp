@@ -107,7 +107,11 @@ class Parser {
       divisor = number(after.substr(1), what, false);
       if (divisor == 0.0) fail(fmt::format("{}: division by zero in '{}'", what, text));
     }
-    return sign * factor * std::numbers::pi / divisor;
+    const double value = sign * factor * std::numbers::pi / divisor;
+    if (!std::isfinite(value)) {
+      fail(fmt::format("{}: '{}' overflows: expected a finite number", what, text));
+    }
+    return value;
   }
 
   const std::string& source_;

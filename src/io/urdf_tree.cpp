@@ -3,6 +3,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <map>
 
 #include "armkin/error.hpp"
 #include "armkin/io/urdf.hpp"
@@ -21,13 +22,36 @@ std::vector<std::string> all_names(const UrdfTree& tree) {
   return names;
 }
 
-// True when `link` is `ancestor` or lies below it.
-bool is_at_or_below(const UrdfTree& tree, const UrdfLink* link, std::string_view ancestor) {
-  while (link != nullptr) {
-    if (link->name == ancestor) return true;
-    link = link->parent.empty() ? nullptr : tree.find(link->parent);
+// For every link of the tree, whether it is `ancestor` or lies below it. Each link's walk up stops
+// at the first link already decided, so the whole tree costs O(n log n), not O(n^2) per query.
+std::vector<char> at_or_below(const UrdfTree& tree, std::string_view ancestor) {
+  const size_t n = tree.links.size();
+  std::map<std::string_view, size_t> index;
+  for (size_t i = 0; i < n; ++i) index.emplace(tree.links[i].name, i);
+  std::vector<signed char> state(n, -1);  // -1 unknown, 0 not below, 1 at or below
+  std::vector<size_t> walk;
+  for (size_t i = 0; i < n; ++i) {
+    walk.clear();
+    size_t k = i;
+    signed char found = 0;
+    while (walk.size() <= n) {  // a cycle (not a tree) ends the walk: not below
+      if (state[k] >= 0) {
+        found = state[k];
+        break;
+      }
+      walk.push_back(k);
+      if (tree.links[k].name == ancestor) {
+        found = 1;
+        break;
+      }
+      const auto parent = tree.links[k].parent.empty() ? index.end()
+                                                       : index.find(tree.links[k].parent);
+      if (parent == index.end()) break;
+      k = parent->second;
+    }
+    for (size_t j : walk) state[j] = found;
   }
-  return false;
+  return {state.begin(), state.end()};
 }
 
 struct LeafCandidate {
@@ -49,8 +73,10 @@ std::string describe(const std::vector<LeafCandidate>& leaves) {
 std::string default_tip(const UrdfTree& tree, const UrdfLink& base) {
   std::vector<LeafCandidate> leaves;
   int moving_below = 0;
-  for (const auto& link : tree.links) {
-    if (link.name == base.name || !is_at_or_below(tree, &link, base.name)) continue;
+  const std::vector<char> below = at_or_below(tree, base.name);
+  for (size_t i = 0; i < tree.links.size(); ++i) {
+    const UrdfLink& link = tree.links[i];
+    if (link.name == base.name || !below[i]) continue;
     if (link.joint_type != "fixed") ++moving_below;
     if (link.leaf) {
       leaves.push_back({link.name, link.depth - base.depth, link.moving_depth - base.moving_depth});
@@ -105,8 +131,9 @@ std::vector<std::string> UrdfTree::leaf_links(std::string_view below) const {
                             joined(all_names(*this))));
   }
   std::vector<std::string> leaves;
-  for (const auto& link : links) {
-    if (link.leaf && is_at_or_below(*this, &link, top)) leaves.push_back(link.name);
+  const std::vector<char> in_subtree = at_or_below(*this, top);
+  for (size_t i = 0; i < links.size(); ++i) {
+    if (links[i].leaf && in_subtree[i]) leaves.push_back(links[i].name);
   }
   return leaves;
 }

@@ -1,5 +1,6 @@
 #pragma once
 // A small streaming CSV reader that keeps line numbers, and a reader of numeric rows by column name.
+#include <cstddef>
 #include <istream>
 #include <optional>
 #include <string>
@@ -21,6 +22,10 @@ struct CsvRecord {
   std::string error;               ///< why the line could not be split (bad quoting); "" if fine
 };
 
+/// Longest line CsvReader keeps, in bytes; a longer one is skipped and its record has an error, so
+/// that memory stays bounded whatever comes in.
+inline constexpr std::size_t kCsvMaxLineBytes = std::size_t{1} << 20;
+
 /// Reads a CSV stream one record at a time. Blank lines and comment lines are skipped; a trailing
 /// "\r" is dropped. Cells may be quoted with '"' ("" inside quotes is one quote); a quoted cell
 /// cannot span lines. The stream must outlive the reader.
@@ -29,13 +34,17 @@ class CsvReader {
   explicit CsvReader(std::istream& in, CsvOptions options = {});
 
   /// Reads the next record; false at the end of the stream. Never throws for bad content: a line
-  /// with bad quoting comes back with `error` set (and its cells as far as they could be split).
+  /// with bad quoting comes back with `error` set (and its cells as far as they could be split),
+  /// a line longer than kCsvMaxLineBytes with `error` set and one empty cell.
   bool next(CsvRecord& record);
 
   /// Number of the last line read (0 before the first).
   int line() const { return line_; }
 
  private:
+  /// Reads one line into buffer_ (at most kCsvMaxLineBytes of it); false at the end.
+  bool read_line(bool& too_long);
+
   std::istream& in_;
   CsvOptions options_;
   int line_ = 0;
