@@ -35,6 +35,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)  # the batch APIs' worker threads (armkin/parallel.hpp)
 include(${PROJECT_SOURCE_DIR}/cmake/urdfdom.cmake)
 
 set(ARMKIN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -46,10 +47,15 @@ add_library(armkin::armkin ALIAS armkin)
 target_include_directories(armkin PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(armkin PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)
+target_link_libraries(armkin PUBLIC Eigen3::Eigen Threads::Threads PRIVATE fmt::fmt)
 # URDF parsing (src/io/urdf*.cpp) is urdfdom's; it stays out of armkin's public headers.
 target_link_libraries(armkin PRIVATE urdfdom::urdfdom_model)
 target_compile_options(armkin PRIVATE ${ARMKIN_WARNINGS} -fopenmp-simd)  # `omp simd` loops, no runtime
+# The RRP batch kernels: std::sqrt vectorises only when it need not set errno (same results);
+# no FMA contraction (g++ contracts by default in C++, even with -std=c++20 and an AVX-512 target)
+# so that their instruction-set variants give the same bits (they call std::fma explicitly).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ik/rrp_batch_kernels.cpp
+                            PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
 target_compile_definitions(armkin PUBLIC ARMKIN_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 # The command-line tool: main plus one file per subcommand under cli/. The subcommands form a
@@ -57,7 +63,6 @@ target_compile_definitions(armkin PUBLIC ARMKIN_DATA_DIR="${PROJECT_SOURCE_DIR}/
 # `armkin serve` uses cpp-httplib (Debian's libcpp-httplib-dev: a header plus libcpp-httplib.so).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-find_package(Threads REQUIRED)
 file(GLOB ARMKIN_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.cpp)
 list(FILTER ARMKIN_CLI_SOURCES EXCLUDE REGEX "/cli/main\\.cpp$")
 add_library(armkin_cli_core STATIC ${ARMKIN_CLI_SOURCES})

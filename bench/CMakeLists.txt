@@ -8,6 +8,8 @@ foreach(source ${ARMKIN_BENCHES})
   target_link_libraries(${name} PRIVATE armkin::armkin benchmark::benchmark benchmark::benchmark_main)
   target_compile_options(${name} PRIVATE ${ARMKIN_WARNINGS})
 endforeach()
+# bench_rrp times each variant of the RRP batch kernels (src/ik/rrp_batch_kernels.hpp).
+target_include_directories(bench_rrp PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 # ik_eval: NumericIk against KDL's NR_JL and LMA on the same targets (needs the KDL oracle).
 if(TARGET armkin_kdl_oracle)

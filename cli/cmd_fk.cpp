@@ -5,13 +5,16 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <iterator>
 #include <memory>
 
+#include "armkin/batch.hpp"
 #include "armkin/data.hpp"
 #include "armkin/error.hpp"
 #include "armkin/io/csv.hpp"
 #include "armkin/kinematics.hpp"
 #include "armkin/pose.hpp"
+#include "batch_io.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 #include "output.hpp"
@@ -27,6 +30,7 @@ struct FkOptions {
   std::string to;
   bool all_frames = false;
   std::string csv;
+  int threads = 0;
 };
 
 /// Asks for every joint value on the terminal (the seed's parameter dialog); prompts on stderr.
@@ -162,41 +166,86 @@ int run_single(const FkOptions& o, const RobotSetup& setup, const Units& units, 
 
 int run_batch(const FkOptions& o, const RobotSetup& setup, const Units& units, int from, int to) {
   const Model& model = setup.model;
+  const std::size_t dof = static_cast<std::size_t>(model.dof());
   CsvInput input = open_csv_input(o.csv);
   NumericCsvReader reader(*input.stream, model.dof_names(), {"status", "solution"});
-  NumericRow row;
-  bool have_row = read_csv_row(reader, row, input);  // a bad header throws before any output
-  Data data(model);
+  const BatchOptions options = batch_options(o.threads);
+  // One block at a time: read, convert, FK on every thread (fk_batch), format on every thread,
+  // print in input order with the messages of its rows.
+  std::vector<NumericRow> rows(batch_block_rows(input));
+  std::vector<double> q_block;                 // the good rows' q, SI, row-major
+  std::vector<std::size_t> good;               // their index in the block
+  std::vector<Eigen::Isometry3d> poses;
+  std::vector<std::string> lines(rows.size());
+  std::vector<char> within(rows.size());
+  std::size_t count = read_csv_block(reader, rows, input);  // a bad header throws before output
   print_line("x,y,z,qx,qy,qz,qw,status");
-  int rows = 0, bad = 0, outside = 0;
-  Eigen::VectorXd q(model.dof());
-  for (; have_row; have_row = read_csv_row(reader, row, input)) {
-    ++rows;
-    if (!row.ok()) {
-      ++bad;
-      print_line(",,,,,,,invalid_input");
-      note(fmt::format("{}: {}", input.name, row.error));
-      continue;
+  BatchProgress progress(input, "fk");
+  long total = 0;
+  int bad = 0, outside = 0;
+  while (count > 0) {
+    q_block.clear();
+    good.clear();
+    for (std::size_t k = 0; k < count; ++k) {
+      if (!rows[k].ok()) continue;
+      good.push_back(k);
+      for (std::size_t i = 0; i < dof; ++i) {
+        q_block.push_back(units.joint_to_si(dof_joint(model, static_cast<int>(i)),
+                                            rows[k].values[i]));
+      }
     }
-    for (int i = 0; i < model.dof(); ++i) {
-      q[i] = units.joint_to_si(dof_joint(model, i), row.values[static_cast<size_t>(i)]);
+    poses.resize(good.size());
+    fk_batch(model, to, q_block, poses, options, from);
+    parallel_for(good.size(), options, {256, 1}, [&](std::size_t begin, std::size_t end, int) {
+      for (std::size_t g = begin; g < end; ++g) {
+        const Eigen::Map<const Eigen::VectorXd> q(q_block.data() + g * dof,
+                                                  static_cast<Eigen::Index>(dof));
+        const bool in_limits = within_limits(model, q);
+        within[good[g]] = in_limits;
+        const Eigen::Isometry3d& T = poses[g];
+        const Eigen::Vector3d p = T.translation();
+        const Eigen::Quaterniond quat = quaternion_from_rotation(T.linear());
+        std::string& line = lines[good[g]];
+        line.clear();
+        fmt::format_to(std::back_inserter(line), "{},{},{},{},{},{},{},{}\n",
+                       csv_number(units.length_from_si(p.x())),
+                       csv_number(units.length_from_si(p.y())),
+                       csv_number(units.length_from_si(p.z())), csv_number(quat.x()),
+                       csv_number(quat.y()), csv_number(quat.z()), csv_number(quat.w()),
+                       in_limits ? "ok" : "outside_limits");
+      }
+    });
+    // In input order: a bad row's line, then its message; a row outside the limits: its
+    // warnings, then its line (as one row at a time would print them).
+    std::size_t g = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      ++total;
+      if (!rows[k].ok()) {
+        ++bad;
+        print_line(",,,,,,,invalid_input");
+        note(fmt::format("{}: {}", input.name, rows[k].error));
+        continue;
+      }
+      if (!within[k]) {
+        ++outside;
+        const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(
+            q_block.data() + g * dof, static_cast<Eigen::Index>(dof));
+        check_limits_and_warn(model, q, units,
+                              fmt::format("{}: line {}", input.name, rows[k].line));
+      }
+      ++g;
+      std::fwrite(lines[k].data(), 1, lines[k].size(), stdout);
     }
-    const bool within =
-        check_limits_and_warn(model, q, units, fmt::format("{}: line {}", input.name, row.line));
-    if (!within) ++outside;
-    forward_kinematics(model, data, q);
-    const Eigen::Isometry3d T = relative_pose(data, from, to);
-    const Eigen::Vector3d p = T.translation();
-    const Eigen::Quaterniond quat = quaternion_from_rotation(T.linear());
-    print_line(fmt::format("{},{},{},{},{},{},{},{}", csv_number(units.length_from_si(p.x())),
-                           csv_number(units.length_from_si(p.y())),
-                           csv_number(units.length_from_si(p.z())), csv_number(quat.x()),
-                           csv_number(quat.y()), csv_number(quat.z()), csv_number(quat.w()),
-                           within ? "ok" : "outside_limits"));
+    progress.update(total);
+    if (count < rows.size()) break;
+    count = read_csv_block(reader, rows, input);
   }
+  progress.finish();
+  const long rows_total = total;
   if (bad > 0 || outside > 0) {
     note(fmt::format("{}: {} row{}: {} ok, {} outside_limits (computed anyway), {} invalid_input",
-                     input.name, rows, rows == 1 ? "" : "s", rows - bad - outside, outside, bad));
+                     input.name, rows_total, rows_total == 1 ? "" : "s",
+                     rows_total - bad - outside, outside, bad));
   }
   return bad > 0 ? kExitBadInput : kExitOk;
 }
@@ -230,6 +279,7 @@ Subcommand add_fk_command(CLI::App& parent) {
                               "batch: one configuration per row from FILE ('-': stdin), CSV out "
                               "(see below)");
   csv->type_name("FILE");
+  add_threads_option(*app, o->threads);
   add_common_options(*app, o->common);
   csv->excludes(all);
   csv->excludes(app->get_option("q"));
@@ -247,6 +297,7 @@ Subcommand add_fk_command(CLI::App& parent) {
       "Blank lines and lines starting with # are skipped. A bad row (wrong cell count, a cell\n"
       "that is empty, not a number or not finite) gets status invalid_input with empty cells and\n"
       "a message on stderr naming its line and column; the batch goes on and exits 2.\n" +
+      batch_help_text() +
       help_footer());
   return {app, [o] { return run_fk(*o); }};
 }

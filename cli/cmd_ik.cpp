@@ -2,12 +2,15 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <memory>
 
+#include "armkin/batch.hpp"
 #include "armkin/error.hpp"
 #include "armkin/io/csv.hpp"
 #include "armkin/pose.hpp"
+#include "batch_io.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 #include "output.hpp"
@@ -23,6 +26,7 @@ struct IkOptions {
   std::vector<std::string> seed;
   bool all = false;
   std::string csv;
+  int threads = 0;
 };
 
 /// The status in words, with how far outside the workspace an unreachable target lies.
@@ -224,8 +228,10 @@ int run_batch(const IkOptions& o, const RobotSetup& setup, const Units& units,
   // x, y, z alone: a position target; with qx, qy, qz, qw (as fk --csv writes): a pose.
   NumericCsvReader reader(*input.stream, {"x", "y", "z", "qx", "qy", "qz", "qw"}, 3,
                           {"status", "solution"});
-  NumericRow row;
-  bool have_row = read_csv_row(reader, row, input);  // a bad header throws before any output
+  // One block at a time: read and check, solve on every thread (BatchIk, one solver per
+  // thread), format on every thread, print in input order with the messages of its rows.
+  std::vector<NumericRow> rows(batch_block_rows(input));
+  std::size_t count = read_csv_block(reader, rows, input);  // a bad header throws before output
   std::string header = o.all ? "status,solution" : "status";
   for (const std::string& name : model.dof_names()) {
     header += ',';
@@ -235,67 +241,109 @@ int run_batch(const IkOptions& o, const RobotSetup& setup, const Units& units,
   const std::string empty_joints(static_cast<size_t>(model.dof()), ',');
   const std::string empty_cells = (o.all ? "," : "") + empty_joints;
 
+  BatchIk solver(model, setup.tool_frame);
+  const BatchOptions options = batch_options(o.threads);
+  const Eigen::VectorXd* seed_ptr = seed ? &*seed : nullptr;
+  constexpr std::size_t kZeroQuaternion = static_cast<std::size_t>(-1);
+  constexpr std::size_t kBadRow = static_cast<std::size_t>(-2);
+  std::vector<std::size_t> slot(rows.size());  // target index of each row, or why it has none
+  std::vector<IkTarget> targets;
+  std::vector<IkResult> results;
+  std::vector<std::string> lines;
+
   std::map<std::string, int> counts;
-  int rows = 0;
+  long total = 0;
   bool bad = false, failed = false;
-  for (; have_row; have_row = read_csv_row(reader, row, input)) {
-    ++rows;
-    if (!row.ok()) {
-      bad = true;
-      ++counts["invalid_input"];
-      print_line("invalid_input" + empty_cells);
-      note(fmt::format("{}: {}", input.name, row.error));
-      continue;
+  BatchProgress progress(input, "ik");
+  auto joint_cells = [&](const IkSolution& s, std::string& out) {
+    for (int i = 0; i < model.dof(); ++i) {
+      out += ',';
+      out += csv_number(units.joint_from_si(dof_joint(model, i), s.q[i]));
     }
-    Target target;
-    target.T_root_tool.translation() =
-        Eigen::Vector3d(units.length_to_si(row.values[0]), units.length_to_si(row.values[1]),
-                        units.length_to_si(row.values[2]));
-    if (row.values.size() == 7) {
-      const double norm = std::sqrt(row.values[3] * row.values[3] + row.values[4] * row.values[4] +
-                                    row.values[5] * row.values[5] + row.values[6] * row.values[6]);
-      if (!(norm > 1e-12)) {
+  };
+  while (count > 0) {
+    targets.clear();
+    for (std::size_t k = 0; k < count; ++k) {
+      const NumericRow& row = rows[k];
+      if (!row.ok()) {
+        slot[k] = kBadRow;
+        continue;
+      }
+      IkTarget target = IkTarget::position(Eigen::Vector3d(units.length_to_si(row.values[0]),
+                                                           units.length_to_si(row.values[1]),
+                                                           units.length_to_si(row.values[2])));
+      if (row.values.size() == 7) {
+        const double norm =
+            std::sqrt(row.values[3] * row.values[3] + row.values[4] * row.values[4] +
+                      row.values[5] * row.values[5] + row.values[6] * row.values[6]);
+        if (!(norm > 1e-12)) {
+          slot[k] = kZeroQuaternion;
+          continue;
+        }
+        Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+        T.translation() = target.T_root_tip.translation();
+        T.linear() = rotation_from_quaternion(row.values[3], row.values[4], row.values[5],
+                                              row.values[6], "");
+        target = IkTarget::pose(T);
+      }
+      slot[k] = targets.size();
+      targets.push_back(target);
+    }
+    results.resize(targets.size());
+    lines.resize(targets.size());
+    solver.solve(targets, results, options, seed_ptr);
+    parallel_for(targets.size(), options, {256, 1}, [&](std::size_t begin, std::size_t end, int) {
+      for (std::size_t t = begin; t < end; ++t) {
+        const IkResult& result = results[t];
+        std::string& line = lines[t];
+        line.clear();
+        const std::string_view status = to_string(result.status);
+        if (!result.ok()) {
+          line.append(status).append(empty_cells).append("\n");
+        } else if (!o.all) {
+          line.append(status);
+          joint_cells(result.solutions.front(), line);
+          line += '\n';
+        } else {
+          int index = 0;
+          for (const IkSolution& s : result.solutions) {
+            if (!s.valid) continue;
+            fmt::format_to(std::back_inserter(line), "{},{}", status, index++);
+            joint_cells(s, line);
+            line += '\n';
+          }
+        }
+      }
+    });
+    for (std::size_t k = 0; k < count; ++k) {
+      ++total;
+      if (slot[k] == kBadRow || slot[k] == kZeroQuaternion) {
         bad = true;
         ++counts["invalid_input"];
         print_line("invalid_input" + empty_cells);
-        note(fmt::format("{}: line {}: expected a non-zero quaternion qx, qy, qz, qw", input.name,
-                         row.line));
+        note(slot[k] == kBadRow
+                 ? fmt::format("{}: {}", input.name, rows[k].error)
+                 : fmt::format("{}: line {}: expected a non-zero quaternion qx, qy, qz, qw",
+                               input.name, rows[k].line));
         continue;
       }
-      target.pose = true;
-      target.T_root_tool.linear() = rotation_from_quaternion(row.values[3], row.values[4],
-                                                             row.values[5], row.values[6], "");
-    }
-    const IkResult result = solve(setup, target, seed);
-    const std::string status(to_string(result.status));
-    ++counts[status];
-    if (!result.ok()) {
-      if (result.status == IkStatus::invalid_input) bad = true; else failed = true;
-      print_line(status + empty_cells);
-      continue;
-    }
-    auto joint_cells = [&](const IkSolution& s) {
-      std::string cells;
-      for (int i = 0; i < model.dof(); ++i) {
-        cells += ',';
-        cells += csv_number(units.joint_from_si(dof_joint(model, i), s.q[i]));
+      const IkResult& result = results[slot[k]];
+      ++counts[std::string(to_string(result.status))];
+      if (!result.ok()) {
+        if (result.status == IkStatus::invalid_input) bad = true; else failed = true;
       }
-      return cells;
-    };
-    if (!o.all) {
-      print_line(status + joint_cells(result.solutions.front()));
-      continue;
+      std::fwrite(lines[slot[k]].data(), 1, lines[slot[k]].size(), stdout);
     }
-    int index = 0;
-    for (const IkSolution& s : result.solutions) {
-      if (!s.valid) continue;
-      print_line(fmt::format("{},{}{}", status, index++, joint_cells(s)));
-    }
+    progress.update(total);
+    if (count < rows.size()) break;
+    count = read_csv_block(reader, rows, input);
   }
+  progress.finish();
   if (bad || failed) {
     std::string summary;
-    for (const auto& [status, count] : counts) summary += fmt::format(", {} {}", count, status);
-    note(fmt::format("{}: {} row{}:{}", input.name, rows, rows == 1 ? "" : "s", summary.substr(1)));
+    for (const auto& [status, n] : counts) summary += fmt::format(", {} {}", n, status);
+    note(fmt::format("{}: {} row{}:{}", input.name, total, total == 1 ? "" : "s",
+                     summary.substr(1)));
   }
   return bad ? kExitBadInput : (failed ? kExitNoSolution : kExitOk);
 }
@@ -340,6 +388,7 @@ Subcommand add_ik_command(CLI::App& parent) {
                               "batch: one target per row from FILE ('-': stdin), CSV out (see "
                               "below)");
   csv->type_name("FILE");
+  add_threads_option(*app, o->threads);
   add_common_options(*app, o->common);
   csv->excludes(target);
   csv->excludes(app->get_option("--json"));
@@ -362,6 +411,7 @@ Subcommand add_ik_command(CLI::App& parent) {
       "gets status invalid_input and a message on stderr naming its line and column; a target\n"
       "without solution gets its status; both have empty joint cells and the batch goes on.\n"
       "Exit 2 if any row was bad, else 1 if any target had no solution, else 0.\n" +
+      batch_help_text() +
       help_footer());
   return {app, [o] { return run_ik(*o); }};
 }

@@ -65,12 +65,31 @@ Json json_number(double value) {
 
 void print_line(std::string_view text) { fmt::print("{}\n", text); }
 
+namespace {
+bool g_status_line_shown = false;  // a status line is on stderr (only the main thread writes it)
+}  // namespace
+
+void set_status_line(std::string_view text) {
+  fmt::print(stderr, "\r\033[Karmkin: {}", text);
+  std::fflush(stderr);
+  g_status_line_shown = true;
+}
+
+void clear_status_line() {
+  if (!g_status_line_shown) return;
+  fmt::print(stderr, "\r\033[K");
+  std::fflush(stderr);
+  g_status_line_shown = false;
+}
+
 void warn(std::string_view text) {
+  clear_status_line();
   std::fflush(stdout);
   fmt::print(stderr, "armkin: warning: {}\n", text);
 }
 
 void note(std::string_view text) {
+  clear_status_line();
   std::fflush(stdout);
   fmt::print(stderr, "armkin: {}\n", text);
 }

@@ -32,6 +32,11 @@ void print_line(std::string_view text);
 void warn(std::string_view text);
 /// Writes "armkin: <text>" to stderr.
 void note(std::string_view text);
+/// Shows "armkin: <text>" as a status line on stderr (a terminal), redrawn in place; warn() and
+/// note() clear it before they write.
+void set_status_line(std::string_view text);
+/// Erases the status line, if one is shown.
+void clear_status_line();
 
 /// Columns of text: the first column left-aligned, the others right-aligned unless told.
 class TextTable {

@@ -122,28 +122,11 @@ IkResult RobotSetup::solve_ik_pose(const Eigen::Isometry3d& T_root_tool,
   }
   // The RRP arm sets the position; its orientation follows. Keep the solutions that also match
   // the target orientation (within the numerical solver's default tolerance).
-  IkResult result = solve_ik(T_root_tool.translation(), seed);
-  if (!result.ok()) return result;
-  const double tolerance = NumericIkOptions{}.orientation_tolerance;
+  std::optional<Eigen::Vector3d> seed3;
+  if (seed) seed3 = Eigen::Vector3d((*seed)[0], (*seed)[1], (*seed)[2]);
   Data data(model);
-  for (IkSolution& s : result.solutions) {
-    forward_kinematics(model, data, s.q);
-    s.orientation_error = rotation_distance(
-        data.T_root_frame[static_cast<size_t>(tool_frame)].linear(), T_root_tool.linear());
-    s.valid = s.valid && s.orientation_error <= tolerance;
-  }
-  std::stable_sort(result.solutions.begin(), result.solutions.end(),
-                   [](const IkSolution& a, const IkSolution& b) { return a.valid && !b.valid; });
-  if (!result.solutions.front().valid) {
-    double closest = result.solutions.front().orientation_error;
-    for (const IkSolution& s : result.solutions) closest = std::min(closest, s.orientation_error);
-    result.status = IkStatus::unreachable;
-    result.message = fmt::format(
-        "the arm reaches the position but not the orientation: the closest solution is {:.6g} "
-        "deg off (this arm's orientation follows its position)",
-        closest * 180.0 / 3.14159265358979323846);
-  }
-  return result;
+  return rrp_pose_ik(*rrp_ik, model, data, tool_frame, T_root_tool, seed3,
+                     NumericIkOptions{}.orientation_tolerance);
 }
 
 namespace {

@@ -11,7 +11,8 @@
 # $build/artifacts/NAME/crash-* (or timeout-*, oom-*): copy it into tests/fuzz_regressions/NAME/
 # once fixed, where the test suite replays it. Exit status 1 when any target found something.
 # Needs clang-14 and libclang-rt-14-dev (Debian). Build folder: $ARMKIN_FUZZ_BUILD_DIR or
-# build-fuzz. Extra libFuzzer flags: $ARMKIN_FUZZ_FLAGS.
+# build-fuzz. Extra libFuzzer flags: $ARMKIN_FUZZ_FLAGS. ARMKIN_FUZZ_SKIP_BUILD=1 runs the programs
+# already built there as they are (a long run on a tree that others keep editing).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -39,9 +40,15 @@ if ! command -v "$cxx" >/dev/null; then
   exit 2
 fi
 build=${ARMKIN_FUZZ_BUILD_DIR:-build-fuzz}
-cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DARMKIN_BUILD_FUZZ=ON -DARMKIN_BUILD_TESTS=OFF -DARMKIN_BUILD_PYTHON=OFF >/dev/null
-cmake --build "$build" -j"$(nproc)" --target "${targets[@]/#/fuzz_}"
+if [ "${ARMKIN_FUZZ_SKIP_BUILD:-0}" = 1 ]; then
+  for t in "${targets[@]}"; do
+    [ -x "$build/fuzz/fuzz_$t" ] || { echo "fuzz.sh: $build/fuzz/fuzz_$t not built" >&2; exit 2; }
+  done
+else
+  cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DARMKIN_BUILD_FUZZ=ON -DARMKIN_BUILD_TESTS=OFF -DARMKIN_BUILD_PYTHON=OFF >/dev/null
+  cmake --build "$build" -j"$(nproc)" --target "${targets[@]/#/fuzz_}"
+fi
 [ "$seconds" -eq 0 ] && exit 0
 
 # Symbolized reports; stop at the first error; leaks count.

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs what armkin needs and is missing: Debian packages, then the viewer's npm packages.
+# Installs what armkin needs and is missing: Debian packages (clang-14 and libclang-rt-14-dev for
+# the libFuzzer targets of scripts/fuzz.sh), then the viewer's npm packages.
 # Usage: scripts/setup.sh [EXTRA_PACKAGE...]   (as root, or with sudo available)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,6 +13,7 @@ packages=(
   liborocos-kdl-dev libkdl-parser-dev
   python3 python3-dev pybind11-dev python3-numpy python3-pytest
   chromium fonts-liberation
+  clang-14 libclang-rt-14-dev
 )
 packages+=("$@")
 

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "armkin/error.hpp"
+#include "detail/kinematic_plan.hpp"
 
 namespace armkin {
 
@@ -17,28 +18,47 @@ void frame_jacobian(const Model& model, const Data& data, int frame, JacobianFra
                             J.cols()));
   }
   J.setZero();
-  const auto& joints = model.joints();
-  const Eigen::Vector3d p_root_frame = data.T_root_frame[static_cast<size_t>(frame)].translation();
-  // Walk from the frame up to the root; only the joints on that path move the frame.
-  for (int f = frame; model.frames()[static_cast<size_t>(f)].parent_joint >= 0;
-       f = model.frames()[static_cast<size_t>(f)].parent_frame) {
-    const Joint& joint = joints[static_cast<size_t>(model.frames()[static_cast<size_t>(f)].parent_joint)];
-    if (!joint.moves()) continue;
-    int column = joint.q_index;
-    double gain = 1.0;
-    if (joint.mimic) {
-      column = joints[static_cast<size_t>(joint.mimic->source_joint)].q_index;
-      gain = joint.mimic->multiplier;
-    }
-    // The child frame's origin lies on the joint axis, and the axis is fixed in both frames.
-    const Eigen::Isometry3d& T_root_child = data.T_root_frame[static_cast<size_t>(f)];
-    const Eigen::Vector3d axis_root = T_root_child.linear() * joint.axis;
-    if (joint.type == JointType::prismatic) {
-      J.col(column).head<3>() += gain * axis_root;
+  const std::vector<detail::JointStep>& steps = model.plan().steps;
+  const double* p_root_frame = data.T_root_frame[static_cast<size_t>(frame)].matrix().data() + 12;
+  const double px = p_root_frame[0], py = p_root_frame[1], pz = p_root_frame[2];
+  double* J0 = J.data();
+  const Eigen::Index stride = J.outerStride();
+  // Walk from the frame up to the root; only the joints on that path move the frame. The joint
+  // of frame f > 0 is joint f - 1, and its child frame's origin lies on its axis.
+  for (int f = frame; f > 0;) {
+    const detail::JointStep& step = steps[static_cast<size_t>(f - 1)];
+    const int child = f;
+    f = step.parent_frame;
+    if (step.kind == detail::StepKind::fixed) continue;
+    const double* T = data.T_root_frame[static_cast<size_t>(child)].matrix().data();
+    double wx, wy, wz;  // the axis in root axes
+    if (step.axis_index >= 0) {
+      const double* column = T + 4 * step.axis_index;
+      wx = step.axis_sign * column[0];
+      wy = step.axis_sign * column[1];
+      wz = step.axis_sign * column[2];
     } else {
-      J.col(column).head<3>() += gain * axis_root.cross(p_root_frame - T_root_child.translation());
-      J.col(column).tail<3>() += gain * axis_root;
+      const double ax = step.axis[0], ay = step.axis[1], az = step.axis[2];
+      wx = T[0] * ax + T[4] * ay + T[8] * az;
+      wy = T[1] * ax + T[5] * ay + T[9] * az;
+      wz = T[2] * ax + T[6] * ay + T[10] * az;
     }
+    const double g = step.gain;
+    double* column = J0 + stride * step.q_index;
+    if (step.kind == detail::StepKind::slide) {
+      column[0] += g * wx;
+      column[1] += g * wy;
+      column[2] += g * wz;
+      continue;
+    }
+    const double rx = px - T[12], ry = py - T[13], rz = pz - T[14];
+    const double vx = wy * rz - wz * ry, vy = wz * rx - wx * rz, vz = wx * ry - wy * rx;
+    column[0] += g * vx;
+    column[1] += g * vy;
+    column[2] += g * vz;
+    column[3] += g * wx;
+    column[4] += g * wy;
+    column[5] += g * wz;
   }
   if (expressed_in == JacobianFrame::local) {
     const Eigen::Matrix3d R_frame_root =

@@ -6,6 +6,8 @@
 
 #include "armkin/error.hpp"
 #include "detail/axis_rotation.hpp"
+#include "detail/kinematic_plan.hpp"
+#include "detail/lanes.hpp"
 #include "detail/sincos.hpp"
 
 namespace armkin {
@@ -26,67 +28,151 @@ void check_configuration(const Model& model, const Eigen::Ref<const Eigen::Vecto
 
 namespace {
 
-/// R <- R * Rot(axis, angle) for a unit axis, given sin and cos of the angle.
-void rotate_about(Eigen::Matrix3d& R, const Joint& joint, double s, double c) {
-  if (joint.axis_index >= 0) {
-    // Rotation about a coordinate axis mixes only the two other columns.
-    const int a = (joint.axis_index + 1) % 3;
-    const int b = (joint.axis_index + 2) % 3;
-    if (joint.axis[joint.axis_index] < 0.0) s = -s;
-    const Eigen::Vector3d col_a = R.col(a);
-    R.col(a) = c * col_a + s * R.col(b);
-    R.col(b) = c * R.col(b) - s * col_a;
-    return;
+using detail::Lane4;
+using detail::load4;
+using detail::store4;
+
+/// A 4 x 4 homogeneous transform as its four columns (the last row is 0 0 0 1).
+struct Columns {
+  Lane4 c[4];
+};
+
+[[gnu::always_inline]] inline Columns load_columns(const double* M) {
+  return {{load4(M), load4(M + 4), load4(M + 8), load4(M + 12)}};
+}
+
+[[gnu::always_inline]] inline void store_columns(const Columns& T, double* M) {
+  for (int k = 0; k < 4; ++k) store4(M + 4 * k, T.c[k]);
+}
+
+/// P * O for transforms with last row (0 0 0 1), O column-major in memory: 12 column products
+/// (3 when O is a translation); the last row stays exactly (0 0 0 1).
+[[gnu::always_inline]] inline Columns compose(const Columns& P, const double* O,
+                                              bool translation_only = false) {
+  Columns T = P;
+  if (!translation_only) {
+    for (int j = 0; j < 3; ++j) {
+      T.c[j] = P.c[0] * O[4 * j] + P.c[1] * O[4 * j + 1] + P.c[2] * O[4 * j + 2];
+    }
   }
-  R = R * detail::axis_rotation(joint.axis, s, c);
+  T.c[3] = P.c[0] * O[12] + P.c[1] * O[13] + P.c[2] * O[14] + P.c[3];
+  return T;
+}
+
+/// P * L with L in registers: as compose, for a placement computed just before.
+[[gnu::always_inline]] inline Columns compose(const Columns& P, const Columns& L) {
+  Columns T;
+  for (int j = 0; j < 4; ++j) T.c[j] = P.c[0] * L.c[j][0] + P.c[1] * L.c[j][1] + P.c[2] * L.c[j][2];
+  T.c[3] += P.c[3];
+  return T;
+}
+
+using detail::JointStep;
+using detail::StepKind;
+
+/// M <- M * Rot(axis, angle) for a coordinate axis: the two other columns mixed.
+[[gnu::always_inline]] inline void rotate_columns(Columns& M, const JointStep& step, double s,
+                                                  double c) {
+  s *= step.axis_sign;
+  const Lane4 col_a = M.c[step.col_a], col_b = M.c[step.col_b];
+  M.c[step.col_a] = c * col_a + s * col_b;
+  M.c[step.col_b] = c * col_b - s * col_a;
+}
+
+/// Pose of a joint's child frame from the pose P of its parent: P * origin * motion(value).
+[[gnu::always_inline]] inline Columns child_pose(const Columns& P, const JointStep& step,
+                                                 double value, double s, double c) {
+  switch (step.kind) {
+    case StepKind::turn_translated: {
+      // The common case, P * Trans(p) * Rot(axis): two columns of P mixed, one product for p.
+      Columns T = compose(P, step.origin, true);
+      rotate_columns(T, step, s, c);
+      return T;
+    }
+    case StepKind::turn_placed: {
+      // P * (origin * Rot(axis)): the rotation is applied to the origin first, off the chain
+      // of products from the root to the tip, which then holds one product per joint.
+      Columns L = load_columns(step.origin);
+      rotate_columns(L, step, s, c);
+      return compose(P, L);
+    }
+    case StepKind::turn_general: {
+      alignas(32) double L[16];
+      Eigen::Map<Eigen::Matrix4d> local(L);
+      const Eigen::Map<const Eigen::Matrix4d> origin(step.origin);
+      const Eigen::Vector3d axis(step.axis[0], step.axis[1], step.axis[2]);
+      local.topLeftCorner<3, 3>() =
+          origin.topLeftCorner<3, 3>() * detail::axis_rotation(axis, s, c);
+      local.col(3) = origin.col(3);
+      return compose(P, L);
+    }
+    case StepKind::slide: {
+      Columns L = load_columns(step.origin);
+      L.c[3] += L.c[0] * (step.axis[0] * value) + L.c[1] * (step.axis[1] * value) +
+                L.c[2] * (step.axis[2] * value);
+      return compose(P, L);
+    }
+    case StepKind::fixed:
+      break;
+  }
+  return compose(P, step.origin);
+}
+
+/// The poses of every joint's child frame, root first, from the joint values and their sines
+/// and cosines. The pose just computed stays in registers for the next joint of a chain.
+[[gnu::always_inline]] inline void propagate(const std::vector<JointStep>& steps, const double* values,
+                            const double* sin, const double* cos, Data& data) {
+  const int n = static_cast<int>(steps.size());
+  int in_registers = -1;  // the frame whose pose P holds
+  Columns P;
+  for (int j = 0; j < n; ++j) {
+    const JointStep& step = steps[static_cast<size_t>(j)];
+    if (step.parent_frame != in_registers) {
+      P = load_columns(data.T_root_frame[static_cast<size_t>(step.parent_frame)].matrix().data());
+    }
+    P = child_pose(P, step, values[j], sin[j], cos[j]);
+    store_columns(P, data.T_root_frame[static_cast<size_t>(step.child_frame)].matrix().data());
+    in_registers = step.child_frame;
+  }
 }
 
 }  // namespace
 
-void forward_kinematics(const Model& model, Data& data,
-                        const Eigen::Ref<const Eigen::VectorXd>& q) {
-  check_configuration(model, q);
-  const auto& joints = model.joints();
-  const int n = static_cast<int>(joints.size());
+// One clone per vector unit (ARMKIN_CLONES), with the sines and cosines and the products inlined.
+ARMKIN_CLONES void forward_kinematics(const Model& model, Data& data,
+                                      const Eigen::Ref<const Eigen::VectorXd>& q) {
+  const std::vector<JointStep>& steps = model.plan().steps;
+  const int n = static_cast<int>(steps.size());
+  if (q.size() != model.dof()) check_configuration(model, q);  // throws
+  // Joint values, with a test for non-finite entries of q on the way (the message comes from
+  // check_configuration). Chains of up to kStack joints keep the angles, sines and cosines on
+  // the stack, zero-padded to whole vectors of 8.
+  constexpr int kStack = 16;
+  alignas(64) double stack_angles[kStack] = {}, stack_sin[kStack], stack_cos[kStack];
+  const bool on_stack = n <= kStack;
   double* values = data.joint_values.data();
+  double* angles = on_stack ? stack_angles : values;
+  double* sin = on_stack ? stack_sin : data.joint_sin.data();
+  double* cos = on_stack ? stack_cos : data.joint_cos.data();
+  double nan_probe = 0.0;  // becomes NaN when a value of q is not finite
   for (int j = 0; j < n; ++j) {
-    const Joint& joint = joints[static_cast<size_t>(j)];
+    const JointStep& step = steps[static_cast<size_t>(j)];
     double value = 0.0;
-    if (joint.q_index >= 0) {
-      value = q[joint.q_index];
-    } else if (joint.mimic) {
-      const Joint& source = joints[static_cast<size_t>(joint.mimic->source_joint)];
-      value = joint.mimic->multiplier * q[source.q_index] + joint.mimic->offset;
+    if (step.q_index >= 0) {
+      value = q[step.q_index];
+      nan_probe += value * 0.0;
+      if (step.mimic) value = step.gain * value + step.offset;
     }
     values[j] = value;
+    angles[j] = value;
   }
-  detail::sincos_batch(values, data.joint_sin.data(), data.joint_cos.data(), n);
-
-  for (int j = 0; j < n; ++j) {
-    const Joint& joint = joints[static_cast<size_t>(j)];
-    const Eigen::Isometry3d& T_parent = data.T_root_frame[static_cast<size_t>(joint.parent_frame)];
-    Eigen::Isometry3d& T = data.T_root_frame[static_cast<size_t>(joint.child_frame)];
-    if (joint.origin_is_translation) {
-      T.translation() = T_parent.translation() + T_parent.linear() * joint.origin.translation();
-      T.linear() = T_parent.linear();
-    } else {
-      T = T_parent * joint.origin;
-    }
-    switch (joint.type) {
-      case JointType::revolute:
-      case JointType::continuous: {
-        Eigen::Matrix3d R = T.linear();
-        rotate_about(R, joint, data.joint_sin[j], data.joint_cos[j]);
-        T.linear() = R;
-        break;
-      }
-      case JointType::prismatic:
-        T.translation() += T.linear() * (joint.axis * values[j]);
-        break;
-      case JointType::fixed:
-        break;
-    }
+  if (nan_probe != 0.0) check_configuration(model, q);  // throws
+  if (on_stack) {
+    for (int j = 0; j < n; j += 8) detail::sincos_batch(angles + j, sin + j, cos + j, 8);
+  } else {
+    detail::sincos_batch(angles, sin, cos, n);
   }
+  propagate(steps, values, sin, cos, data);
 }
 
 Eigen::Isometry3d relative_pose(const Data& data, int from, int to) {

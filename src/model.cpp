@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "armkin/error.hpp"
+#include "detail/kinematic_plan.hpp"
 
 namespace armkin {
 
@@ -184,7 +185,14 @@ Model ModelBuilder::build() && {
       model_.dof_joints_.push_back(static_cast<int>(j));
     }
   }
+  model_.plan_ = std::make_shared<const detail::KinematicPlan>(detail::make_kinematic_plan(model_));
   return std::move(model_);
 }
+
+namespace {
+const detail::KinematicPlan kEmptyPlan;  // a default-constructed Model has no joints
+}
+
+const detail::KinematicPlan& Model::plan() const { return plan_ ? *plan_ : kEmptyPlan; }
 
 }  // namespace armkin

@@ -113,6 +113,22 @@ TEST(DhFile, ErrorsNameTheSourceLineAndField) {
       {"convention,standard\nangle_unit,deg\njoint,type,a,alpha,d,theta,lower,upper\n"
        "j,R,0,0,0,0,-1,1\nj,R,0,0,0,0,-1,1\n",
        "t.dh:5: column 'joint': 'j' is used by an earlier row"},
+      // Names that only collide once make_dh_model names the joints (a fuzz find): an empty cell
+      // is joint<row>, a standard row adds <name>_a_alpha, the tool joint is tool_joint.
+      {"convention,standard\nangle_unit,deg\njoint,type,a,alpha,d,theta,lower,upper\n"
+       "joint2,R,0,0,0,0,-1,1\n,R,0,0,0,0,-1,1\n",
+       "t.dh:5: column 'joint': the default name 'joint2' of this row (its joint cell is empty) is "
+       "used by an earlier row"},
+      {"convention,modified\nangle_unit,deg\njoint,type,a,alpha,d,theta,lower,upper\n"
+       ",R,0,0,0,0,-1,1\njoint1,R,0,0,0,0,-1,1\n",
+       "t.dh:5: column 'joint': 'joint1' is the default name of row 1, whose joint cell is empty"},
+      {"convention,standard\nangle_unit,deg\njoint,type,a,alpha,d,theta,lower,upper\n"
+       "s,R,0,0,0,0,-1,1\ns_a_alpha,R,0,0,0,0,-1,1\n",
+       "t.dh:5: column 'joint': 's_a_alpha' is the fixed joint that the standard convention adds "
+       "after row 1 ('s')"},
+      {"convention,modified\nangle_unit,deg\njoint,type,a,alpha,d,theta,lower,upper\n"
+       "tool_joint,R,0,0,0,0,-1,1\n",
+       "t.dh:4: column 'joint': 'tool_joint' is reserved for the tool's fixed joint"},
       {"convention,standard\nangle_unit,deg\n", "missing the header line"},
       {head, "t.dh:3: the table has no rows"},
   };

@@ -21,25 +21,7 @@
 #include "armkin/robots/planar.hpp"
 #include "robot_catalog.hpp"
 
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-#define ARMKIN_SANITIZED 1
-#endif
-#endif
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && \
-    !defined(ARMKIN_SANITIZED)
-// Counts the allocations of the calling thread: malloc is interposed and forwards to glibc's own
-// (every C++ and Eigen allocation of this process ends there). Sanitizer builds skip this.
-extern "C" void* __libc_malloc(size_t size);
-namespace {
-thread_local long t_malloc_calls = 0;
-}
-extern "C" void* malloc(size_t size) noexcept {
-  ++t_malloc_calls;
-  return __libc_malloc(size);
-}
-#define ARMKIN_COUNTS_ALLOCATIONS 1
-#endif
+#include "alloc_counter.hpp"
 
 namespace armkin {
 namespace {
@@ -455,8 +437,8 @@ TEST(NumericIk, SeedIsTheFirstStart) {
   EXPECT_NEAR((r.solutions.front().q - q).norm(), 0.0, 1e-12);
 }
 
-#if defined(ARMKIN_COUNTS_ALLOCATIONS)
 TEST(NumericIk, IterationsDoNotAllocate) {
+  if (!testing::counts_allocations()) GTEST_SKIP() << "allocations are not counted in this build";
   // The same out-of-reach target with 20 and 2000 iterations: the allocation count of a solve
   // does not grow with its iterations. Both the 6/7 and the dynamic-size kernels.
   for (const Model& model : {ur5_five_dof(), panda_mdh()}) {
@@ -476,9 +458,9 @@ TEST(NumericIk, IterationsDoNotAllocate) {
       NumericIkOptions o = test_options();
       o.max_iterations = budgets[k];
       NumericIk ik(model, model.tool_frame(), o);
-      const long before = t_malloc_calls;
+      const long before = testing::thread_allocations();
       const IkResult r = ik.solve(target);
-      counts[k] = t_malloc_calls - before;
+      counts[k] = testing::thread_allocations() - before;
       iterations[k] = r.iterations;
       EXPECT_EQ(r.status, IkStatus::not_converged) << model.name();
     }
@@ -486,7 +468,6 @@ TEST(NumericIk, IterationsDoNotAllocate) {
     EXPECT_EQ(counts[0], counts[1]) << model.name();
   }
 }
-#endif
 
 }  // namespace
 }  // namespace armkin

@@ -361,7 +361,12 @@ TEST(RrpBatch, AgreesWithScalarSolveEverywhere) {
       EXPECT_EQ(q, Eigen::Vector3d::Zero());
       continue;
     }
-    EXPECT_EQ(q, Eigen::Vector3d(r.solutions.front().q));
+    // The vectorised fast path: within 1e-12 of solve()'s std::atan2 / std::hypot values
+    // (angles relative to themselves, d to the reach); tests/test_rrp_batch.cpp has the rest.
+    const Eigen::Vector3d s = r.solutions.front().q;
+    EXPECT_LE(std::abs(q[0] - s[0]), 1e-12 * std::abs(s[0])) << i;
+    EXPECT_LE(std::abs(q[1] - s[1]), 1e-12 * std::abs(s[1])) << i;
+    EXPECT_LE(std::abs(q[2] - s[2]), 1e-12 * std::abs(p.L2 + s[2])) << i;
     if (r.ok()) {
       ++solved;
       EXPECT_LT(std::hypot(fx[i] - x[i], fy[i] - y[i], fz[i] - z[i]), 1e-12);

@@ -90,7 +90,11 @@ void fuzz_rrp_ik(const std::uint8_t* data, std::size_t size) {
     check_rrp_result(*ik, result, target);
   }
 
-  // The batch gives the first solution of solve() and its status, bit for bit.
+  // The batch gives the status of solve() and its first solution: bit for bit where the batch
+  // falls back to solve(), within 1e-12 on its vectorised fast path (src/ik/rrp_batch_kernels.cpp:
+  // its atan2 and hypot are not std's; angles relative to themselves, d relative to the reach,
+  // as RrpBatch.AgreesWithScalarSolveEverywhere checks).
+  auto close = [](double a, double b, double scale) { return std::abs(a - b) <= 1e-12 * scale; };
   std::vector<double> t1(n), t2(n), d(n);
   std::vector<IkStatus> status(n);
   rrp_ik_batch(*ik, Columns3{x, y, z}, MutableColumns3{t1, t2, d}, status);
@@ -105,10 +109,11 @@ void fuzz_rrp_ik(const std::uint8_t* data, std::size_t size) {
     if (r.solutions.empty()) {
       expect(q.isZero(0.0), where + ": joints not 0 without a solution");
     } else {
-      expect(q == r.solutions.front().q,
+      const Eigen::Vector3d sq = r.solutions.front().q;
+      expect(close(q[0], sq[0], std::abs(sq[0])) && close(q[1], sq[1], std::abs(sq[1])) &&
+                 close(q[2], sq[2], std::abs(p.L2 + sq[2])),
              fmt::format("{}: batch q ({}, {}, {}) differs from solve ({}, {}, {})", where, q[0],
-                         q[1], q[2], r.solutions.front().q[0], r.solutions.front().q[1],
-                         r.solutions.front().q[2]));
+                         q[1], q[2], sq[0], sq[1], sq[2]));
     }
   }
 }

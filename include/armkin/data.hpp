@@ -15,7 +15,8 @@ struct Data {
   std::vector<Eigen::Isometry3d> T_root_frame;
   /// Value of every joint (rad or m), mimic joints included, fixed joints 0.
   Eigen::VectorXd joint_values;
-  /// Scratch: sin and cos of every joint value.
+  /// Scratch of forward_kinematics for models of more than 16 joints (smaller ones keep theirs
+  /// on the stack): sin and cos of every joint value.
   Eigen::VectorXd joint_sin, joint_cos;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // Model: the immutable description of a robot as a tree of frames joined by joints.
 #include <Eigen/Geometry>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -57,6 +58,10 @@ struct Parameter {
 /// Immutable robot description: frames and joints in topological order (parent before child).
 /// Build it with ModelBuilder. Configuration vectors q hold one value per degree of freedom
 /// (non-fixed, non-mimic joints) in joint order, in rad (revolute, continuous) and m (prismatic).
+namespace detail {
+struct KinematicPlan;
+}
+
 class Model {
  public:
   const std::string& name() const { return name_; }
@@ -83,8 +88,12 @@ class Model {
   Eigen::VectorXd lower_limits() const;
   Eigen::VectorXd upper_limits() const;
 
+  /// Internal: the joints flattened for the kinematics algorithms (built with the model).
+  const detail::KinematicPlan& plan() const;
+
  private:
   friend class ModelBuilder;
+  std::shared_ptr<const detail::KinematicPlan> plan_;
   std::string name_;
   std::vector<Frame> frames_;
   std::vector<Joint> joints_;

@@ -21,6 +21,10 @@ struct ConstRows {
   double operator()(std::ptrdiff_t i, std::ptrdiff_t j) const {
     return data[i * row_stride + j * col_stride];
   }
+  /// Rows [begin, begin + n).
+  ConstRows slice(std::ptrdiff_t begin, std::ptrdiff_t n) const {
+    return {data + begin * row_stride, n, cols, row_stride, col_stride};
+  }
 };
 
 /// Writable view of a C-contiguous (rows, cols) array of doubles.
@@ -30,6 +34,8 @@ struct Rows {
   std::ptrdiff_t cols = 0;
 
   double& operator()(std::ptrdiff_t i, std::ptrdiff_t j) const { return data[i * cols + j]; }
+  /// Rows [begin, begin + n).
+  Rows slice(std::ptrdiff_t begin, std::ptrdiff_t n) const { return {data + begin * cols, n, cols}; }
 };
 
 /// True when m is a finite rigid transform: orthonormal rotation with determinant +1 and last row

@@ -21,7 +21,20 @@ Robot make_robot(const Model& model, py::handle tool, py::object options) {
   return Robot(model, tool_frame, options.cast<NumericIkOptions>());
 }
 
-py::array_t<double> fk_batch(const Robot& robot, py::handle q, py::handle frame, bool pose) {
+/// BatchOptions for a threads= argument (0: every core), checked while the GIL is held.
+BatchOptions threads_arg(int threads, const char* what) {
+  if (threads < 0) {
+    throw Error(fmt::format("{}: expected threads >= 0 (0: every core, 1: this thread), got {}",
+                            what, threads));
+  }
+  BatchOptions options;
+  options.threads = threads;
+  return options;
+}
+
+py::array_t<double> fk_batch(const Robot& robot, py::handle q, py::handle frame, bool pose,
+                             int threads) {
+  const BatchOptions options = threads_arg(threads, "Robot.fk_batch");
   const int dof = robot.model().dof();
   const RealArray a = real_array(q, "Robot.fk_batch q");
   require_shape(a, {-1, dof}, fmt::format("(N, {})", dof), "Robot.fk_batch q");
@@ -32,13 +45,14 @@ py::array_t<double> fk_batch(const Robot& robot, py::handle q, py::handle frame,
   const ConstRows in = const_rows(a);
   {
     py::gil_scoped_release release;
-    robot.fk_rows(in, f, rows);
+    robot.fk_rows(in, f, rows, options);
   }
   return out;
 }
 
-py::tuple ik_batch(const Robot& robot, py::handle targets, py::handle seed) {
+py::tuple ik_batch(const Robot& robot, py::handle targets, py::handle seed, int threads) {
   constexpr std::string_view what = "Robot.ik_batch targets";
+  const BatchOptions options = threads_arg(threads, "Robot.ik_batch");
   const int dof = robot.model().dof();
   RealArray a = real_array(targets, what);
   const bool positions = a.ndim() == 2 && a.shape(1) == 3;
@@ -74,7 +88,7 @@ py::tuple ik_batch(const Robot& robot, py::handle targets, py::handle seed) {
   std::int8_t* codes = status.mutable_data();
   {
     py::gil_scoped_release release;
-    robot.ik_rows(in, seed_rows ? &*seed_rows : nullptr, out, codes);
+    robot.ik_rows(in, seed_rows ? &*seed_rows : nullptr, out, codes, options);
   }
   return py::make_tuple(q, status);
 }
@@ -146,9 +160,10 @@ void bind_robot(py::module_& m) {
           py::arg("q"), py::arg("frame") = py::none(), py::arg("relative_to") = py::none(),
           "Pose of `frame` (the tool by default) in `relative_to` (the root by default) at q")
       .def("fk_batch", &fk_batch, py::arg("q"), py::arg("frame") = py::none(),
-           py::arg("pose") = false,
+           py::arg("pose") = false, py::arg("threads") = 0,
            "(N, 3) positions (m) of `frame` for (N, dof) configurations; (N, 4, 4) poses with "
-           "pose=True")
+           "pose=True. threads: worker threads (0: every core, 1: this thread), the GIL released; "
+           "the same result for any count")
       .def(
           "jacobian",
           [](Robot& r, py::handle q, py::handle frame, bool local) {
@@ -181,8 +196,10 @@ void bind_robot(py::module_& m) {
           "IK of the tool for a (3,) position or a (4, 4) / Pose / IkTarget; every solution with "
           "all=True, else the preferred one")
       .def("ik_batch", &ik_batch, py::arg("targets"), py::arg("seed") = py::none(),
+           py::arg("threads") = 0,
            "(q (N, dof), status (N,) int8 IkStatus codes) for (N, 3) positions or (N, 4, 4) "
-           "poses; q 0 where no solution was found")
+           "poses; q 0 where no solution was found. threads: worker threads (0: every core, 1: "
+           "this thread), the GIL released; the same result for any count")
       .def(
           "within_limits",
           [](const Robot& r, py::handle q, double tolerance) {

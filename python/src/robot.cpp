@@ -13,6 +13,10 @@ namespace armkin::python {
 
 namespace {
 
+/// Rows per worker of the RRP closed forms (as the threaded rrp_*_batch), starting at multiples
+/// of the 256-point blocks of batch.cpp.
+constexpr ParallelGrain kRrpGrain{8192, 256};
+
 /// Writes the preferred solution of `result` (or zeros) into row i of q.
 void store(const IkResult& result, std::ptrdiff_t i, const Rows& q) {
   for (std::ptrdiff_t j = 0; j < q.cols; ++j) {
@@ -93,7 +97,8 @@ IkResult Robot::ik(const IkTarget& target, const std::optional<Eigen::VectorXd>&
   return result;
 }
 
-void Robot::fk_rows(const ConstRows& q, int frame, const Rows& out) const {
+void Robot::fk_rows(const ConstRows& q, int frame, const Rows& out,
+                    const BatchOptions& options) const {
   Eigen::VectorXd qi(model_.dof());
   for (std::ptrdiff_t i = 0; i < q.rows; ++i) {
     for (std::ptrdiff_t j = 0; j < q.cols; ++j) qi[j] = q(i, j);
@@ -102,71 +107,83 @@ void Robot::fk_rows(const ConstRows& q, int frame, const Rows& out) const {
                               fmt::join(qi.data(), qi.data() + qi.size(), ", ")));
     }
   }
+  const std::size_t n = static_cast<std::size_t>(q.rows);
   // Tool positions of the canonical RRP arm: the closed form of rrp_fk_batch.
   if (rrp_ && rrp_->canonical() && frame == tool_frame_ && out.cols == 3) {
-    rrp_fk_rows(rrp_->parameters(), q, out);
+    parallel_for(n, options, kRrpGrain, [&](std::size_t begin, std::size_t end, int) {
+      const auto b = static_cast<std::ptrdiff_t>(begin), m = static_cast<std::ptrdiff_t>(end - begin);
+      rrp_fk_rows(rrp_->parameters(), q.slice(b, m), out.slice(b, m));
+    });
     return;
   }
-  Data data(model_);
-  for (std::ptrdiff_t i = 0; i < q.rows; ++i) {
-    for (std::ptrdiff_t j = 0; j < q.cols; ++j) qi[j] = q(i, j);
-    forward_kinematics(model_, data, qi);
-    const Eigen::Isometry3d& T = data.T_root_frame[static_cast<size_t>(frame)];
-    if (out.cols == 3) {
-      for (int k = 0; k < 3; ++k) out(i, k) = T.translation()[k];
-    } else {
-      for (int r = 0; r < 4; ++r) {
-        for (int c = 0; c < 4; ++c) out(i, 4 * r + c) = T.matrix()(r, c);
+  parallel_for(n, options, {256, 1}, [&](std::size_t begin, std::size_t end, int) {
+    Data data(model_);
+    Eigen::VectorXd qk(model_.dof());
+    for (auto i = static_cast<std::ptrdiff_t>(begin); i < static_cast<std::ptrdiff_t>(end); ++i) {
+      for (std::ptrdiff_t j = 0; j < q.cols; ++j) qk[j] = q(i, j);
+      forward_kinematics(model_, data, qk);
+      const Eigen::Isometry3d& T = data.T_root_frame[static_cast<size_t>(frame)];
+      if (out.cols == 3) {
+        for (int k = 0; k < 3; ++k) out(i, k) = T.translation()[k];
+      } else {
+        for (int r = 0; r < 4; ++r) {
+          for (int c = 0; c < 4; ++c) out(i, 4 * r + c) = T.matrix()(r, c);
+        }
       }
     }
-  }
+  });
 }
 
 void Robot::ik_rows(const ConstRows& targets, const ConstRows* seeds, const Rows& q,
-                    std::int8_t* status) const {
+                    std::int8_t* status, const BatchOptions& options) const {
   const bool positions = targets.cols == 3;
+  const std::size_t n = static_cast<std::size_t>(targets.rows);
   if (positions && rrp_ && seeds == nullptr) {
-    rrp_ik_rows(*rrp_, targets, q, status);
+    parallel_for(n, options, kRrpGrain, [&](std::size_t begin, std::size_t end, int) {
+      const auto b = static_cast<std::ptrdiff_t>(begin), m = static_cast<std::ptrdiff_t>(end - begin);
+      rrp_ik_rows(*rrp_, targets.slice(b, m), q.slice(b, m), status + b);
+    });
     return;
   }
-  // This call's own solver: ik_rows runs without the GIL, next to other calls on this robot.
-  std::unique_ptr<NumericIk> solver;
-  if (!(positions && rrp_)) {
-    require_numeric();
-    solver = std::make_unique<NumericIk>(model_, tool_frame_, options_);
-  }
-  Eigen::VectorXd seed(model_.dof());
-  for (std::ptrdiff_t i = 0; i < targets.rows; ++i) {
-    if (seeds != nullptr) {
-      const std::ptrdiff_t row = seeds->rows == 1 ? 0 : i;
-      for (std::ptrdiff_t j = 0; j < seeds->cols; ++j) seed[j] = (*seeds)(row, j);
-    }
-    const Eigen::VectorXd* seed_ptr = seeds != nullptr ? &seed : nullptr;
-    IkResult result;
-    if (positions) {
-      const Eigen::Vector3d p(targets(i, 0), targets(i, 1), targets(i, 2));
-      if (rrp_) {
-        result = rrp_->solve(p, seed_ptr ? std::optional<Eigen::Vector3d>(seed) : std::nullopt);
+  if (!(positions && rrp_)) require_numeric();
+  // Each worker its own solver: ik_rows runs without the GIL, next to other calls on this robot.
+  const ParallelGrain grain = positions && rrp_ ? ParallelGrain{512, 1} : ParallelGrain{8, 1};
+  parallel_for(n, options, grain, [&](std::size_t begin, std::size_t end, int) {
+    std::unique_ptr<NumericIk> solver;
+    if (!(positions && rrp_)) solver = std::make_unique<NumericIk>(model_, tool_frame_, options_);
+    Eigen::VectorXd seed(model_.dof());
+    for (auto i = static_cast<std::ptrdiff_t>(begin); i < static_cast<std::ptrdiff_t>(end); ++i) {
+      if (seeds != nullptr) {
+        const std::ptrdiff_t row = seeds->rows == 1 ? 0 : i;
+        for (std::ptrdiff_t j = 0; j < seeds->cols; ++j) seed[j] = (*seeds)(row, j);
+      }
+      const Eigen::VectorXd* seed_ptr = seeds != nullptr ? &seed : nullptr;
+      IkResult result;
+      if (positions) {
+        const Eigen::Vector3d p(targets(i, 0), targets(i, 1), targets(i, 2));
+        if (rrp_) {
+          result = rrp_->solve(p, seed_ptr ? std::optional<Eigen::Vector3d>(seed) : std::nullopt);
+        } else {
+          result = solver->solve(IkTarget::position(p), seed_ptr);
+        }
       } else {
-        result = solver->solve(IkTarget::position(p), seed_ptr);
+        Eigen::Matrix4d m;
+        for (int r = 0; r < 4; ++r) {
+          for (int c = 0; c < 4; ++c) m(r, c) = targets(i, 4 * r + c);
+        }
+        if (!is_rigid_transform(m)) {
+          status[i] = static_cast<std::int8_t>(IkStatus::invalid_input);
+          for (std::ptrdiff_t j = 0; j < q.cols; ++j) q(i, j) = 0.0;
+          continue;
+        }
+        Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+        T.matrix() = m;
+        result = solver->solve(IkTarget::pose(T), seed_ptr);
       }
-    } else {
-      Eigen::Matrix4d m;
-      for (int r = 0; r < 4; ++r) {
-        for (int c = 0; c < 4; ++c) m(r, c) = targets(i, 4 * r + c);
-      }
-      if (!is_rigid_transform(m)) {
-        status[i] = static_cast<std::int8_t>(IkStatus::invalid_input);
-        for (std::ptrdiff_t j = 0; j < q.cols; ++j) q(i, j) = 0.0;
-        continue;
-      }
-      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-      T.matrix() = m;
-      result = solver->solve(IkTarget::pose(T), seed_ptr);
+      status[i] = static_cast<std::int8_t>(result.status);
+      store(result, i, q);
     }
-    status[i] = static_cast<std::int8_t>(result.status);
-    store(result, i, q);
-  }
+  });
 }
 
 }  // namespace armkin::python

@@ -13,6 +13,7 @@
 #include "armkin/ik/rrp.hpp"
 #include "armkin/jacobian.hpp"
 #include "armkin/model.hpp"
+#include "armkin/parallel.hpp"
 #include "batch.hpp"
 
 namespace armkin::python {
@@ -47,16 +48,19 @@ class Robot {
 
   /// Positions (out: N x 3, m) or poses (out: N x 16, row-major T_root_frame) of `frame` for
   /// each row of q (N x dof); the tool positions of a canonical RRP arm by rrp_fk_batch's closed
-  /// form. Throws Error naming the first row with a non-finite value. Uses its own workspace:
-  /// safe to call without the GIL.
-  void fk_rows(const ConstRows& q, int frame, const Rows& out) const;
+  /// form. Throws Error naming the first row with a non-finite value. Runs on options.threads
+  /// threads (contiguous chunks of rows, the same bits for any count), each with its own
+  /// workspace: safe to call without the GIL.
+  void fk_rows(const ConstRows& q, int frame, const Rows& out,
+               const BatchOptions& options = {}) const;
 
   /// Preferred IK solution of each target row (N x 3 positions, or N x 16 row-major poses, root
   /// frame, m) into q (N x dof) and its IkStatus code into status[i]; 0 where no solution was
   /// found. A row that is not finite or not a rigid transform gets invalid_input. `seeds`, when
-  /// given, holds one row (for every target) or N rows of dof() values. Safe without the GIL.
+  /// given, holds one row (for every target) or N rows of dof() values. Runs on options.threads
+  /// threads, each with its own solver (the same answers for any count). Safe without the GIL.
   void ik_rows(const ConstRows& targets, const ConstRows* seeds, const Rows& q,
-               std::int8_t* status) const;
+               std::int8_t* status, const BatchOptions& options = {}) const;
 
  private:
   /// The numerical solver, or Error saying why there is none.

@@ -33,7 +33,9 @@ def test_ik_batch_equals_one_point_ik(rrp):
         result = rrp.ik(p)
         assert status[i] == result.status
         expected = result.solutions[0].q if result.solutions else np.zeros(3)
-        assert np.array_equal(q_batch[i], expected)
+        # The batch's vectorised closed form agrees with the scalar one within 1e-12 relative
+        # (docs/ik.md); statuses are equal.
+        assert np.allclose(q_batch[i], expected, rtol=1e-12, atol=1e-12)
     assert set(np.unique(status)) >= {armkin.IkStatus.solved, armkin.IkStatus.singular,
                                       armkin.IkStatus.unreachable}
 

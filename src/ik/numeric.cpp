@@ -51,12 +51,24 @@ const NumericIkOptions& checked(const NumericIkOptions& o) {
   return o;
 }
 
-IkResult invalid(std::string message) {
-  IkResult r;
+/// Clears `r` for a new solve, keeping the storage of its solutions and message.
+void reset(IkResult& r) {
   r.status = IkStatus::invalid_input;
-  r.message = std::move(message);
-  return r;
+  r.message.clear();
+  r.distance_outside = 0.0;
+  r.iterations = 0;
+  r.restarts = 0;
 }
+
+/// An invalid_input result: no solutions and the message.
+void set_invalid(IkResult& r, std::string message) {
+  r.status = IkStatus::invalid_input;
+  r.solutions.clear();
+  r.message = std::move(message);
+}
+
+/// Largest pool of found solutions allocated up front (all_solutions with huge budgets grows it).
+constexpr int kMaxPool = 4096;
 
 }  // namespace
 
@@ -85,7 +97,11 @@ NumericIk::NumericIk(const Model& model, int tip_frame, NumericIkOptions options
                                  options_.orientation_tolerance})})),
       x_(chain_.variables()),
       sample_lo_(chain_.variables()),
-      sample_hi_(chain_.variables()) {
+      sample_hi_(chain_.variables()),
+      default_seed_(model_.dof()),
+      q_base_(model_.dof()),
+      x_seed_(chain_.variables()),
+      best_x_(chain_.variables()) {
   // Restart ranges: the limits; 2 pi (revolute) or 1 m (prismatic) from a one-sided limit;
   // [-pi, pi] for unbounded joints.
   for (int v = 0; v < chain_.variables(); ++v) {
@@ -96,14 +112,7 @@ NumericIk::NumericIk(const Model& model, int tip_frame, NumericIkOptions options
     sample_lo_[v] = std::isfinite(lo) ? lo : (std::isfinite(hi) ? hi - span : -0.5 * span);
     sample_hi_[v] = std::isfinite(hi) ? hi : sample_lo_[v] + span;
   }
-}
-
-NumericIk::~NumericIk() = default;
-NumericIk::NumericIk(NumericIk&&) noexcept = default;
-NumericIk& NumericIk::operator=(NumericIk&&) noexcept = default;
-
-Eigen::VectorXd NumericIk::default_seed() const {
-  Eigen::VectorXd q(model_.dof());
+  // The default start: mid-limits per q entry, 0 for unbounded, the finite bound for one-sided.
   auto mid = [](double lo, double hi) {
     if (std::isfinite(lo) && std::isfinite(hi)) return 0.5 * (lo + hi);
     if (std::isfinite(lo)) return lo;
@@ -111,14 +120,26 @@ Eigen::VectorXd NumericIk::default_seed() const {
     return 0.0;
   };
   const Eigen::VectorXd lo = model_.lower_limits(), hi = model_.upper_limits();
-  for (int i = 0; i < model_.dof(); ++i) q[i] = mid(lo[i], hi[i]);
+  for (int i = 0; i < model_.dof(); ++i) default_seed_[i] = mid(lo[i], hi[i]);
   for (int v = 0; v < chain_.variables(); ++v) {
-    q[chain_.dofs()[static_cast<size_t>(v)]] = mid(chain_.lower()[v], chain_.upper()[v]);
+    default_seed_[chain_.dofs()[static_cast<size_t>(v)]] =
+        mid(chain_.lower()[v], chain_.upper()[v]);
   }
-  return q;
+  // Pool of found solutions: one without all_solutions; else at most one per attempt.
+  const int pool = options_.all_solutions
+                       ? std::min({options_.max_solutions, options_.max_restarts + 1, kMaxPool})
+                       : 1;
+  found_.resize(chain_.variables(), pool);
+  found_distance_.resize(static_cast<size_t>(pool));
+  order_.resize(static_cast<size_t>(pool));
 }
 
-double NumericIk::variable_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+NumericIk::~NumericIk() = default;
+NumericIk::NumericIk(NumericIk&&) noexcept = default;
+NumericIk& NumericIk::operator=(NumericIk&&) noexcept = default;
+
+double NumericIk::variable_distance(const Eigen::Ref<const Eigen::VectorXd>& a,
+                                    const Eigen::Ref<const Eigen::VectorXd>& b) const {
   double d = 0.0;
   for (int v = 0; v < chain_.variables(); ++v) {
     const double diff = chain_.wraps(v) ? wrap_angle(a[v] - b[v]) : a[v] - b[v];
@@ -127,11 +148,10 @@ double NumericIk::variable_distance(const Eigen::VectorXd& a, const Eigen::Vecto
   return d;
 }
 
-IkSolution NumericIk::make_solution(const Eigen::VectorXd& x, const Eigen::VectorXd& q_base,
-                                    const Eigen::Isometry3d& T_target,
-                                    const Eigen::Matrix<double, 6, 1>& weights) {
-  IkSolution s;
-  s.q = q_base;
+void NumericIk::make_solution(const Eigen::Ref<const Eigen::VectorXd>& x,
+                              const Eigen::Isometry3d& T_target,
+                              const Eigen::Matrix<double, 6, 1>& weights, IkSolution& s) {
+  s.q = q_base_;  // no allocation once s.q has model.dof() entries
   for (int v = 0; v < chain_.variables(); ++v) {
     s.q[chain_.dofs()[static_cast<size_t>(v)]] = chain_.wraps(v) ? wrap_angle(x[v]) : x[v];
   }
@@ -148,37 +168,48 @@ IkSolution NumericIk::make_solution(const Eigen::VectorXd& x, const Eigen::Vecto
   // A pose so far out that FK overflows (inf - inf) is infinitely far off, not NaN.
   s.position_error = std::isnan(pos2) ? kInf : std::sqrt(pos2);
   s.orientation_error = std::isnan(ori2) ? kInf : std::sqrt(ori2);
-  s.valid = within_limits(model_, s.q);
+  s.valid = within_limits(model_, s.q);  // allocates only to list violations
   for (const auto& link : chain_.links()) {
     const Joint& joint = model_.joints()[static_cast<size_t>(link.joint)];
     if (!joint.mimic) continue;
     const double value = data_.joint_values[link.joint];
     s.valid = s.valid && value >= joint.lower - 1e-12 && value <= joint.upper + 1e-12;
   }
-  return s;
 }
 
 IkResult NumericIk::solve(const IkTarget& target, const Eigen::VectorXd* q_seed) {
+  IkResult result;
+  solve(target, result, q_seed);
+  return result;
+}
+
+void NumericIk::solve(const IkTarget& target, IkResult& result, const Eigen::VectorXd* q_seed) {
+  // Allocation-free once `result` has held a solution of this solver: every temporary lives in
+  // a member sized at construction, the solutions are written over result's own, and the ordering
+  // below sorts and partitions in place. Only the messages of failures allocate.
   const double start_s = thread_cpu_seconds();
+  reset(result);
   const Eigen::Isometry3d& T = target.T_root_tip;
-  if (!T.matrix().allFinite()) return invalid("IK target: the pose is not finite");
+  if (!T.matrix().allFinite()) return set_invalid(result, "IK target: the pose is not finite");
   const Eigen::Matrix3d R = T.linear();
   const double orthonormality =
       (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (orthonormality > 1e-6 || R.determinant() < 0.0) {
-    return invalid(
-        fmt::format("IK target: the rotation is not a rotation (|R^T R - I| = {:.3g}, "
-                    "det = {:.6g})",
-                    orthonormality, R.determinant()));
+    return set_invalid(
+        result, fmt::format("IK target: the rotation is not a rotation (|R^T R - I| = {:.3g}, "
+                            "det = {:.6g})",
+                            orthonormality, R.determinant()));
   }
   Eigen::Matrix<double, 6, 1> weights = target.weights;
   if (target.position_only) weights.tail<3>().setZero();
   if (!weights.allFinite() || weights.minCoeff() < 0.0 || weights.maxCoeff() <= 0.0) {
-    return invalid(fmt::format("IK target: expected finite weights >= 0, not all 0, got [{}]",
-                               fmt::join(weights.data(), weights.data() + 6, ", ")));
+    return set_invalid(
+        result, fmt::format("IK target: expected finite weights >= 0, not all 0, got [{}]",
+                            fmt::join(weights.data(), weights.data() + 6, ", ")));
   }
   if (q_seed) {
     if (q_seed->size() != model_.dof()) {
+      result.solutions.clear();
       throw Error(
           fmt::format("NumericIk::solve: expected a seed of {} joint values for model "
                       "'{}', got {}",
@@ -186,51 +217,52 @@ IkResult NumericIk::solve(const IkTarget& target, const Eigen::VectorXd* q_seed)
     }
     for (int i = 0; i < model_.dof(); ++i) {
       if (!std::isfinite((*q_seed)[i])) {
-        return invalid(fmt::format("IK seed: joint '{}' value {} is not a finite number",
-                                   model_.joints()[static_cast<size_t>(model_.dof_joint(i))].name,
-                                   (*q_seed)[i]));
+        return set_invalid(
+            result,
+            fmt::format("IK seed: joint '{}' value {} is not a finite number",
+                        model_.joints()[static_cast<size_t>(model_.dof_joint(i))].name,
+                        (*q_seed)[i]));
       }
     }
   }
-  const Eigen::VectorXd q_base = q_seed ? *q_seed : default_seed();
+  q_base_ = q_seed ? *q_seed : default_seed_;
   const int n = chain_.variables();
-  Eigen::VectorXd x_seed(n);
-  for (int v = 0; v < n; ++v) x_seed[v] = q_base[chain_.dofs()[static_cast<size_t>(v)]];
+  for (int v = 0; v < n; ++v) x_seed_[v] = q_base_[chain_.dofs()[static_cast<size_t>(v)]];
 
   kernel_->set_target(LmTarget{R, T.translation(), weights});
   const double deadline = start_s + options_.max_time_s;  // +inf without a cap
 
-  IkResult result;
   // Reach test: with every position axis weighted, a target beyond the reach sphere is out.
   if (weights.head<3>().minCoeff() > 0.0) {
     const double distance = (T.translation() - chain_.reach_centre()).norm();
     const double outside = distance - chain_.reach_radius();
     if (outside > options_.position_tolerance) {
-      x_ = x_seed;
+      x_ = x_seed_;
       const LmReport report = kernel_->run(
           x_, std::min(options_.max_attempt_iterations, options_.max_iterations), deadline);
       result.status = IkStatus::unreachable;
       result.distance_outside = outside;
       result.iterations = report.iterations;
-      result.solutions.push_back(make_solution(x_, q_base, T, weights));
+      result.solutions.resize(1);
+      make_solution(x_, T, weights, result.solutions.front());
       result.message = fmt::format(
           "the target lies {:.6g} m from the first joint, {:.6g} m beyond the chain's reach of "
           "{:.6g} m; the solution is the closest approach found",
           distance, outside, chain_.reach_radius());
-      return result;
+      return;
     }
   }
 
   Xoshiro256 rng(options_.rng_seed);
-  std::vector<Eigen::VectorXd> found;  // chain variables of distinct solutions
+  int found = 0;  // distinct solutions so far: the first columns of found_
   // The seed within the bounds, until an attempt ends with a lower (not NaN) cost.
-  Eigen::VectorXd best_x = x_seed.cwiseMax(chain_.lower()).cwiseMin(chain_.upper());
+  best_x_ = x_seed_.cwiseMax(chain_.lower()).cwiseMin(chain_.upper());
   double best_cost = kInf;
   int iterations = 0, restarts = 0;
   bool timed_out = false;
   for (int attempt = 0;; ++attempt) {
     if (attempt == 0) {
-      x_ = x_seed;
+      x_ = x_seed_;
     } else {
       for (int v = 0; v < n; ++v) x_[v] = rng.uniform(sample_lo_[v], sample_hi_[v]);
     }
@@ -244,15 +276,23 @@ IkResult NumericIk::solve(const IkTarget& target, const Eigen::VectorXd* q_seed)
         if (chain_.wraps(v)) x_[v] = wrap_angle(x_[v]);
       }
       bool distinct = true;
-      for (const auto& other : found) {
-        distinct = distinct && variable_distance(x_, other) > options_.distinct_distance;
+      for (int k = 0; k < found; ++k) {
+        distinct = distinct && variable_distance(x_, found_.col(k)) > options_.distinct_distance;
       }
-      if (distinct) found.push_back(x_);
-      if (!options_.all_solutions || static_cast<int>(found.size()) >= options_.max_solutions)
-        break;
-    } else if (found.empty() && report.cost < best_cost) {
+      if (distinct) {
+        if (found == found_.cols()) {  // only all_solutions beyond kMaxPool: grow the pool
+          const Eigen::Index cols =
+              std::min<Eigen::Index>(2 * found_.cols(), options_.max_solutions);
+          found_.conservativeResize(Eigen::NoChange, cols);
+          found_distance_.resize(static_cast<size_t>(cols));
+          order_.resize(static_cast<size_t>(cols));
+        }
+        found_.col(found++) = x_;
+      }
+      if (!options_.all_solutions || found >= options_.max_solutions) break;
+    } else if (found == 0 && report.cost < best_cost) {
       best_cost = report.cost;
-      best_x = x_;
+      best_x_ = x_;
     }
     if (iterations >= options_.max_iterations || restarts >= options_.max_restarts) break;
     if (timed_out || thread_cpu_seconds() >= deadline) {
@@ -264,9 +304,10 @@ IkResult NumericIk::solve(const IkTarget& target, const Eigen::VectorXd* q_seed)
   result.iterations = iterations;
   result.restarts = restarts;
 
-  if (found.empty()) {
+  if (found == 0) {
     result.status = IkStatus::not_converged;
-    result.solutions.push_back(make_solution(best_x, q_base, T, weights));
+    result.solutions.resize(1);
+    make_solution(best_x_, T, weights, result.solutions.front());
     const auto& s = result.solutions.front();
     result.message = fmt::format(
         "no solution within {:.3g} m and {:.3g} rad after {} iterations and {} restarts{}; "
@@ -274,23 +315,41 @@ IkResult NumericIk::solve(const IkTarget& target, const Eigen::VectorXd* q_seed)
         options_.position_tolerance, options_.orientation_tolerance, iterations, restarts,
         timed_out ? fmt::format(" (stopped by the {:.3g} s time cap)", options_.max_time_s) : "",
         s.position_error, s.orientation_error);
-    return result;
+    return;
   }
-  // Closest to the seed first (distance over the chain variables, wrapped joints modulo 2 pi).
-  std::stable_sort(found.begin(), found.end(), [&](const auto& a, const auto& b) {
-    return variable_distance(a, x_seed) < variable_distance(b, x_seed);
-  });
-  for (const auto& x : found) result.solutions.push_back(make_solution(x, q_base, T, weights));
-  std::stable_partition(result.solutions.begin(), result.solutions.end(), [&](const IkSolution& s) {
+  // Closest to the seed first (distance over the chain variables, wrapped joints modulo 2 pi):
+  // a stable insertion sort of indices (found is at most max_solutions; no buffer to allocate,
+  // unlike std::stable_sort), in the order std::stable_sort gives.
+  for (size_t k = 0; k < static_cast<size_t>(found); ++k) {
+    const double distance = variable_distance(found_.col(static_cast<Eigen::Index>(k)), x_seed_);
+    found_distance_[k] = distance;
+    size_t j = k;
+    for (; j > 0 && distance < found_distance_[static_cast<size_t>(order_[j - 1])]; --j) {
+      order_[j] = order_[j - 1];
+    }
+    order_[j] = static_cast<int>(k);
+  }
+  result.solutions.resize(static_cast<size_t>(found));
+  for (size_t k = 0; k < static_cast<size_t>(found); ++k) {
+    make_solution(found_.col(order_[k]), T, weights, result.solutions[k]);
+  }
+  // Solutions within the limits and tolerances first, each group in its order: a stable
+  // partition by rotations (swaps of the solutions, no buffer, unlike std::stable_partition).
+  auto accepted = [&](const IkSolution& s) {
     return s.valid && s.position_error <= options_.position_tolerance &&
            s.orientation_error <= options_.orientation_tolerance;
-  });
+  };
+  auto begin = result.solutions.begin();
+  auto next = begin;  // end of the accepted group
+  for (auto it = begin; it != result.solutions.end(); ++it) {
+    if (!accepted(*it)) continue;
+    if (it != next) std::rotate(next, it, it + 1);
+    ++next;
+  }
   const auto& first = result.solutions.front();
-  const bool ok = first.valid && first.position_error <= options_.position_tolerance &&
-                  first.orientation_error <= options_.orientation_tolerance;
+  const bool ok = accepted(first);
   result.status = ok ? IkStatus::solved : IkStatus::not_converged;
   if (!ok) result.message = "the solver's solution misses the tolerance when checked with FK";
-  return result;
 }
 
 }  // namespace armkin

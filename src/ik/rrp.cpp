@@ -70,26 +70,39 @@ RrpIk::RrpIk(const RrpStructure& structure)
 
 IkResult RrpIk::solve(const Eigen::Vector3d& p_root_tool,
                       const std::optional<Eigen::Vector3d>& seed) const {
-  if (canonical_) return solve_canonical(p_root_tool, seed);
+  IkResult result;
+  solve(p_root_tool, result, seed);
+  return result;
+}
+
+void RrpIk::solve(const Eigen::Vector3d& p_root_tool, IkResult& result,
+                  const std::optional<Eigen::Vector3d>& seed) const {
+  if (canonical_) return solve_canonical(p_root_tool, seed, result);
   const auto& s = structure_;
   std::optional<Eigen::Vector3d> seed_c;
   if (seed) seed_c = Eigen::Vector3d((*seed)[0], s.theta2_offset + s.theta2_sign * (*seed)[1],
                                      (*seed)[2]);
-  IkResult result = solve_canonical(s.T_root_base.inverse(Eigen::Isometry) * p_root_tool, seed_c);
+  solve_canonical(s.T_root_base.inverse(Eigen::Isometry) * p_root_tool, seed_c, result);
   for (auto& solution : result.solutions) {
     solution.q[1] = s.theta2_sign * (solution.q[1] - s.theta2_offset);
   }
-  return result;
 }
 
-IkResult RrpIk::solve_canonical(const Eigen::Vector3d& target,
-                                const std::optional<Eigen::Vector3d>& seed) const {
-  IkResult result;
+void RrpIk::solve_canonical(const Eigen::Vector3d& target,
+                            const std::optional<Eigen::Vector3d>& seed, IkResult& result) const {
+  // Every field of result is overwritten; its solutions and message keep their storage.
+  result.status = IkStatus::invalid_input;
+  result.message.clear();
+  result.distance_outside = 0.0;
+  result.iterations = 0;
+  result.restarts = 0;
+  size_t count = 0;  // solutions written so far, over result's own
   if (!target.allFinite()) {
+    result.solutions.clear();
     result.status = IkStatus::invalid_input;
     result.message = fmt::format("target ({}, {}, {}) m is not finite", target.x(), target.y(),
                                  target.z());
-    return result;
+    return;
   }
   const bool seed_ok = seed && seed->allFinite();
 
@@ -112,6 +125,7 @@ IkResult RrpIk::solve_canonical(const Eigen::Vector3d& target,
     outside = std::min(outside, out_neg);
   }
   if (reach_count == 0) {
+    result.solutions.clear();
     result.status = IkStatus::unreachable;
     result.distance_outside = outside;
     const bool inside = r < reach_lo;
@@ -120,7 +134,7 @@ IkResult RrpIk::solve_canonical(const Eigen::Vector3d& target,
         "boom reaches from {:.6g} mm to {:.6g} mm",
         outside * 1e3, inside ? "inside the inner sphere of" : "beyond the outer sphere of",
         r * 1e3, reach_lo * 1e3, reach_hi * 1e3);
-    return result;
+    return;
   }
 
   const bool on_axis = h <= tol;
@@ -156,28 +170,36 @@ IkResult RrpIk::solve_canonical(const Eigen::Vector3d& target,
     const double d = branches[b].reach - p_.L2;
     for (int i = 0; i < n1; ++i) {
       for (int j = 0; j < n2; ++j) {
-        IkSolution s;
-        s.q = Eigen::Vector3d(t1[i], t2[j], d);
+        if (count == result.solutions.size()) result.solutions.emplace_back();
+        IkSolution& s = result.solutions[count++];
+        s.q = Eigen::Vector3d(t1[i], t2[j], d);  // no allocation once s.q has 3 entries
+        s.orientation_error = 0.0;
         s.valid = t1[i] >= p_.theta1_lower - lim_tol && t1[i] <= p_.theta1_upper + lim_tol &&
                   t2[j] >= p_.theta2_lower - lim_tol && t2[j] <= p_.theta2_upper + lim_tol &&
                   d >= p_.d_lower - lim_tol && d <= p_.d_upper + lim_tol;
         const Eigen::Vector3d miss = rrp_tool_position(p_, s.q) - target;
         s.position_error = std::hypot(miss.x(), miss.y(), miss.z());  // no overflow on huge arms
-        result.solutions.push_back(std::move(s));
       }
     }
   }
+  result.solutions.resize(count);
 
   // Valid solutions first; among them, nearest to the seed when there is one. Stable: the branch
-  // order above breaks ties.
+  // order above breaks ties. An insertion sort by rotations (at most 64 solutions; no buffer to
+  // allocate, unlike std::stable_sort), in the order std::stable_sort gives.
   auto seed_distance = [&](const IkSolution& s) {
     return seed_ok ? (s.q - *seed).squaredNorm() : 0.0;
   };
-  std::stable_sort(result.solutions.begin(), result.solutions.end(),
-                   [&](const IkSolution& a, const IkSolution& b) {
-                     if (a.valid != b.valid) return a.valid;
-                     return a.valid && seed_distance(a) < seed_distance(b);
-                   });
+  auto before = [&](const IkSolution& a, const IkSolution& b) {
+    if (a.valid != b.valid) return a.valid;
+    return a.valid && seed_distance(a) < seed_distance(b);
+  };
+  const auto first = result.solutions.begin();
+  for (auto it = first + 1; it < result.solutions.end(); ++it) {
+    auto at = it;
+    while (at != first && before(*it, *(at - 1))) --at;
+    if (at != it) std::rotate(at, it, it + 1);
+  }
 
   if (!result.solutions.front().valid) {
     const IkSolution& s = result.solutions.front();
@@ -201,7 +223,6 @@ IkResult RrpIk::solve_canonical(const Eigen::Vector3d& target,
   } else {
     result.status = IkStatus::solved;
   }
-  return result;
 }
 
 }  // namespace armkin

@@ -141,6 +141,9 @@ DhTable parse_dh_table(const std::string& text, const std::string& source_name) 
   int tool_line = 0;
   std::map<std::string, size_t> column;  // name -> field index
   size_t column_count = 0;
+  // Joint names of the model so far -> what uses them (see the rows below).
+  std::map<std::string, std::string> joint_names = {
+      {"tool_joint", "reserved for the tool's fixed joint"}};
   int header_line = 0;
   int line_number = 0;
   int last_line = 0;  // the last line with content, for errors about the whole file
@@ -242,12 +245,34 @@ DhTable parse_dh_table(const std::string& text, const std::string& source_name) 
                       field("type")));
     }
     row.type = *type;
-    if (has("joint")) {
-      row.joint = field("joint");
-      for (const auto& earlier : table.rows) {
-        if (!row.joint.empty() && earlier.joint == row.joint) {
-          p.fail(fmt::format("column 'joint': '{}' is used by an earlier row", row.joint));
+    if (has("joint")) row.joint = field("joint");
+    {
+      // The joint names make_dh_model gives: the cell, or joint<row> when it is empty (or there
+      // is no joint column); in the standard convention also <name>_a_alpha; tool_joint last.
+      // Each must be new, or the model would be refused without a line to point at.
+      const size_t index = table.rows.size();
+      const bool named = !row.joint.empty();
+      const std::string name = named ? row.joint : fmt::format("joint{}", index + 1);
+      const std::string what = named ? fmt::format("column 'joint': '{}'", name)
+                                     : fmt::format("column 'joint': the default name '{}' of this "
+                                                   "row (its joint cell is empty)",
+                                                   name);
+      const auto taken = joint_names.find(name);
+      if (taken != joint_names.end()) p.fail(fmt::format("{} is {}", what, taken->second));
+      joint_names.emplace(name, named ? "used by an earlier row"
+                                      : fmt::format("the default name of row {}, whose joint cell "
+                                                    "is empty",
+                                                    index + 1));
+      if (table.convention == DhConvention::standard) {
+        const std::string fixed = name + "_a_alpha";
+        const auto clash = joint_names.find(fixed);
+        if (clash != joint_names.end()) {
+          p.fail(fmt::format("{} would add the fixed joint '{}' (standard convention), which is {}",
+                             what, fixed, clash->second));
         }
+        joint_names.emplace(fixed, fmt::format("the fixed joint that the standard convention "
+                                               "adds after row {} ('{}')",
+                                               index + 1, name));
       }
     }
     row.a = units.length * p.number(field("a"), "column 'a'", false);

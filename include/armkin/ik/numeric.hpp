@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "armkin/data.hpp"
 #include "armkin/ik/result.hpp"
@@ -55,7 +56,8 @@ class NumericIkKernel;  // the templated Levenberg-Marquardt core (src/ik/numeri
 
 /// Numerical IK solver for the chain root -> tip_frame of a model. It copies the Model (and owns
 /// its Data and all scratch, allocated at construction): nothing outside can change under it.
-/// Not thread-safe: use one solver per thread. Solves do not allocate in their iterations.
+/// Not thread-safe: use one solver per thread. Solves do not allocate in their iterations; a
+/// solve into a reused IkResult (the second overload) allocates nothing at all when it succeeds.
 class NumericIk {
  public:
   /// Throws Error for a bad tip frame, a chain without moving joints or bad options.
@@ -71,20 +73,29 @@ class NumericIk {
   /// target, seed and options give the same result bit for bit (unless max_time_s cuts it short).
   /// Throws Error only for a seed of the wrong size; a non-finite target or seed is invalid_input.
   IkResult solve(const IkTarget& target, const Eigen::VectorXd* q_seed = nullptr);
+  /// The same solve into `result`, reusing its storage (the solutions vector, each solution's q,
+  /// the message's capacity); every field of `result` is overwritten. Once `result` has been
+  /// solved into by this solver before (a warm-up), a solve that ends solved makes no heap
+  /// allocation, provided it returns no more solutions than `result` held (always so without
+  /// all_solutions, which returns one). Failures (not_converged, unreachable, invalid_input) may
+  /// allocate for their messages. With all_solutions and max_solutions, max_restarts both above
+  /// 4096, the pool of found solutions grows (allocates) beyond 4096.
+  void solve(const IkTarget& target, IkResult& result, const Eigen::VectorXd* q_seed = nullptr);
 
   const Model& model() const { return model_; }
   const SerialChain& chain() const { return chain_; }
   const NumericIkOptions& options() const { return options_; }
   /// The default start: mid-limits per q entry, 0 for unbounded, the finite bound for one-sided.
-  Eigen::VectorXd default_seed() const;
+  Eigen::VectorXd default_seed() const { return default_seed_; }
 
  private:
   /// Largest difference of two chain-variable vectors (wrapped joints modulo 2 pi).
-  double variable_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
-  /// The model configuration of chain variables x over q_base, with residuals from armkin's FK.
-  IkSolution make_solution(const Eigen::VectorXd& x, const Eigen::VectorXd& q_base,
-                           const Eigen::Isometry3d& T_target,
-                           const Eigen::Matrix<double, 6, 1>& weights);
+  double variable_distance(const Eigen::Ref<const Eigen::VectorXd>& a,
+                           const Eigen::Ref<const Eigen::VectorXd>& b) const;
+  /// Into s: the model configuration of chain variables x over q_base_, with residuals from
+  /// armkin's FK (s.q's storage is reused).
+  void make_solution(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Isometry3d& T_target,
+                     const Eigen::Matrix<double, 6, 1>& weights, IkSolution& s);
 
   Model model_;
   SerialChain chain_;
@@ -93,6 +104,14 @@ class NumericIk {
   std::unique_ptr<NumericIkKernel> kernel_;
   Eigen::VectorXd x_;                      ///< chain variables of the running attempt
   Eigen::VectorXd sample_lo_, sample_hi_;  ///< restart ranges per chain variable
+  // Scratch of solve(), sized at construction so that a solve allocates nothing.
+  Eigen::VectorXd default_seed_;  ///< model q: the start without a seed
+  Eigen::VectorXd q_base_;        ///< model q: the seed (or default) of the running solve
+  Eigen::VectorXd x_seed_;        ///< chain variables of q_base_
+  Eigen::VectorXd best_x_;        ///< chain variables of the best failed attempt
+  Eigen::MatrixXd found_;         ///< chain variables of the distinct solutions, one per column
+  std::vector<double> found_distance_;  ///< distance of each found solution to x_seed_
+  std::vector<int> order_;              ///< found solutions, closest to the seed first
 };
 
 }  // namespace armkin

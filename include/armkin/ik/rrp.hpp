@@ -10,6 +10,8 @@
 
 namespace armkin {
 
+struct Data;
+
 /// Where an RRP arm sits inside a general model: the canonical arm of RrpParameters (base axis
 /// z through the origin of `T_root_base`, boom along +y at zero) and the map from its shoulder
 /// angle to the model's: q_theta2 = theta2_sign * (theta2 - theta2_offset). theta1 and d map 1:1.
@@ -47,6 +49,12 @@ class RrpIk {
   /// distance to the seed. Never throws.
   IkResult solve(const Eigen::Vector3d& p_root_tool,
                  const std::optional<Eigen::Vector3d>& seed = std::nullopt) const;
+  /// The same solve into `result`, reusing its storage (the solutions vector, each solution's q,
+  /// the message's capacity); every field of `result` is overwritten. Once `result` has held as
+  /// many solutions as this solve returns (a warm-up solve of this arm), a solved target makes no
+  /// heap allocation; the other statuses may allocate for their messages.
+  void solve(const Eigen::Vector3d& p_root_tool, IkResult& result,
+             const std::optional<Eigen::Vector3d>& seed = std::nullopt) const;
 
   /// Canonical parameters (equal to the model's for the built-in rrp model).
   const RrpParameters& parameters() const { return p_; }
@@ -55,12 +63,20 @@ class RrpIk {
   bool canonical() const { return canonical_; }
 
  private:
-  IkResult solve_canonical(const Eigen::Vector3d& target,
-                           const std::optional<Eigen::Vector3d>& seed) const;
+  void solve_canonical(const Eigen::Vector3d& target, const std::optional<Eigen::Vector3d>& seed,
+                       IkResult& result) const;
 
   RrpStructure structure_;
   RrpParameters p_;  ///< canonical, with theta2 limits mapped
   bool canonical_ = true;
 };
+
+/// Pose IK of the RRP arm found in `model` (root -> tool_frame): the position T_root_tool in closed
+/// form, then each solution's orientation error (FK of `model` into `data`) decides its validity
+/// too: valid ones stay first; when none matches within `orientation_tolerance` (rad) the status is
+/// unreachable and the message names the closest orientation. `seed` as in RrpIk::solve.
+IkResult rrp_pose_ik(const RrpIk& ik, const Model& model, Data& data, int tool_frame,
+                     const Eigen::Isometry3d& T_root_tool,
+                     const std::optional<Eigen::Vector3d>& seed, double orientation_tolerance);
 
 }  // namespace armkin

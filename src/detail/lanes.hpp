@@ -1,0 +1,30 @@
+#pragma once
+// Four doubles as one value, for column arithmetic on 4 x 4 transforms that compiles to one AVX
+// register in an AVX clone and to two SSE2 registers otherwise. Internal to armkin.
+
+namespace armkin::detail {
+
+/// GCC/Clang vector extension; aligned(8) and may_alias make loads from any double* legal.
+typedef double Lane4 __attribute__((vector_size(32), aligned(8), may_alias));
+
+// Always inlined, so that each clone uses its own registers and no out-of-line copy with the
+// baseline's calling convention for 32-byte vectors exists: -Wpsabi, which warns about that
+// convention, is off for the files that include this header.
+#pragma GCC diagnostic ignored "-Wpsabi"
+[[gnu::always_inline]] inline Lane4 load4(const double* p) {
+  return *reinterpret_cast<const Lane4*>(p);
+}
+[[gnu::always_inline]] inline void store4(double* p, Lane4 v) { *reinterpret_cast<Lane4*>(p) = v; }
+
+/// ARMKIN_CLONES: compiles a hot function for AVX-512, AVX2 and the baseline, the clone picked
+/// when the program loads (GCC on x86-64). The AVX-512 clone may contract a * b + c into one
+/// fused multiply-add, so its results can differ from the others' in the last bit (tests compare
+/// kinematics with tolerances of 1e-12 and more). What the function calls runs in the clone only
+/// when inlined.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define ARMKIN_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define ARMKIN_CLONES
+#endif
+
+}  // namespace armkin::detail
