@@ -167,7 +167,9 @@ void RrpIk::solve_canonical(const Eigen::Vector3d& target,
                                    t1, 4);
     const int n2 = representations(branches[b].theta2, p_.theta2_lower, p_.theta2_upper, lim_tol,
                                    t2, 4);
-    const double d = branches[b].reach - p_.L2;
+    // The reach lies within [L2 + d_min, L2 + d_max]; clamping d removes the rounding of
+    // reach - L2, which for a long boom (L2 >> d) can be as large as the whole d range.
+    const double d = std::clamp(branches[b].reach - p_.L2, p_.d_lower, p_.d_upper);
     for (int i = 0; i < n1; ++i) {
       for (int j = 0; j < n2; ++j) {
         if (count == result.solutions.size()) result.solutions.emplace_back();
