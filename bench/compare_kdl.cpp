@@ -62,7 +62,8 @@ KDL::Chain rrp_chain(const armkin::RrpParameters& p) {
   KDL::Chain chain;
   chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame(KDL::Vector(0, 0, p.L1))));
   chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotX), KDL::Frame::Identity()));
-  chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::TransY), KDL::Frame(KDL::Vector(0, p.L2, 0))));
+  chain.addSegment(
+      KDL::Segment(KDL::Joint(KDL::Joint::TransY), KDL::Frame(KDL::Vector(0, p.L2, 0))));
   return chain;
 }
 
@@ -106,20 +107,19 @@ void register_arm(const Arm& arm) {
       benchmark::DoNotOptimize(frame);
     }
   });
-  benchmark::RegisterBenchmark(("jacobian/armkin/" + arm.name).c_str(),
-                               [setup](benchmark::State& st) {
-    armkin::Data data(setup->model);
-    armkin::Jacobian J(6, setup->model.dof());
-    size_t i = 0;
-    for (auto _ : st) {
-      armkin::forward_kinematics(setup->model, data, setup->qs[i++ % kConfigurations]);
-      armkin::frame_jacobian(setup->model, data, setup->model.tool_frame(),
-                             armkin::JacobianFrame::root, J);
-      benchmark::DoNotOptimize(J.data());
-    }
-  });
-  benchmark::RegisterBenchmark(("jacobian/kdl/" + arm.name).c_str(),
-                               [setup](benchmark::State& st) {
+  benchmark::RegisterBenchmark(
+      ("jacobian/armkin/" + arm.name).c_str(), [setup](benchmark::State& st) {
+        armkin::Data data(setup->model);
+        armkin::Jacobian J(6, setup->model.dof());
+        size_t i = 0;
+        for (auto _ : st) {
+          armkin::forward_kinematics(setup->model, data, setup->qs[i++ % kConfigurations]);
+          armkin::frame_jacobian(setup->model, data, setup->model.tool_frame(),
+                                 armkin::JacobianFrame::root, J);
+          benchmark::DoNotOptimize(J.data());
+        }
+      });
+  benchmark::RegisterBenchmark(("jacobian/kdl/" + arm.name).c_str(), [setup](benchmark::State& st) {
     KDL::ChainJntToJacSolver solver(setup->chain);
     KDL::JntArray q(setup->chain.getNrOfJoints());
     KDL::Jacobian J(setup->chain.getNrOfJoints());
@@ -146,7 +146,9 @@ void register_rrp_batch() {
   };
   auto b = std::make_shared<Batch>();
   std::mt19937_64 rng(11);
-  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  auto uniform = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
   for (int i = 0; i < kPoints; ++i) {
     b->q1.push_back(uniform(b->p.theta1_lower, b->p.theta1_upper));
     b->q2.push_back(uniform(b->p.theta2_lower, b->p.theta2_upper));
@@ -157,8 +159,8 @@ void register_rrp_batch() {
   armkin::rrp_fk_batch(b->p, {b->q1, b->q2, b->d}, {b->x, b->y, b->z});
   auto per_point = [](benchmark::State& st, int points) {
     st.counters["ns_per_point"] = benchmark::Counter(
-        static_cast<double>(points), benchmark::Counter::kIsIterationInvariantRate |
-                                         benchmark::Counter::kInvert);
+        static_cast<double>(points),
+        benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   };
   benchmark::RegisterBenchmark("rrp_fk_point/armkin/batch", [b, per_point](benchmark::State& st) {
     for (auto _ : st) {
@@ -250,9 +252,10 @@ int main(int argc, char** argv) {
   };
   const double fa = get("rrp_fk_point/armkin/batch"), fk = get("rrp_fk_point/kdl/recursive");
   const double ia = get("rrp_ik_point/armkin/batch"), ik = get("rrp_ik_point/kdl/lma");
-  fmt::print("\nRRP arm, median CPU time per point (ns): armkin closed-form batch, KDL per point\n");
-  fmt::print("{:<8} {:>11} {:>9} {:>7}   {:>13} {:>12} {:>7}\n", "", "armkin FK", "KDL FK",
-             "ratio", "armkin IK", "KDL LMA IK", "ratio");
+  fmt::print(
+      "\nRRP arm, median CPU time per point (ns): armkin closed-form batch, KDL per point\n");
+  fmt::print("{:<8} {:>11} {:>9} {:>7}   {:>13} {:>12} {:>7}\n", "", "armkin FK", "KDL FK", "ratio",
+             "armkin IK", "KDL LMA IK", "ratio");
   fmt::print("{:<8} {:>11.2f} {:>9.1f} {:>6.0f}x   {:>13.2f} {:>12.1f} {:>6.0f}x\n", "rrp", fa, fk,
              fa > 0 ? fk / fa : 0.0, ia, ik, ia > 0 ? ik / ia : 0.0);
   benchmark::Shutdown();

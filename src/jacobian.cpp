@@ -14,8 +14,8 @@ void frame_jacobian(const Model& model, const Data& data, int frame, JacobianFra
                             model.frames().size()));
   }
   if (J.cols() != model.dof()) {
-    throw Error(fmt::format("frame_jacobian: expected a 6 x {} matrix, got 6 x {}", model.dof(),
-                            J.cols()));
+    throw Error(
+        fmt::format("frame_jacobian: expected a 6 x {} matrix, got 6 x {}", model.dof(), J.cols()));
   }
   J.setZero();
   const std::vector<detail::JointStep>& steps = model.plan().steps;

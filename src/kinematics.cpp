@@ -120,8 +120,9 @@ using detail::StepKind;
 
 /// The poses of every joint's child frame, root first, from the joint values and their sines
 /// and cosines. The pose just computed stays in registers for the next joint of a chain.
-[[gnu::always_inline]] inline void propagate(const std::vector<JointStep>& steps, const double* values,
-                            const double* sin, const double* cos, Data& data) {
+[[gnu::always_inline]] inline void propagate(const std::vector<JointStep>& steps,
+                                             const double* values, const double* sin,
+                                             const double* cos, Data& data) {
   const int n = static_cast<int>(steps.size());
   int in_registers = -1;  // the frame whose pose P holds
   Columns P;

@@ -84,7 +84,9 @@ bool counts_allocations() {
 #endif
 }
 
-long thread_allocations() { return t_allocations; }
+long thread_allocations() {
+  return t_allocations;
+}
 
 }  // namespace armkin::testing
 
@@ -134,7 +136,6 @@ TEST(Allocations, CounterSeesAllocations) {
   delete v;
 }
 
-
 // One IK solve allocates nothing once the solver and its result exist: NumericIk on the UR5 and
 // the Panda, and the RRP closed form, each after one warm-up solve into the same IkResult. The
 // counted solves agree bit for bit with solves into fresh results (the old overload).
@@ -155,8 +156,7 @@ TEST(Allocations, NumericIkSolveAllocatesNothingAfterWarmUp) {
     std::vector<IkTarget> targets;
     for (int k = 0; k <= kTargets; ++k) {  // the first one is the warm-up
       forward_kinematics(model, data, testing::random_configuration(model, rng));
-      targets.push_back(
-          IkTarget::pose(data.T_root_frame[static_cast<size_t>(model.tool_frame())]));
+      targets.push_back(IkTarget::pose(data.T_root_frame[static_cast<size_t>(model.tool_frame())]));
     }
     IkResult result;
     ik.solve(targets[0], result);

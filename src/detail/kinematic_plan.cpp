@@ -33,7 +33,7 @@ KinematicPlan make_kinematic_plan(const Model& model) {
     switch (joint.type) {
       case JointType::revolute:
       case JointType::continuous:
-        step.kind = joint.axis_index < 0           ? StepKind::turn_general
+        step.kind = joint.axis_index < 0          ? StepKind::turn_general
                     : joint.origin_is_translation ? StepKind::turn_translated
                                                   : StepKind::turn_placed;
         break;

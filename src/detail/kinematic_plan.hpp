@@ -21,12 +21,12 @@ enum class StepKind : std::uint8_t {
 
 /// One joint of the model, in model order.
 struct alignas(32) JointStep {
-  double origin[16];        ///< T_parent_joint at zero motion, column-major 4 x 4
-  double axis[3];           ///< unit axis in the joint frame
-  double axis_sign = 1.0;   ///< +1 or -1: the direction of a coordinate axis
-  double gain = 1.0;        ///< mimic joints: value = gain * q[q_index] + offset
+  double origin[16];       ///< T_parent_joint at zero motion, column-major 4 x 4
+  double axis[3];          ///< unit axis in the joint frame
+  double axis_sign = 1.0;  ///< +1 or -1: the direction of a coordinate axis
+  double gain = 1.0;       ///< mimic joints: value = gain * q[q_index] + offset
   double offset = 0.0;
-  int q_index = -1;         ///< entry of q that drives the joint (its source's for a mimic); -1
+  int q_index = -1;  ///< entry of q that drives the joint (its source's for a mimic); -1
   int parent_frame = -1;
   int child_frame = -1;
   StepKind kind = StepKind::fixed;

@@ -14,7 +14,9 @@ typedef double Lane4 __attribute__((vector_size(32), aligned(8), may_alias));
 [[gnu::always_inline]] inline Lane4 load4(const double* p) {
   return *reinterpret_cast<const Lane4*>(p);
 }
-[[gnu::always_inline]] inline void store4(double* p, Lane4 v) { *reinterpret_cast<Lane4*>(p) = v; }
+[[gnu::always_inline]] inline void store4(double* p, Lane4 v) {
+  *reinterpret_cast<Lane4*>(p) = v;
+}
 
 /// ARMKIN_CLONES: compiles a hot function for AVX-512, AVX2 and the baseline, the clone picked
 /// when the program loads (GCC on x86-64). The AVX-512 clone may contract a * b + c into one
