@@ -1,5 +1,7 @@
 // Structural detection of a spherical RRP arm inside a general model.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -34,8 +36,8 @@ std::optional<RrpStructure> detect_rrp(const Model& model, int tip_frame) {
   const Joint& j2 = model.joints()[static_cast<size_t>(path[1])];
   const Joint& j3 = model.joints()[static_cast<size_t>(path[2])];
   if (j1.type != JointType::revolute || j2.type != JointType::revolute ||
-      j3.type != JointType::prismatic || j1.mimic || j2.mimic || j3.mimic ||
-      j1.q_index != 0 || j2.q_index != 1 || j3.q_index != 2) {
+      j3.type != JointType::prismatic || j1.mimic || j2.mimic || j3.mimic || j1.q_index != 0 ||
+      j2.q_index != 1 || j3.q_index != 2) {
     return std::nullopt;
   }
 
@@ -90,6 +92,15 @@ std::optional<RrpStructure> detect_rrp(const Model& model, int tip_frame) {
   p.d_lower = j3.lower;
   p.d_upper = j3.upper;
   if (p.L2 + p.d_upper <= 0.0) return std::nullopt;
+  // The closed form works to RrpIk::kTolerance of the boom's reach; coordinates of the size of
+  // the whole arm must resolve that (an arm 1e305 m tall with a 0.2 m boom does not), or the
+  // numerical solver takes the chain.
+  const double size = std::abs(p.L1) + std::abs(p.L2) +
+                      std::max(std::abs(p.d_lower), std::abs(p.d_upper)) + base_origin.norm();
+  const double reach = std::max({1.0, std::abs(p.L2 + p.d_lower), std::abs(p.L2 + p.d_upper)});
+  if (!(size * std::numeric_limits<double>::epsilon() <= 0.1 * RrpIk::kTolerance * reach)) {
+    return std::nullopt;
+  }
   return s;
 }
 
