@@ -169,7 +169,7 @@ class LmKernel final : public NumericIkKernel {
       if (!bounded_step(*cur, lambda, predicted)) {
         lambda *= nu;
         nu *= 2.0;
-        if (lambda > kLambdaMax) break;
+        if (!(lambda <= kLambdaMax)) break;  // also a NaN lambda (a non-finite model)
         continue;
       }
       if (dx_.cwiseAbs().maxCoeff() == 0.0) break;  // held at the bounds: nowhere to go
@@ -190,7 +190,7 @@ class LmKernel final : public NumericIkKernel {
       } else {
         lambda *= nu;
         nu *= 2.0;
-        if (lambda > kLambdaMax) break;
+        if (!(lambda <= kLambdaMax)) break;  // also a NaN lambda (a non-finite model)
       }
       if (it - checkpoint_it >= kStallWindow) {
         if (!within_success(*cur) && cur->cost > kStallRatio * checkpoint_cost) break;
