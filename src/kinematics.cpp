@@ -70,32 +70,63 @@ struct Columns {
 using detail::JointStep;
 using detail::StepKind;
 
-/// M <- M * Rot(axis, angle) for a coordinate axis: the two other columns mixed.
-[[gnu::always_inline]] inline void rotate_columns(Columns& M, const JointStep& step, double s,
-                                                  double c) {
+/// The two columns that a rotation about coordinate axis kAxis mixes: Rot(axis, angle) turns
+/// column A into c A + s B and column B into c B - s A.
+template <int kAxis>
+struct Mixed {
+  static constexpr int a = (kAxis + 1) % 3, b = (kAxis + 2) % 3;
+};
+
+/// P * Trans(p) * Rot(axis): one product for p, then two columns of P mixed.
+template <int kAxis>
+[[gnu::always_inline]] inline Columns turn_translated(const Columns& P, const JointStep& step,
+                                                      double s, double c) {
+  constexpr int a = Mixed<kAxis>::a, b = Mixed<kAxis>::b;
   s *= step.axis_sign;
-  const Lane4 col_a = M.c[step.col_a], col_b = M.c[step.col_b];
-  M.c[step.col_a] = c * col_a + s * col_b;
-  M.c[step.col_b] = c * col_b - s * col_a;
+  Columns T = compose(P, step.origin, true);
+  T.c[a] = c * P.c[a] + s * P.c[b];
+  T.c[b] = c * P.c[b] - s * P.c[a];
+  return T;
+}
+
+/// P * (origin * Rot(axis)): the rotation is applied to the origin first, in scalars off the
+/// chain of products from the root to the tip, which then holds one product per joint.
+template <int kAxis>
+[[gnu::always_inline]] inline Columns turn_placed(const Columns& P, const JointStep& step,
+                                                  double s, double c) {
+  constexpr int a = Mixed<kAxis>::a, b = Mixed<kAxis>::b;
+  s *= step.axis_sign;
+  const double* O = step.origin;
+  double L[12];  // the first three columns of origin * Rot, the last row left out
+  for (int k = 0; k < 3; ++k) {
+    L[3 * kAxis + k] = O[4 * kAxis + k];
+    L[3 * a + k] = c * O[4 * a + k] + s * O[4 * b + k];
+    L[3 * b + k] = c * O[4 * b + k] - s * O[4 * a + k];
+  }
+  Columns T;
+  for (int j = 0; j < 3; ++j) {
+    T.c[j] = P.c[0] * L[3 * j] + P.c[1] * L[3 * j + 1] + P.c[2] * L[3 * j + 2];
+  }
+  T.c[3] = P.c[0] * O[12] + P.c[1] * O[13] + P.c[2] * O[14] + P.c[3];
+  return T;
 }
 
 /// Pose of a joint's child frame from the pose P of its parent: P * origin * motion(value).
 [[gnu::always_inline]] inline Columns child_pose(const Columns& P, const JointStep& step,
                                                  double value, double s, double c) {
   switch (step.kind) {
-    case StepKind::turn_translated: {
-      // The common case, P * Trans(p) * Rot(axis): two columns of P mixed, one product for p.
-      Columns T = compose(P, step.origin, true);
-      rotate_columns(T, step, s, c);
-      return T;
-    }
-    case StepKind::turn_placed: {
-      // P * (origin * Rot(axis)): the rotation is applied to the origin first, off the chain
-      // of products from the root to the tip, which then holds one product per joint.
-      Columns L = load_columns(step.origin);
-      rotate_columns(L, step, s, c);
-      return compose(P, L);
-    }
+    case StepKind::turn_translated_x:
+      return turn_translated<0>(P, step, s, c);
+    case StepKind::turn_translated_y:
+      return turn_translated<1>(P, step, s, c);
+    case StepKind::turn_translated_z:
+      return turn_translated<2>(P, step, s, c);
+    case StepKind::turn_placed_x:
+      return turn_placed<0>(P, step, s, c);
+    case StepKind::turn_placed_y:
+      return turn_placed<1>(P, step, s, c);
+    case StepKind::turn_placed_z:
+      return turn_placed<2>(P, step, s, c);
     case StepKind::turn_general: {
       alignas(32) double L[16];
       Eigen::Map<Eigen::Matrix4d> local(L);
@@ -147,10 +178,11 @@ ARMKIN_CLONES void forward_kinematics(const Model& model, Data& data,
   if (q.size() != model.dof()) check_configuration(model, q);  // throws
   // Joint values, with a test for non-finite entries of q on the way (the message comes from
   // check_configuration). Chains of up to kStack joints keep the angles, sines and cosines on
-  // the stack, zero-padded to whole vectors of 8.
+  // the stack, zero-padded to whole vectors: of 4 for up to 4 joints, else of 8.
   constexpr int kStack = 16;
-  alignas(64) double stack_angles[kStack] = {}, stack_sin[kStack], stack_cos[kStack];
+  alignas(32) double stack_angles[kStack], stack_sin[kStack], stack_cos[kStack];
   const bool on_stack = n <= kStack;
+  const int lanes = n <= 4 ? 4 : 8;
   double* values = data.joint_values.data();
   double* angles = on_stack ? stack_angles : values;
   double* sin = on_stack ? stack_sin : data.joint_sin.data();
@@ -169,7 +201,15 @@ ARMKIN_CLONES void forward_kinematics(const Model& model, Data& data,
   }
   if (nan_probe != 0.0) check_configuration(model, q);  // throws
   if (on_stack) {
-    for (int j = 0; j < n; j += 8) detail::sincos_batch(angles + j, sin + j, cos + j, 8);
+    // Padding written after the values, not before: scalar stores over a zeroed vector would
+    // stall the vector loads of sincos_batch (store forwarding fails; 9 ns on a 7-joint arm).
+    const int padded = (n + lanes - 1) / lanes * lanes;
+    for (int j = n; j < padded; ++j) angles[j] = 0.0;
+    if (lanes == 4) {
+      if (n > 0) detail::sincos_batch(angles, sin, cos, 4);
+    } else {
+      for (int j = 0; j < padded; j += 8) detail::sincos_batch(angles + j, sin + j, cos + j, 8);
+    }
   } else {
     detail::sincos_batch(angles, sin, cos, n);
   }

@@ -27,15 +27,17 @@ KinematicPlan make_kinematic_plan(const Model& model) {
     step.axis_index = static_cast<std::int8_t>(joint.axis_index);
     if (joint.axis_index >= 0) {
       step.axis_sign = joint.axis[joint.axis_index] < 0.0 ? -1.0 : 1.0;
-      step.col_a = static_cast<std::int8_t>((joint.axis_index + 1) % 3);
-      step.col_b = static_cast<std::int8_t>((joint.axis_index + 2) % 3);
     }
     switch (joint.type) {
       case JointType::revolute:
       case JointType::continuous:
-        step.kind = joint.axis_index < 0          ? StepKind::turn_general
-                    : joint.origin_is_translation ? StepKind::turn_translated
-                                                  : StepKind::turn_placed;
+        if (joint.axis_index < 0) {
+          step.kind = StepKind::turn_general;
+        } else {
+          const auto first = joint.origin_is_translation ? StepKind::turn_translated_x
+                                                         : StepKind::turn_placed_x;
+          step.kind = static_cast<StepKind>(static_cast<int>(first) + joint.axis_index);
+        }
         break;
       case JointType::prismatic:
         step.kind = StepKind::slide;

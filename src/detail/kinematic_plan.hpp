@@ -10,12 +10,18 @@ class Model;
 
 namespace armkin::detail {
 
-/// How a joint moves its child frame, chosen when the plan is built.
+/// How a joint moves its child frame, chosen when the plan is built. The coordinate axis of a
+/// turn is part of its kind, so that forward_kinematics knows at compile time which two columns
+/// of the pose the turn mixes (a runtime column index would send the pose through memory).
 enum class StepKind : std::uint8_t {
-  turn_translated,  ///< revolute about a coordinate axis, translation-only origin
-  turn_placed,      ///< revolute about a coordinate axis, rotated origin
-  turn_general,     ///< revolute about any other unit axis
-  slide,            ///< prismatic
+  turn_translated_x,  ///< revolute about +-x, translation-only origin
+  turn_translated_y,
+  turn_translated_z,
+  turn_placed_x,  ///< revolute about +-x, rotated origin
+  turn_placed_y,
+  turn_placed_z,
+  turn_general,  ///< revolute about any other unit axis
+  slide,         ///< prismatic
   fixed,
 };
 
@@ -32,8 +38,6 @@ struct alignas(32) JointStep {
   StepKind kind = StepKind::fixed;
   bool mimic = false;
   std::int8_t axis_index = -1;  ///< 0, 1, 2 for a coordinate axis
-  std::int8_t col_a = 0;        ///< the two columns a rotation about that axis mixes
-  std::int8_t col_b = 0;
 };
 
 struct KinematicPlan {

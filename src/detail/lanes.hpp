@@ -18,13 +18,15 @@ typedef double Lane4 __attribute__((vector_size(32), aligned(8), may_alias));
   *reinterpret_cast<Lane4*>(p) = v;
 }
 
-/// ARMKIN_CLONES: compiles a hot function for AVX-512, AVX2 and the baseline, the clone picked
-/// when the program loads (GCC on x86-64). The AVX-512 clone may contract a * b + c into one
-/// fused multiply-add, so its results can differ from the others' in the last bit (tests compare
-/// kinematics with tolerances of 1e-12 and more). What the function calls runs in the clone only
-/// when inlined.
+/// ARMKIN_CLONES: compiles a hot function for x86-64-v3 (AVX2 with FMA) and the baseline, the
+/// clone picked when the program loads (GCC on x86-64). No AVX-512 clone: forward kinematics is
+/// bound by latency, and on a Sapphire Rapids core its AVX-512 clone ran 1.4x slower than the
+/// AVX2 one (Panda 107 vs 75 ns; the batch kernels, bound by throughput, do gain from AVX-512).
+/// The v3 clone contracts a * b + c into fused multiply-adds, so its results can differ from the
+/// baseline's in the last bit (tests compare kinematics with tolerances of 1e-12 and more). What
+/// the function calls runs in the clone only when inlined.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define ARMKIN_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#define ARMKIN_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define ARMKIN_CLONES
 #endif
