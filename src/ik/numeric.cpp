@@ -187,7 +187,7 @@ void NumericIk::solve(const IkTarget& target, IkResult& result, const Eigen::Vec
   // Allocation-free once `result` has held a solution of this solver: every temporary lives in
   // a member sized at construction, the solutions are written over result's own, and the ordering
   // below sorts and partitions in place. Only the messages of failures allocate.
-  const double start_s = thread_cpu_seconds();
+  const CpuDeadline deadline(options_.max_time_s);  // +inf without a cap
   reset(result);
   const Eigen::Isometry3d& T = target.T_root_tip;
   if (!T.matrix().allFinite()) return set_invalid(result, "IK target: the pose is not finite");
@@ -230,7 +230,6 @@ void NumericIk::solve(const IkTarget& target, IkResult& result, const Eigen::Vec
   for (int v = 0; v < n; ++v) x_seed_[v] = q_base_[chain_.dofs()[static_cast<size_t>(v)]];
 
   kernel_->set_target(LmTarget{R, T.translation(), weights});
-  const double deadline = start_s + options_.max_time_s;  // +inf without a cap
 
   // Reach test: with every position axis weighted, a target beyond the reach sphere is out.
   if (weights.head<3>().minCoeff() > 0.0) {
@@ -295,7 +294,7 @@ void NumericIk::solve(const IkTarget& target, IkResult& result, const Eigen::Vec
       best_x_ = x_;
     }
     if (iterations >= options_.max_iterations || restarts >= options_.max_restarts) break;
-    if (timed_out || thread_cpu_seconds() >= deadline) {
+    if (timed_out || deadline.passed()) {
       timed_out = true;
       break;
     }

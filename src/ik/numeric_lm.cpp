@@ -30,7 +30,9 @@ constexpr double kStallRatio = 0.8;
 constexpr int kClockEvery = 32;
 
 /// Solves A x = b in place (b becomes x) for symmetric positive definite A (lower triangle used,
-/// overwritten by its Cholesky factor). Returns false when A is not positive definite.
+/// overwritten by its Cholesky factor with the reciprocals of its diagonal on the diagonal: the
+/// two triangular solves multiply instead of dividing, off the chain of dependent divisions).
+/// Returns false when A is not positive definite.
 template <int N, typename Mat, typename Vec>
 bool cholesky_solve(Mat& A, Vec& b, int n_runtime) {
   const int n = N == Eigen::Dynamic ? n_runtime : N;
@@ -39,9 +41,8 @@ bool cholesky_solve(Mat& A, Vec& b, int n_runtime) {
 #pragma GCC unroll 8
     for (int k = 0; k < j; ++k) d -= A(j, k) * A(j, k);
     if (!(d > 0.0)) return false;
-    d = std::sqrt(d);
-    A(j, j) = d;
-    const double inv = 1.0 / d;
+    const double inv = 1.0 / std::sqrt(d);
+    A(j, j) = inv;
 #pragma GCC unroll 8
     for (int i = j + 1; i < n; ++i) {
       double s = A(i, j);
@@ -55,14 +56,14 @@ bool cholesky_solve(Mat& A, Vec& b, int n_runtime) {
     double s = b[i];
 #pragma GCC unroll 8
     for (int k = 0; k < i; ++k) s -= A(i, k) * b[k];
-    b[i] = s / A(i, i);
+    b[i] = s * A(i, i);
   }
 #pragma GCC unroll 8
   for (int i = n - 1; i >= 0; --i) {
     double s = b[i];
 #pragma GCC unroll 8
     for (int k = i + 1; k < n; ++k) s -= A(k, i) * b[k];
-    b[i] = s / A(i, i);
+    b[i] = s * A(i, i);
   }
   return true;
 }
@@ -145,7 +146,8 @@ class LmKernel final : public NumericIkKernel {
     use_orientation_ = w.tail<3>().maxCoeff() > 0.0;
   }
 
-  LmReport run(Eigen::Ref<Eigen::VectorXd> x, int max_iterations, double deadline_s) override {
+  LmReport run(Eigen::Ref<Eigen::VectorXd> x, int max_iterations,
+               const CpuDeadline& deadline) override {
     for (int i = 0; i < dim(); ++i) x_[i] = std::clamp(x[i], lower_[i], upper_[i]);
     Eval* cur = &cur_;
     Eval* trial = &trial_;
@@ -157,7 +159,7 @@ class LmKernel final : public NumericIkKernel {
     int checkpoint_it = it;
     bool fresh = true;  // the normal equations need rebuilding at the current point
     while (!converged(*cur) && it < max_iterations) {
-      if (it % kClockEvery == 0 && thread_cpu_seconds() >= deadline_s) {
+      if (it % kClockEvery == 0 && deadline.passed()) {
         report.timed_out = true;
         break;
       }
@@ -374,6 +376,10 @@ class LmKernel final : public NumericIkKernel {
   Eval cur_, trial_;
 };
 
+double wall_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 }  // namespace
 
 double thread_cpu_seconds() {
@@ -383,7 +389,15 @@ double thread_cpu_seconds() {
     return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
   }
 #endif
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return wall_seconds();
+}
+
+CpuDeadline::CpuDeadline(double budget_s)
+    : budget_s_(budget_s), wall_start_s_(wall_seconds()), cpu_start_s_(thread_cpu_seconds()) {}
+
+bool CpuDeadline::passed() const {
+  if (wall_seconds() - wall_start_s_ < budget_s_) return false;  // CPU time <= wall time
+  return thread_cpu_seconds() - cpu_start_s_ >= budget_s_;
 }
 
 Eigen::Vector3d rotation_log(const Eigen::Matrix3d& R) {

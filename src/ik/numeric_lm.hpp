@@ -32,6 +32,27 @@ struct LmReport {
   double orientation_error = 0.0;  ///< rad, over the weighted orientation axes
 };
 
+/// CPU time of the calling thread, s (POSIX CLOCK_THREAD_CPUTIME_ID; a monotonic wall clock
+/// where that is missing). Time the thread spends preempted does not count.
+double thread_cpu_seconds();
+
+/// The CPU-time cap of one solve, cheap to poll. Reading the thread's CPU clock is a system call
+/// (0.2 us measured, several per solve before); a thread's CPU time never runs ahead of the wall
+/// time it has spent, so passed() reads it only once the monotonic clock (20 ns) says the budget
+/// may be spent: the same answers as comparing CPU time alone, one system call per solve.
+class CpuDeadline {
+ public:
+  /// Starts now; budget_s may be +infinity.
+  explicit CpuDeadline(double budget_s);
+  /// Whether the thread has used budget_s of CPU time since construction.
+  bool passed() const;
+
+ private:
+  double budget_s_;
+  double wall_start_s_;  // read before the CPU clock: wall time elapsed >= CPU time elapsed
+  double cpu_start_s_;
+};
+
 /// One LM attempt. Implementations are sized at construction and do not allocate in run().
 class NumericIkKernel {
  public:
@@ -39,14 +60,11 @@ class NumericIkKernel {
   /// Sets the target for the following runs.
   virtual void set_target(const LmTarget& target) = 0;
   /// Runs from x (chain variables; clamped into the bounds first) for at most max_iterations,
-  /// stopping once thread_cpu_seconds() >= deadline_s (checked every 32 iterations); x returns
-  /// the final point.
-  virtual LmReport run(Eigen::Ref<Eigen::VectorXd> x, int max_iterations, double deadline_s) = 0;
+  /// stopping once the deadline has passed (checked every 32 iterations); x returns the final
+  /// point.
+  virtual LmReport run(Eigen::Ref<Eigen::VectorXd> x, int max_iterations,
+                       const CpuDeadline& deadline) = 0;
 };
-
-/// CPU time of the calling thread, s (POSIX CLOCK_THREAD_CPUTIME_ID; a monotonic wall clock
-/// where that is missing). Time the thread spends preempted does not count.
-double thread_cpu_seconds();
 
 /// A kernel for `chain`, specialised for 6 and 7 variables.
 std::unique_ptr<NumericIkKernel> make_numeric_ik_kernel(const SerialChain& chain,
