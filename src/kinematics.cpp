@@ -92,8 +92,8 @@ template <int kAxis>
 /// P * (origin * Rot(axis)): the rotation is applied to the origin first, in scalars off the
 /// chain of products from the root to the tip, which then holds one product per joint.
 template <int kAxis>
-[[gnu::always_inline]] inline Columns turn_placed(const Columns& P, const JointStep& step,
-                                                  double s, double c) {
+[[gnu::always_inline]] inline Columns turn_placed(const Columns& P, const JointStep& step, double s,
+                                                  double c) {
   constexpr int a = Mixed<kAxis>::a, b = Mixed<kAxis>::b;
   s *= step.axis_sign;
   const double* O = step.origin;

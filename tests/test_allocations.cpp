@@ -19,15 +19,9 @@
 #include "armkin/robots/registry.hpp"
 #include "armkin/robots/rrp.hpp"
 #include "robot_catalog.hpp"
+#include "sanitized.hpp"
 
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
-    __has_feature(memory_sanitizer)
-#define ARMKIN_SANITIZED 1
-#endif
-#endif
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && \
-    !defined(ARMKIN_SANITIZED)
+#if defined(__GLIBC__) && !defined(ARMKIN_SANITIZED)
 #define ARMKIN_COUNT_ALLOCATIONS 1
 #endif
 

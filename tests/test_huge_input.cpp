@@ -11,18 +11,13 @@
 #include "armkin/io/csv.hpp"
 #include "armkin/io/urdf.hpp"
 #include "cli_run.hpp"
+#include "sanitized.hpp"
 
 namespace armkin {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;  // ASan: slower, and its allocator keeps freed memory a while
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
+#if defined(ARMKIN_SANITIZED)
+constexpr bool kSanitized = true;  // slower, and ASan's allocator keeps freed memory a while
 #else
 constexpr bool kSanitized = false;
 #endif

@@ -34,8 +34,8 @@ KinematicPlan make_kinematic_plan(const Model& model) {
         if (joint.axis_index < 0) {
           step.kind = StepKind::turn_general;
         } else {
-          const auto first = joint.origin_is_translation ? StepKind::turn_translated_x
-                                                         : StepKind::turn_placed_x;
+          const auto first =
+              joint.origin_is_translation ? StepKind::turn_translated_x : StepKind::turn_placed_x;
           step.kind = static_cast<StepKind>(static_cast<int>(first) + joint.axis_index);
         }
         break;

@@ -203,9 +203,9 @@ void NumericIk::solve(const IkTarget& target, IkResult& result, const Eigen::Vec
   Eigen::Matrix<double, 6, 1> weights = target.weights;
   if (target.position_only) weights.tail<3>().setZero();
   if (!weights.allFinite() || weights.minCoeff() < 0.0 || weights.maxCoeff() <= 0.0) {
-    return set_invalid(
-        result, fmt::format("IK target: expected finite weights >= 0, not all 0, got [{}]",
-                            fmt::join(weights.data(), weights.data() + 6, ", ")));
+    return set_invalid(result,
+                       fmt::format("IK target: expected finite weights >= 0, not all 0, got [{}]",
+                                   fmt::join(weights.data(), weights.data() + 6, ", ")));
   }
   if (q_seed) {
     if (q_seed->size() != model_.dof()) {
@@ -218,10 +218,9 @@ void NumericIk::solve(const IkTarget& target, IkResult& result, const Eigen::Vec
     for (int i = 0; i < model_.dof(); ++i) {
       if (!std::isfinite((*q_seed)[i])) {
         return set_invalid(
-            result,
-            fmt::format("IK seed: joint '{}' value {} is not a finite number",
-                        model_.joints()[static_cast<size_t>(model_.dof_joint(i))].name,
-                        (*q_seed)[i]));
+            result, fmt::format("IK seed: joint '{}' value {} is not a finite number",
+                                model_.joints()[static_cast<size_t>(model_.dof_joint(i))].name,
+                                (*q_seed)[i]));
       }
     }
   }

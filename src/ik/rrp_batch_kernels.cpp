@@ -53,10 +53,9 @@ constexpr double kMaxFastReach = 1e150;
 
 template <bool kFma>
 [[gnu::always_inline]] inline bool fk_body(const RrpParameters& p, const double* __restrict t1,
-                                           const double* __restrict t2,
-                                           const double* __restrict dd, double* __restrict x,
-                                           double* __restrict y, double* __restrict z,
-                                           std::size_t n) {
+                                           const double* __restrict t2, const double* __restrict dd,
+                                           double* __restrict x, double* __restrict y,
+                                           double* __restrict z, std::size_t n) {
   const double L1 = p.L1, L2 = p.L2;
   std::uint64_t any_large = 0;
 #pragma omp simd reduction(| : any_large)
@@ -125,37 +124,25 @@ template <bool kFma>
   return pending;
 }
 
-bool fk_baseline(const RrpParameters& p, const double* t1, const double* t2, const double* d,
-                 double* x, double* y, double* z, std::size_t n) {
-  return fk_body<false>(p, t1, t2, d, x, y, z, n);
-}
-std::size_t ik_baseline(const RrpIkFast& k, const double* x, const double* y, const double* z,
-                        double* t1, double* t2, double* d, IkStatus* status, std::size_t n) {
-  return ik_body<false>(k, x, y, z, t1, t2, d, status, n);
-}
+// One FK and one IK entry point per instruction set: ATTRIBUTES compile the bodies above for it
+// (they are always inlined), FUSED picks the fused multiply-adds.
+#define ARMKIN_RRP_VARIANT(NAME, FUSED, ATTRIBUTES)                                            \
+  ATTRIBUTES bool fk_##NAME(const RrpParameters& p, const double* t1, const double* t2,        \
+                            const double* d, double* x, double* y, double* z, std::size_t n) { \
+    return fk_body<FUSED>(p, t1, t2, d, x, y, z, n);                                           \
+  }                                                                                            \
+  ATTRIBUTES std::size_t ik_##NAME(const RrpIkFast& k, const double* x, const double* y,       \
+                                   const double* z, double* t1, double* t2, double* d,         \
+                                   IkStatus* status, std::size_t n) {                          \
+    return ik_body<FUSED>(k, x, y, z, t1, t2, d, status, n);                                   \
+  }
 
+ARMKIN_RRP_VARIANT(baseline, false, )
 #if ARMKIN_RRP_X86_VARIANTS
-ARMKIN_TARGET("avx2,fma")
-bool fk_avx2(const RrpParameters& p, const double* t1, const double* t2, const double* d,
-             double* x, double* y, double* z, std::size_t n) {
-  return fk_body<true>(p, t1, t2, d, x, y, z, n);
-}
-ARMKIN_TARGET("avx2,fma")
-std::size_t ik_avx2(const RrpIkFast& k, const double* x, const double* y, const double* z,
-                    double* t1, double* t2, double* d, IkStatus* status, std::size_t n) {
-  return ik_body<true>(k, x, y, z, t1, t2, d, status, n);
-}
-ARMKIN_TARGET("avx512f")
-bool fk_avx512(const RrpParameters& p, const double* t1, const double* t2, const double* d,
-               double* x, double* y, double* z, std::size_t n) {
-  return fk_body<true>(p, t1, t2, d, x, y, z, n);
-}
-ARMKIN_TARGET("avx512f")
-std::size_t ik_avx512(const RrpIkFast& k, const double* x, const double* y, const double* z,
-                      double* t1, double* t2, double* d, IkStatus* status, std::size_t n) {
-  return ik_body<true>(k, x, y, z, t1, t2, d, status, n);
-}
+ARMKIN_RRP_VARIANT(avx2, true, ARMKIN_TARGET("avx2,fma"))
+ARMKIN_RRP_VARIANT(avx512, true, ARMKIN_TARGET("avx512f"))
 #endif
+#undef ARMKIN_RRP_VARIANT
 
 RrpSimd detect_simd() {
 #if ARMKIN_RRP_X86_VARIANTS
@@ -170,9 +157,12 @@ RrpSimd detect_simd() {
 
 std::string_view to_string(RrpSimd simd) {
   switch (simd) {
-    case RrpSimd::avx512: return "avx512f";
-    case RrpSimd::avx2: return "avx2";
-    case RrpSimd::baseline: break;
+    case RrpSimd::avx512:
+      return "avx512f";
+    case RrpSimd::avx2:
+      return "avx2";
+    case RrpSimd::baseline:
+      break;
   }
   return "baseline";
 }
@@ -197,8 +187,8 @@ RrpIkFast rrp_ik_fast(const RrpParameters& p) {
   const double d_lo = p.d_lower - lim_tol;
   const double d_hi = p.d_upper + lim_tol;
   // The slack of r: a multiple of the rounding of every length above and of r itself (r < r_hi).
-  const double scale = std::abs(p.L2) + std::abs(reach_lo) + std::abs(reach_hi) +
-                       std::abs(d_lo) + std::abs(d_hi) + tol;
+  const double scale = std::abs(p.L2) + std::abs(reach_lo) + std::abs(reach_hi) + std::abs(d_lo) +
+                       std::abs(d_hi) + tol;
   const double dr = kSlack * scale;
   RrpIkFast k{};
   k.L1 = p.L1;
