@@ -183,35 +183,35 @@ ARMKIN_CLONES void forward_kinematics(const Model& model, Data& data,
   alignas(32) double stack_angles[kStack], stack_sin[kStack], stack_cos[kStack];
   const bool on_stack = n <= kStack;
   const int lanes = n <= 4 ? 4 : 8;
+  const int padded = on_stack ? (n + lanes - 1) / lanes * lanes : n;
   double* values = data.joint_values.data();
   double* angles = on_stack ? stack_angles : values;
   double* sin = on_stack ? stack_sin : data.joint_sin.data();
   double* cos = on_stack ? stack_cos : data.joint_cos.data();
   double nan_probe = 0.0;  // becomes NaN when a value of q is not finite
-  for (int j = 0; j < n; ++j) {
-    const JointStep& step = steps[static_cast<size_t>(j)];
+  // One loop for the values and the padding: zeros stored before the values would stall the
+  // vector loads of sincos_batch (store forwarding fails), and a padding loop of its own
+  // becomes a call to memset (each cost a 7-joint arm 9 to 28 ns).
+  for (int j = 0; j < padded; ++j) {
     double value = 0.0;
-    if (step.q_index >= 0) {
-      value = q[step.q_index];
-      nan_probe += value * 0.0;
-      if (step.mimic) value = step.gain * value + step.offset;
+    if (j < n) {
+      const JointStep& step = steps[static_cast<size_t>(j)];
+      if (step.q_index >= 0) {
+        value = q[step.q_index];
+        nan_probe += value * 0.0;
+        if (step.mimic) value = step.gain * value + step.offset;
+      }
+      values[j] = value;
     }
-    values[j] = value;
     angles[j] = value;
   }
   if (nan_probe != 0.0) check_configuration(model, q);  // throws
-  if (on_stack) {
-    // Padding written after the values, not before: scalar stores over a zeroed vector would
-    // stall the vector loads of sincos_batch (store forwarding fails; 9 ns on a 7-joint arm).
-    const int padded = (n + lanes - 1) / lanes * lanes;
-    for (int j = n; j < padded; ++j) angles[j] = 0.0;
-    if (lanes == 4) {
-      if (n > 0) detail::sincos_batch(angles, sin, cos, 4);
-    } else {
-      for (int j = 0; j < padded; j += 8) detail::sincos_batch(angles + j, sin + j, cos + j, 8);
-    }
-  } else {
+  if (!on_stack) {
     detail::sincos_batch(angles, sin, cos, n);
+  } else if (lanes == 4) {
+    if (n > 0) detail::sincos_batch(angles, sin, cos, 4);
+  } else {
+    for (int j = 0; j < padded; j += 8) detail::sincos_batch(angles + j, sin + j, cos + j, 8);
   }
   propagate(steps, values, sin, cos, data);
 }
