@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "armkin/error.hpp"
 #include "armkin/kinematics.hpp"
@@ -19,8 +20,8 @@ Eigen::Isometry3d translation(double x, double y, double z) {
 // A two-branch tree with a fixed joint, a continuous joint and a mimic joint.
 Model tiny_tree() {
   ModelBuilder b("tiny", "root");
-  b.add_joint("j1", JointType::revolute, "root", "a", translation(0, 0, 1), Eigen::Vector3d::UnitZ(),
-              -1.0, 1.0)
+  b.add_joint("j1", JointType::revolute, "root", "a", translation(0, 0, 1),
+              Eigen::Vector3d::UnitZ(), -1.0, 1.0)
       .add_joint("fix", JointType::fixed, "a", "b", translation(1, 0, 0))
       .add_joint("j2", JointType::continuous, "b", "c", translation(0, 0, 0),
                  Eigen::Vector3d(0, 0, 2))
@@ -45,13 +46,49 @@ TEST(Model, ForwardKinematicsOfTreeAndMimic) {
   const Model m = tiny_tree();
   Data data(m);
   forward_kinematics(m, data, Eigen::Vector2d(M_PI / 2, 0.4));
-  const Eigen::Vector3d b = data.T_root_frame[static_cast<size_t>(m.frame_index("b"))].translation();
+  const Eigen::Vector3d b =
+      data.T_root_frame[static_cast<size_t>(m.frame_index("b"))].translation();
   EXPECT_NEAR((b - Eigen::Vector3d(0, 1, 1)).norm(), 0.0, 1e-15);
   // slide = 0.5 * 0.4 + 0.1 = 0.3 m along the x axis of frame a (rotated to +y).
-  const Eigen::Vector3d d = data.T_root_frame[static_cast<size_t>(m.frame_index("d"))].translation();
+  const Eigen::Vector3d d =
+      data.T_root_frame[static_cast<size_t>(m.frame_index("d"))].translation();
   EXPECT_NEAR((d - Eigen::Vector3d(0, 0.3, 1)).norm(), 0.0, 1e-15);
   const Eigen::Isometry3d T_b_d = relative_pose(data, m.frame_index("b"), m.frame_index("d"));
   EXPECT_NEAR((T_b_d.translation() - Eigen::Vector3d(-0.7, 0, 0)).norm(), 0.0, 1e-15);
+}
+
+// Every length of chain: the sines and cosines are padded to vectors of 4 (up to 4 joints) or 8
+// and kept on the stack up to 16 joints; none, fixed-only, each padding and the heap path.
+TEST(Model, ForwardKinematicsOfEveryChainLength) {
+  for (const int joints : {0, 1, 3, 4, 5, 7, 8, 9, 16, 17, 23}) {
+    SCOPED_TRACE(joints);
+    ModelBuilder b("chain", "f0");
+    Eigen::Isometry3d T_expected = Eigen::Isometry3d::Identity();
+    Eigen::VectorXd q(joints - joints / 5);
+    int dof = 0;
+    for (int j = 0; j < joints; ++j) {
+      const std::string parent = "f" + std::to_string(j), child = "f" + std::to_string(j + 1);
+      const Eigen::Isometry3d origin = translation(0.1, 0.02 * j, 0.0);
+      T_expected = T_expected * origin;
+      if (j % 5 == 4) {  // every fifth joint fixed
+        b.add_joint("j" + std::to_string(j), JointType::fixed, parent, child, origin);
+        continue;
+      }
+      const Eigen::Vector3d axis = j % 3 == 0   ? Eigen::Vector3d(0, 0, 1)
+                                   : j % 3 == 1 ? Eigen::Vector3d(0, 1, 0)
+                                                : Eigen::Vector3d(-1, 0, 0);
+      b.add_joint("j" + std::to_string(j), JointType::continuous, parent, child, origin, axis);
+      q[dof] = 0.3 * dof - 1.7;
+      T_expected = T_expected * Eigen::AngleAxisd(q[dof], axis);
+      ++dof;
+    }
+    const Model m = std::move(b).build();
+    ASSERT_EQ(m.dof(), q.size());
+    Data data(m);
+    forward_kinematics(m, data, q);
+    EXPECT_LT((data.T_root_frame.back().matrix() - T_expected.matrix()).cwiseAbs().maxCoeff(),
+              1e-13);
+  }
 }
 
 TEST(Model, RejectsBadInput) {
