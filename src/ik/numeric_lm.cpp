@@ -29,26 +29,28 @@ constexpr int kStallWindow = 5;
 constexpr double kStallRatio = 0.8;
 constexpr int kClockEvery = 32;
 
-/// Solves A x = b in place (b becomes x) for symmetric positive definite A (lower triangle used,
-/// overwritten by its Cholesky factor with the reciprocals of its diagonal on the diagonal: the
-/// two triangular solves multiply instead of dividing, off the chain of dependent divisions).
-/// Returns false when A is not positive definite.
+/// Solves A x = b in place (b becomes x) for symmetric positive definite A by A = L D L^T, L unit
+/// lower triangular: no square root, so that the chain of dependent operations from one column
+/// to the next is one division and a product (the Cholesky factor's also takes a square root).
+/// Reads A's lower triangle; on return it holds L below the diagonal, 1 / D on the diagonal and
+/// L D above it (scratch). Returns false when A is not positive definite.
 template <int N, typename Mat, typename Vec>
-bool cholesky_solve(Mat& A, Vec& b, int n_runtime) {
+bool ldlt_solve(Mat& A, Vec& b, int n_runtime) {
   const int n = N == Eigen::Dynamic ? n_runtime : N;
   for (int j = 0; j < n; ++j) {
     double d = A(j, j);
 #pragma GCC unroll 8
-    for (int k = 0; k < j; ++k) d -= A(j, k) * A(j, k);
+    for (int k = 0; k < j; ++k) d -= A(j, k) * A(k, j);  // L(j, k) * (L D)(j, k)
     if (!(d > 0.0)) return false;
-    const double inv = 1.0 / std::sqrt(d);
+    const double inv = 1.0 / d;
     A(j, j) = inv;
 #pragma GCC unroll 8
     for (int i = j + 1; i < n; ++i) {
-      double s = A(i, j);
+      double w = A(i, j);
 #pragma GCC unroll 8
-      for (int k = 0; k < j; ++k) s -= A(i, k) * A(j, k);
-      A(i, j) = s * inv;
+      for (int k = 0; k < j; ++k) w -= A(i, k) * A(k, j);
+      A(j, i) = w;        // (L D)(i, j)
+      A(i, j) = w * inv;  // L(i, j)
     }
   }
 #pragma GCC unroll 8
@@ -56,14 +58,14 @@ bool cholesky_solve(Mat& A, Vec& b, int n_runtime) {
     double s = b[i];
 #pragma GCC unroll 8
     for (int k = 0; k < i; ++k) s -= A(i, k) * b[k];
-    b[i] = s * A(i, i);
+    b[i] = s;
   }
 #pragma GCC unroll 8
   for (int i = n - 1; i >= 0; --i) {
-    double s = b[i];
+    double s = b[i] * A(i, i);
 #pragma GCC unroll 8
     for (int k = i + 1; k < n; ++k) s -= A(k, i) * b[k];
-    b[i] = s * A(i, i);
+    b[i] = s;
   }
   return true;
 }
@@ -255,7 +257,7 @@ class LmKernel final : public NumericIkKernel {
           dx_[i] = d_[i];
         }
       }
-      if (!cholesky_solve<N>(A_, dx_, n)) return false;
+      if (!ldlt_solve<N>(A_, dx_, n)) return false;
       bool hit = false;
       for (int i = 0; i < n; ++i) {
         if (fixed_[i]) continue;
