@@ -13,6 +13,9 @@ option(ARMKIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ARMKIN_BUILD_BENCH "Build the Google Benchmark programs" OFF)
 option(ARMKIN_WITH_KDL "Check FK and Jacobians against KDL (tests, bench; needs liborocos-kdl-dev, libkdl-parser-dev)" ON)
 option(ARMKIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# OFF: forward kinematics without its AVX2 + FMA clone (src/detail/lanes.hpp), so that a test run
+# on a machine with AVX2 exercises the baseline build too (scripts/test.sh does, under ASan).
+option(ARMKIN_CLONES "Compile forward kinematics for x86-64-v3 as well, picked at load time" ON)
 
 if(ARMKIN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -57,6 +60,9 @@ target_compile_options(armkin PRIVATE ${ARMKIN_WARNINGS} -fopenmp-simd)  # `omp 
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ik/rrp_batch_kernels.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
 target_compile_definitions(armkin PUBLIC ARMKIN_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+if(NOT ARMKIN_CLONES)
+  target_compile_definitions(armkin PRIVATE ARMKIN_NO_CLONES)
+endif()
 
 # The command-line tool: main plus one file per subcommand under cli/. The subcommands form a
 # static library, armkin_cli_core, that the tests link too (the viewer's API handlers live there).

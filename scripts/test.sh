@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test: install what is missing, build with tests, run the whole suite with ctest; then the
-# same suite again under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/), then every
+# same suite again under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/, and without
+# the AVX2 clone of forward kinematics, so that its baseline build is tested too), then every
 # libFuzzer target for 15 s (scripts/fuzz.sh smoke, build-fuzz/).
 #
 # ARMKIN_SKIP_SANITIZERS=1 stops after the normal ctest (local quick runs; CI runs everything).
@@ -25,7 +26,7 @@ fi
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 ARMKIN_BUILD_DIR=build-asan scripts/build.sh -DARMKIN_BUILD_TESTS=ON -DARMKIN_SANITIZE=ON \
-  -DARMKIN_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  -DARMKIN_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo -DARMKIN_CLONES=OFF
 ctest --test-dir build-asan -E '^viewer\.browser$' --output-on-failure -j"$(nproc)"
 
 scripts/fuzz.sh smoke

@@ -25,7 +25,8 @@ typedef double Lane4 __attribute__((vector_size(32), aligned(8), may_alias));
 /// The v3 clone contracts a * b + c into fused multiply-adds, so its results can differ from the
 /// baseline's in the last bit (tests compare kinematics with tolerances of 1e-12 and more). What
 /// the function calls runs in the clone only when inlined.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+/// -DARMKIN_CLONES=OFF (CMake) leaves the baseline build only.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(ARMKIN_NO_CLONES)
 #define ARMKIN_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define ARMKIN_CLONES
