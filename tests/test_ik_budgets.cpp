@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <thread>
 #include <vector>
 
 #include "armkin/ik/numeric.hpp"
@@ -16,6 +17,7 @@
 #include "armkin/robots/dh_arms.hpp"
 #include "armkin/robots/planar.hpp"
 #include "armkin/robots/rrp.hpp"
+#include "ik/numeric_lm.hpp"
 
 namespace armkin {
 namespace {
@@ -50,7 +52,8 @@ void expect_bounded(const Model& model, const NumericIkOptions& options, const C
   NumericIk ik(model, model.tool_frame(), options);
   const auto t0 = std::chrono::steady_clock::now();
   const IkResult r = ik.solve(c.target);
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LE(r.iterations, options.max_iterations);
   EXPECT_LE(r.restarts, options.max_restarts);
   // The CPU-time cap stops a solve; the wall clock may include time preempted on a busy machine,
@@ -121,11 +124,31 @@ TEST(IkBudgets, OnlyTheTimeCapStopsAnEndlessBudget) {
   NumericIk ik(planar, planar.tool_frame(), o);
   const auto t0 = std::chrono::steady_clock::now();
   const IkResult r = ik.solve(IkTarget::position(Eigen::Vector3d(0.1, 0, 0.1)));  // off its plane
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.status, IkStatus::not_converged);
   EXPECT_NE(r.message.find("time cap"), std::string::npos) << r.message;
   EXPECT_LT(wall_s, 2.0);
   EXPECT_GT(r.iterations, 0);
+}
+
+// The cap counts the thread's CPU time, not the wall time: sleeping does not spend it, working
+// does; an infinite budget never passes.
+TEST(IkBudgets, TimeCapCountsCpuTimeNotWallTime) {
+  const CpuDeadline asleep(5e-3);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_FALSE(asleep.passed());
+
+  const CpuDeadline busy(5e-3);
+  volatile double sink = 0.0;
+  const double start = thread_cpu_seconds();
+  while (thread_cpu_seconds() - start < 10e-3) sink = sink + 1.0;
+  EXPECT_TRUE(busy.passed());
+
+  const CpuDeadline never(std::numeric_limits<double>::infinity());
+  while (thread_cpu_seconds() - start < 20e-3) sink = sink + 1.0;
+  EXPECT_FALSE(never.passed());
+  EXPECT_TRUE(CpuDeadline(0.0).passed());
 }
 
 TEST(IkBudgets, ZeroLengthChainTargetsAtItsOnlyPoint) {
