@@ -17,6 +17,10 @@ namespace armkin::cli {
 /// any input length.
 inline constexpr std::size_t kBatchBlockRows = 4096;
 
+/// How fk --csv and ik --csv spread the formatting of a block's rows over threads: at least 256
+/// rows a thread (a row takes ~1 us to format; a thread ~20 us to start).
+inline constexpr ParallelGrain kFormatGrain{256, 1};
+
 /// Rows per block for `input`: 1 when it is a terminal (each typed row is answered at once),
 /// else kBatchBlockRows.
 std::size_t batch_block_rows(const CsvInput& input);

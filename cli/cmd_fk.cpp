@@ -196,7 +196,7 @@ int run_batch(const FkOptions& o, const RobotSetup& setup, const Units& units, i
     }
     poses.resize(good.size());
     fk_batch(model, to, q_block, poses, options, from);
-    parallel_for(good.size(), options, {256, 1}, [&](std::size_t begin, std::size_t end, int) {
+    parallel_for(good.size(), options, kFormatGrain, [&](std::size_t begin, std::size_t end, int) {
       for (std::size_t g = begin; g < end; ++g) {
         const Eigen::Map<const Eigen::VectorXd> q(q_block.data() + g * dof,
                                                   static_cast<Eigen::Index>(dof));

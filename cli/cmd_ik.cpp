@@ -292,7 +292,7 @@ int run_batch(const IkOptions& o, const RobotSetup& setup, const Units& units,
     results.resize(targets.size());
     lines.resize(targets.size());
     solver.solve(targets, results, options, seed_ptr);
-    parallel_for(targets.size(), options, {256, 1}, [&](std::size_t begin, std::size_t end, int) {
+    parallel_for(targets.size(), options, kFormatGrain, [&](std::size_t begin, std::size_t end, int) {
       for (std::size_t t = begin; t < end; ++t) {
         const IkResult& result = results[t];
         std::string& line = lines[t];

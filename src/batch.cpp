@@ -60,12 +60,13 @@ void fk_batch(const Model& model, int frame, std::span<const double> q,
 void fk_position_batch(const Model& model, int frame, std::span<const double> q,
                        std::span<double> p_out, const BatchOptions& options, int relative_to) {
   if (p_out.size() % 3 != 0) {
-    throw Error(fmt::format("fk_position_batch: expected an output of n x 3 values, got {}",
-                            p_out.size()));
+    throw Error(
+        fmt::format("fk_position_batch: expected an output of n x 3 values, got {}", p_out.size()));
   }
   fk_rows(model, frame, relative_to, q, p_out.size() / 3, options, "fk_position_batch",
           [&](std::size_t i, const Eigen::Isometry3d& T) {
-            for (int k = 0; k < 3; ++k) p_out[3 * i + static_cast<std::size_t>(k)] = T.translation()[k];
+            for (int k = 0; k < 3; ++k)
+              p_out[3 * i + static_cast<std::size_t>(k)] = T.translation()[k];
           });
 }
 
@@ -121,6 +122,18 @@ void BatchIk::check(std::size_t n, std::size_t m, const Eigen::VectorXd* seed,
   }
 }
 
+template <class PerTarget>
+void BatchIk::for_each_target(std::size_t n, const BatchOptions& options, PerTarget&& per_target) {
+  const ParallelPlan plan = plan_parallel(n, options, grain());
+  if (workers_.size() < static_cast<std::size_t>(plan.workers)) {
+    workers_.resize(static_cast<std::size_t>(plan.workers));
+  }
+  parallel_for(plan, [&](std::size_t begin, std::size_t end, int k) {
+    Worker& w = worker(k);
+    for (std::size_t i = begin; i < end; ++i) per_target(w, i);
+  });
+}
+
 IkResult BatchIk::solve_with(Worker& w, const IkTarget& target, const Eigen::VectorXd* seed) {
   const bool unit_weights = (target.weights.array() == 1.0).all();
   if (rrp_ && unit_weights) {
@@ -137,10 +150,9 @@ IkResult BatchIk::solve_with(Worker& w, const IkTarget& target, const Eigen::Vec
                        options_.orientation_tolerance);
   }
   if (!no_numeric_reason_.empty()) {
-    throw Error(fmt::format("BatchIk: no IK solver for model '{}' (tip frame '{}'): {}",
-                            model_.name(),
-                            model_.frames()[static_cast<std::size_t>(tip_frame_)].name,
-                            no_numeric_reason_));
+    throw Error(fmt::format(
+        "BatchIk: no IK solver for model '{}' (tip frame '{}'): {}", model_.name(),
+        model_.frames()[static_cast<std::size_t>(tip_frame_)].name, no_numeric_reason_));
   }
   if (!w.numeric) w.numeric = std::make_unique<NumericIk>(model_, tip_frame_, options_);
   return w.numeric->solve(target, seed);
@@ -154,14 +166,8 @@ IkResult BatchIk::solve_one(const IkTarget& target, const Eigen::VectorXd* seed)
 void BatchIk::solve(std::span<const IkTarget> targets, std::span<IkResult> results,
                     const BatchOptions& options, const Eigen::VectorXd* seed) {
   check(targets.size(), results.size(), seed, "BatchIk::solve");
-  const ParallelPlan plan = plan_parallel(targets.size(), options, grain());
-  if (workers_.size() < static_cast<std::size_t>(plan.workers)) {
-    workers_.resize(static_cast<std::size_t>(plan.workers));
-  }
-  parallel_for(plan, [&](std::size_t begin, std::size_t end, int k) {
-    Worker& w = worker(k);
-    for (std::size_t i = begin; i < end; ++i) results[i] = solve_with(w, targets[i], seed);
-  });
+  for_each_target(targets.size(), options,
+                  [&](Worker& w, std::size_t i) { results[i] = solve_with(w, targets[i], seed); });
 }
 
 void BatchIk::solve(std::span<const IkTarget> targets, std::span<double> q,
@@ -171,24 +177,18 @@ void BatchIk::solve(std::span<const IkTarget> targets, std::span<double> q,
   const std::size_t dof = static_cast<std::size_t>(model_.dof());
   check(n, status.size(), seed, "BatchIk::solve");
   if (q.size() != n * dof) {
-    throw Error(fmt::format("BatchIk::solve: expected {} x {} = {} joint values (row-major) for "
-                            "q, got {}",
-                            n, dof, n * dof, q.size()));
+    throw Error(
+        fmt::format("BatchIk::solve: expected {} x {} = {} joint values (row-major) for "
+                    "q, got {}",
+                    n, dof, n * dof, q.size()));
   }
-  const ParallelPlan plan = plan_parallel(n, options, grain());
-  if (workers_.size() < static_cast<std::size_t>(plan.workers)) {
-    workers_.resize(static_cast<std::size_t>(plan.workers));
-  }
-  parallel_for(plan, [&](std::size_t begin, std::size_t end, int k) {
-    Worker& w = worker(k);
-    for (std::size_t i = begin; i < end; ++i) {
-      const IkResult result = solve_with(w, targets[i], seed);
-      status[i] = result.status;
-      double* row = q.data() + i * dof;
-      for (std::size_t j = 0; j < dof; ++j) {
-        row[j] = result.solutions.empty() ? 0.0
-                                          : result.solutions.front().q[static_cast<Eigen::Index>(j)];
-      }
+  for_each_target(n, options, [&](Worker& w, std::size_t i) {
+    const IkResult result = solve_with(w, targets[i], seed);
+    status[i] = result.status;
+    double* row = q.data() + i * dof;
+    for (std::size_t j = 0; j < dof; ++j) {
+      row[j] =
+          result.solutions.empty() ? 0.0 : result.solutions.front().q[static_cast<Eigen::Index>(j)];
     }
   });
 }

@@ -73,6 +73,9 @@ class BatchIk {
   IkResult solve_with(Worker& w, const IkTarget& target, const Eigen::VectorXd* seed);
   void check(std::size_t n, std::size_t m, const Eigen::VectorXd* seed, const char* what) const;
   ParallelGrain grain() const;
+  /// Runs per_target(worker, i) for every i < n, cut by grain() over the workers (one each).
+  template <class PerTarget>
+  void for_each_target(std::size_t n, const BatchOptions& options, PerTarget&& per_target);
 
   Model model_;
   int tip_frame_ = 0;
