@@ -1,4 +1,6 @@
 find_package(benchmark REQUIRED)
+# The robot files the benchmarks load (data/robots), by their source path: bench/ is not installed.
+add_compile_definitions(ARMKIN_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 # Every bench/bench_*.cpp is a Google Benchmark program of its own.
 file(GLOB ARMKIN_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)

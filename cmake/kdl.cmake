@@ -18,10 +18,13 @@ foreach(_var ${_armkin_kdl_vars})
   endif()
 endforeach()
 
+# Missing KDL is not an error: the KDL oracle tests skip (and say why), the KDL benchmarks are
+# not built.
 if(_armkin_kdl_missing)
-  message(FATAL_ERROR "ARMKIN_WITH_KDL is ON but KDL was not found (${_armkin_kdl_missing}). "
-                      "Install liborocos-kdl-dev and libkdl-parser-dev, or configure with "
-                      "-DARMKIN_WITH_KDL=OFF.")
+  message(WARNING "armkin: KDL not found (${_armkin_kdl_missing}): the KDL oracle tests will skip "
+                  "and the KDL benchmarks are not built. Install liborocos-kdl-dev and "
+                  "libkdl-parser-dev for them, or configure with -DARMKIN_WITH_KDL=OFF.")
+  return()
 endif()
 
 add_library(armkin_kdl_oracle INTERFACE)

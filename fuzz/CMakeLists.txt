@@ -1,7 +1,7 @@
 # libFuzzer programs fuzz_<target> for every target of fuzz_targets.hpp (clang only; the top-level
 # CMakeLists instruments the whole build with -fsanitize=fuzzer-no-link,address,undefined when
 # ARMKIN_BUILD_FUZZ is ON). scripts/fuzz.sh builds and runs them.
-file(GLOB ARMKIN_FUZZ_ENTRY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/entry/*.cpp)
+include(${CMAKE_CURRENT_SOURCE_DIR}/entry_sources.cmake)
 add_library(armkin_fuzz_entry STATIC ${ARMKIN_FUZZ_ENTRY_SOURCES})
 target_link_libraries(armkin_fuzz_entry PUBLIC armkin::armkin armkin_cli_core fmt::fmt
                                                nlohmann_json::nlohmann_json)

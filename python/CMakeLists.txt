@@ -17,16 +17,28 @@ if(ARMKIN_NUMPY_MISSING)
                       "(Debian: apt-get install python3-numpy)")
 endif()
 
-# The extension links the static armkin library, which must then be position-independent.
-set_target_properties(armkin PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The extension links the static armkin library, which is position-independent for it (and for
+# any shared library that links it) in every build: see the top-level CMakeLists.txt.
 
 set(ARMKIN_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/armkin)
-file(GLOB ARMKIN_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# One file per line, sorted.
+set(ARMKIN_PYTHON_SOURCES
+  src/arrays.cpp
+  src/batch.cpp
+  src/bind_ik.cpp
+  src/bind_io.cpp
+  src/bind_model.cpp
+  src/bind_pose.cpp
+  src/bind_robot.cpp
+  src/module.cpp
+  src/robot.cpp
+)
 pybind11_add_module(armkin_python MODULE ${ARMKIN_PYTHON_SOURCES})
 set_target_properties(armkin_python PROPERTIES
   OUTPUT_NAME _armkin
   LIBRARY_OUTPUT_DIRECTORY ${ARMKIN_PYTHON_PACKAGE_DIR})
 target_link_libraries(armkin_python PRIVATE armkin::armkin fmt::fmt)
+target_compile_definitions(armkin_python PRIVATE ARMKIN_VERSION="${PROJECT_VERSION}")
 target_compile_options(armkin_python PRIVATE ${ARMKIN_WARNINGS})
 
 # The pure-Python files, copied next to the extension on every build.
@@ -53,6 +65,14 @@ install(TARGETS armkin_python LIBRARY DESTINATION ${ARMKIN_PYTHON_INSTALL_DIR}/a
         COMPONENT python EXCLUDE_FROM_ALL)
 install(FILES ${ARMKIN_PYTHON_FILES} DESTINATION ${ARMKIN_PYTHON_INSTALL_DIR}/armkin
         COMPONENT python EXCLUDE_FROM_ALL)
+# The same package for the Debian package (cmake/package.cmake): <prefix>/lib/python3/dist-packages,
+# where Debian's python3 looks, relative to the install prefix.
+set(ARMKIN_PYTHON_SYSTEM_DIR lib/python3/dist-packages/armkin)
+install(TARGETS armkin_python LIBRARY DESTINATION ${ARMKIN_PYTHON_SYSTEM_DIR}
+        COMPONENT python_system EXCLUDE_FROM_ALL)
+install(FILES ${ARMKIN_PYTHON_FILES} DESTINATION ${ARMKIN_PYTHON_SYSTEM_DIR}
+        COMPONENT python_system EXCLUDE_FROM_ALL)
+set(ARMKIN_PYTHON_VERSION ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR} PARENT_SCOPE)
 
 # pytest on python/tests (one ctest entry per file) and the Python examples, against the package
 # in the build tree. No bytecode or pytest cache is written into the source tree.

@@ -45,10 +45,7 @@ if [ "${ARMKIN_FUZZ_SKIP_BUILD:-0}" = 1 ]; then
     [ -x "$build/fuzz/fuzz_$t" ] || { echo "fuzz.sh: $build/fuzz/fuzz_$t not built" >&2; exit 2; }
   done
 else
-  launcher=()
-  if [ -z "${CMAKE_CXX_COMPILER_LAUNCHER:-}" ] && command -v ccache >/dev/null; then
-    launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-  fi
+  source scripts/ccache.sh
   cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
     -DARMKIN_BUILD_FUZZ=ON -DARMKIN_BUILD_TESTS=OFF -DARMKIN_BUILD_PYTHON=OFF >/dev/null
   cmake --build "$build" -j"$(nproc)" --target "${targets[@]/#/fuzz_}"

@@ -3,7 +3,8 @@
 # Usage:
 #   scripts/python.sh install [DIR]   install what is missing, build the module, install the armkin
 #                                     package into DIR (default: the user site-packages,
-#                                     `python3 -m site --user-site`)
+#                                     `python3 -m site --user-site`). An existing build folder is
+#                                     reused as it is: only the module is compiled.
 #   scripts/python.sh test            build with tests and run the Python tests and examples (ctest)
 #   scripts/python.sh bench           build and time batch IK from Python (ns per point)
 # Environment: ARMKIN_BUILD_DIR (default build), ARMKIN_PYTHON (default /usr/bin/python3).
@@ -15,10 +16,20 @@ build_dir=${ARMKIN_BUILD_DIR:-build}
 python=${ARMKIN_PYTHON:-/usr/bin/python3}
 if [ ! -x "$python" ]; then python=$(command -v python3); fi
 
-scripts/setup.sh
+if [ "$command" = test ]; then
+  scripts/setup.sh
+else
+  scripts/setup.sh --main python3 python3-dev pybind11-dev python3-numpy
+fi
 
+source scripts/ccache.sh
+# Turns the module on in the build folder and keeps every other setting it has (the library's
+# flags do not depend on the module: it is position-independent either way), so that a build
+# made by scripts/demo.sh or scripts/test.sh is reused. A new folder is a Release build.
 configure() {
-  cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DARMKIN_BUILD_PYTHON=ON \
+  local type=()
+  [ -f "$build_dir/CMakeCache.txt" ] || type=(-DCMAKE_BUILD_TYPE=Release)
+  cmake -S . -B "$build_dir" "${type[@]}" "${launcher[@]}" -DARMKIN_BUILD_PYTHON=ON \
     -DPython3_EXECUTABLE="$python" "$@" >/dev/null
 }
 

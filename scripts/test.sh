@@ -29,16 +29,13 @@ phase() {
   phases+=("$name" $(( $(date +%s) - t0 )))
 }
 
-launcher=()
-if [ -z "${CMAKE_CXX_COMPILER_LAUNCHER:-}" ] && command -v ccache >/dev/null; then
-  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-fi
+source scripts/ccache.sh
 configure() { cmake -S . -B "$1" "${launcher[@]}" "${@:2}" >/dev/null; }
 jobs=$(nproc)
 
 phase setup scripts/setup.sh
 phase "configure build" configure build -DCMAKE_BUILD_TYPE=Release -DARMKIN_BUILD_TESTS=ON \
-  -DARMKIN_BUILD_PYTHON=ON
+  -DARMKIN_BUILD_PYTHON=ON -DARMKIN_WITH_KDL=ON
 phase "build build" cmake --build build -j"$jobs"
 phase "test build" ctest --test-dir build --output-on-failure -j"$jobs"
 

@@ -1,17 +1,49 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test binary of every tests/test_*.cpp; each TEST becomes its own ctest entry.
-file(GLOB ARMKIN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# One test binary of every tests/test_*.cpp; each TEST becomes its own ctest entry. One file per
+# line, sorted.
+set(ARMKIN_TEST_SOURCES
+  test_allocations.cpp
+  test_api.cpp
+  test_atan2.cpp
+  test_bad_input.cpp
+  test_batch.cpp
+  test_cli.cpp
+  test_cli_batch.cpp
+  test_cli_messages.cpp
+  test_cli_models.cpp
+  test_cli_run.cpp
+  test_csv.cpp
+  test_data_model.cpp
+  test_dh.cpp
+  test_fuzz_regressions.cpp
+  test_huge_input.cpp
+  test_ik_budgets.cpp
+  test_ik_numeric.cpp
+  test_jacobian.cpp
+  test_kdl_oracle.cpp
+  test_manipulability.cpp
+  test_model.cpp
+  test_paths.cpp
+  test_render.cpp
+  test_rrp.cpp
+  test_rrp_batch.cpp
+  test_rrp_edges.cpp
+  test_sincos.cpp
+  test_urdf.cpp
+)
 add_executable(armkin_tests ${ARMKIN_TEST_SOURCES})
 target_link_libraries(armkin_tests PRIVATE armkin::armkin fmt::fmt nlohmann_json::nlohmann_json
                                            GTest::gtest GTest::gtest_main)
 target_compile_options(armkin_tests PRIVATE ${ARMKIN_WARNINGS})
 target_include_directories(armkin_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # internal headers
 target_compile_options(armkin_tests PRIVATE -fopenmp-simd)  # as the library, for src/detail
-target_compile_definitions(armkin_tests PRIVATE
-  ARMKIN_CLI="$<TARGET_FILE:armkin_cli>"
-  ARMKIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# ARMKIN_CLI and ARMKIN_SOURCE_DIR (test_paths.hpp, in every test source) are paths compiled into
+# test_paths.cpp only.
+target_compile_options(armkin_tests PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/test_paths.hpp)
+set_source_files_properties(test_paths.cpp PROPERTIES COMPILE_DEFINITIONS
+  "ARMKIN_TEST_CLI_PATH=\"$<TARGET_FILE:armkin_cli>\";ARMKIN_TEST_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 add_dependencies(armkin_tests armkin_cli)
 # The viewer's API handlers and SVG figures (cli/), tested in-process; the served page for the
 # HTTP tests of test_api.cpp and the browser test below.
@@ -20,7 +52,7 @@ add_dependencies(armkin_tests armkin_viewer)
 gtest_discover_tests(armkin_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 # The entry points of the fuzz targets (fuzz/entry/): test_fuzz_regressions.cpp replays every file
 # of tests/fuzz_regressions/<target>/ and fuzz/corpus/<target>/ through them without libFuzzer.
-file(GLOB ARMKIN_FUZZ_ENTRY_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fuzz/entry/*.cpp)
+include(${PROJECT_SOURCE_DIR}/fuzz/entry_sources.cmake)
 target_sources(armkin_tests PRIVATE ${ARMKIN_FUZZ_ENTRY_SOURCES})
 target_include_directories(armkin_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 
@@ -36,3 +68,9 @@ else()
   add_test(NAME viewer.browser COMMAND sh -c "echo 'SKIP: node not found (Debian: nodejs)'; exit 77")
 endif()
 set_tests_properties(viewer.browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
+
+# The README's batch commands, as written (tests/readme_commands.sh; ~1 s).
+add_test(NAME readme.batch_commands
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:armkin_cli> ${CMAKE_BINARY_DIR}/test-readme)
+set_tests_properties(readme.batch_commands PROPERTIES TIMEOUT 120)

@@ -204,7 +204,8 @@ TEST(KdlOracle, BuiltinDhArmsAgainstKdlDhFrames) {
 #else
 
 TEST(KdlOracle, Disabled) {
-  GTEST_SKIP() << "configured with ARMKIN_WITH_KDL=OFF: the KDL oracle tests are not built";
+  GTEST_SKIP() << "built without KDL (ARMKIN_WITH_KDL=OFF, or liborocos-kdl-dev and "
+                  "libkdl-parser-dev not found): the KDL oracle tests are not built";
 }
 
 #endif
