@@ -9,10 +9,8 @@ namespace armkin {
 
 void frame_jacobian(const Model& model, const Data& data, int frame, JacobianFrame expressed_in,
                     Eigen::Ref<Jacobian> J) {
-  if (frame < 0 || frame >= static_cast<int>(model.frames().size())) {
-    throw Error(fmt::format("frame_jacobian: frame index {} outside [0, {})", frame,
-                            model.frames().size()));
-  }
+  data.check_model(model, "frame_jacobian");
+  model.check_frame(frame, "frame_jacobian");
   if (J.cols() != model.dof()) {
     throw Error(
         fmt::format("frame_jacobian: expected a 6 x {} matrix, got 6 x {}", model.dof(), J.cols()));

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cassert>
 #include <cmath>
 
 #include "armkin/error.hpp"
@@ -173,8 +174,11 @@ template <int kAxis>
 // One clone per vector unit (ARMKIN_CLONES), with the sines and cosines and the products inlined.
 ARMKIN_CLONES void forward_kinematics(const Model& model, Data& data,
                                       const Eigen::Ref<const Eigen::VectorXd>& q) {
+  data.check_model(model, "forward_kinematics");
   const std::vector<JointStep>& steps = model.plan().steps;
   const int n = static_cast<int>(steps.size());
+  assert(data.T_root_frame.size() == model.frames().size());
+  assert(data.joint_values.size() == static_cast<Eigen::Index>(model.joints().size()));
   if (q.size() != model.dof()) check_configuration(model, q);  // throws
   // Joint values, with a test for non-finite entries of q on the way (the message comes from
   // check_configuration). Chains of up to kStack joints keep the angles, sines and cosines on
@@ -217,8 +221,17 @@ ARMKIN_CLONES void forward_kinematics(const Model& model, Data& data,
 }
 
 Eigen::Isometry3d relative_pose(const Data& data, int from, int to) {
-  const auto& T_root_from = data.T_root_frame.at(static_cast<size_t>(from));
-  const auto& T_root_to = data.T_root_frame.at(static_cast<size_t>(to));
+  const int frames = static_cast<int>(data.T_root_frame.size());
+  for (const int frame : {from, to}) {
+    if (frame < 0 || frame >= frames) {
+      throw Error(
+          fmt::format("relative_pose: frame index {} is out of range: model '{}' has "
+                      "frames 0 to {}",
+                      frame, data.model_name(), frames - 1));
+    }
+  }
+  const auto& T_root_from = data.T_root_frame[static_cast<size_t>(from)];
+  const auto& T_root_to = data.T_root_frame[static_cast<size_t>(to)];
   return T_root_from.inverse(Eigen::Isometry) * T_root_to;
 }
 

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -59,6 +60,11 @@ int Model::frame_index(std::string_view name) const {
   if (auto i = find_frame(name)) return *i;
   throw Error(fmt::format("unknown frame '{}' in model '{}': expected one of {}", name, name_,
                           names_of(frames_)));
+}
+
+void Model::throw_bad_frame(int frame, std::string_view where) const {
+  throw Error(fmt::format("{}: frame index {} is out of range: model '{}' has frames 0 to {}",
+                          where, frame, name_, static_cast<int>(frames_.size()) - 1));
 }
 
 int Model::joint_index(std::string_view name) const {
@@ -186,6 +192,8 @@ Model ModelBuilder::build() && {
     }
   }
   model_.plan_ = std::make_shared<const detail::KinematicPlan>(detail::make_kinematic_plan(model_));
+  static std::atomic<std::uint64_t> last_id{0};
+  model_.id_ = ++last_id;
   return std::move(model_);
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Model: the immutable description of a robot as a tree of frames joined by joints.
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -79,6 +80,12 @@ class Model {
 
   /// Index of a frame by name; throws Error listing the known frames.
   int frame_index(std::string_view name) const;
+  /// Throws Error unless 0 <= frame < frames().size(); `where` starts the message.
+  void check_frame(int frame, std::string_view where) const {
+    if (frame < 0 || frame >= static_cast<int>(frames_.size())) [[unlikely]] {
+      throw_bad_frame(frame, where);
+    }
+  }
   /// Index of a joint by name; throws Error listing the known joints.
   int joint_index(std::string_view name) const;
   std::optional<int> find_frame(std::string_view name) const;
@@ -90,9 +97,14 @@ class Model {
 
   /// Internal: the joints flattened for the kinematics algorithms (built with the model).
   const detail::KinematicPlan& plan() const;
+  /// Identity of the model: unique to each ModelBuilder::build(), shared by copies; 0 for a
+  /// default-constructed Model. Data compares it (Data::check_model).
+  std::uint64_t id() const { return id_; }
 
  private:
   friend class ModelBuilder;
+  [[noreturn]] void throw_bad_frame(int frame, std::string_view where) const;
+  std::uint64_t id_ = 0;
   std::shared_ptr<const detail::KinematicPlan> plan_;
   std::string name_;
   std::vector<Frame> frames_;

@@ -22,15 +22,6 @@ std::vector<std::string> frame_names(const Model& model) {
   return names;
 }
 
-/// Throws Error unless `data` was built for a model of the same shape as `model`.
-void check_data(const Model& model, const Data& data, std::string_view what) {
-  if (data.T_root_frame.size() != model.frames().size() ||
-      data.joint_values.size() != static_cast<Eigen::Index>(model.joints().size())) {
-    throw Error(fmt::format("{}: data was built for another model (expected {} frames, got {})",
-                            what, model.frames().size(), data.T_root_frame.size()));
-  }
-}
-
 Eigen::VectorXd configuration_arg(const Model& model, py::handle q, std::string_view what) {
   return vector_arg(q, model.dof(), what);
 }
@@ -131,31 +122,19 @@ void bind_kinematics(py::module_& m) {
   m.def(
       "forward_kinematics",
       [](const Model& model, Data& data, py::handle q) {
-        check_data(model, data, "forward_kinematics");
         forward_kinematics(model, data, configuration_arg(model, q, "forward_kinematics q"));
       },
       py::arg("model"), py::arg("data"), py::arg("q"),
       "Fills data.T_root_frame and data.joint_values for q (rad, m)");
   m.def(
       "relative_pose",
-      [](const Data& data, int from, int to) {
-        const int frames = static_cast<int>(data.T_root_frame.size());
-        for (const int i : {from, to}) {
-          if (i < 0 || i >= frames) {
-            throw Error(
-                fmt::format("relative_pose: frame index {} is out of range (expected 0 "
-                            "to {})",
-                            i, frames - 1));
-          }
-        }
-        return Pose{relative_pose(data, from, to)};
-      },
+      // Data checks the frames against its model (an Error naming the model when out of range).
+      [](const Data& data, int from, int to) { return Pose{relative_pose(data, from, to)}; },
       py::arg("data"), py::arg("from_frame"), py::arg("to_frame"),
       "Pose of frame to_frame in frame from_frame (T_from_to), after forward_kinematics");
   m.def(
       "frame_jacobian",
       [](const Model& model, const Data& data, py::handle frame, JacobianFrame expressed_in) {
-        check_data(model, data, "frame_jacobian");
         const int f = frame_arg(model, frame, model.tool_frame(), "frame_jacobian frame");
         return to_numpy(frame_jacobian(model, data, f, expressed_in));
       },

@@ -96,7 +96,7 @@ def test_bad_urdf_files(tmp_path):
 
 
 def test_mismatched_data(rrp, ur5):
-    with pytest.raises(armkin.Error, match="data was built for another model"):
+    with pytest.raises(armkin.Error, match="this Data was made for model .rrp."):
         armkin.forward_kinematics(ur5.model, armkin.Data(rrp.model), np.zeros(6))
 
 

@@ -14,6 +14,8 @@ namespace armkin {
 IkResult rrp_pose_ik(const RrpIk& ik, const Model& model, Data& data, int tool_frame,
                      const Eigen::Isometry3d& T_root_tool,
                      const std::optional<Eigen::Vector3d>& seed, double orientation_tolerance) {
+  data.check_model(model, "rrp_pose_ik");
+  model.check_frame(tool_frame, "rrp_pose_ik");
   IkResult result = ik.solve(T_root_tool.translation(), seed);
   if (!result.ok()) return result;
   for (IkSolution& s : result.solutions) {
