@@ -4,9 +4,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <system_error>
 
 #include "output.hpp"
 
@@ -23,12 +25,26 @@ std::size_t read_csv_block(NumericCsvReader& reader, std::vector<NumericRow>& ro
   return k;
 }
 
+namespace {
+/// Most threads --threads takes (a guard against a typo starting thousands of threads).
+constexpr int kMaxThreads = 1024;
+}  // namespace
+
 void add_threads_option(CLI::App& app, int& threads) {
   app.add_option("--threads", threads,
                  "batch: threads that solve the rows (default 0: every core; 1: this thread "
                  "only); the output is the same for any count")
       ->type_name("N")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            int n = -1;
+            const char* end = text.data() + text.size();
+            const auto [ptr, ec] = std::from_chars(text.data(), end, n);
+            if (ec == std::errc() && ptr == end && n >= 0 && n <= kMaxThreads) return "";
+            return fmt::format("expected a thread count from 0 (every core) to {}, got '{}'",
+                               kMaxThreads, text);
+          },
+          "", "thread count"));
 }
 
 std::string batch_help_text() {

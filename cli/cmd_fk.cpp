@@ -89,6 +89,7 @@ Json violations_json(const Model& model, const Eigen::VectorXd& q, const Units& 
 int run_single(const FkOptions& o, const RobotSetup& setup, const Units& units, int from, int to) {
   const Model& model = setup.model;
   Eigen::VectorXd q;
+  require_movable_joints(model, "fk");
   if (!o.q.empty()) {
     q = parse_joint_values(model, o.q, units, "fk");
   } else if (isatty(STDIN_FILENO)) {

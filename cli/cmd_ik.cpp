@@ -89,7 +89,12 @@ IkResult solve(const RobotSetup& setup, const Target& target,
 
 Target parse_target(const IkOptions& o, const Units& units) {
   const size_t n = o.target.size();
-  if ((n != 3 && n != 7) || (n == 7 && !o.rpy.empty())) {
+  if (n == 7 && !o.rpy.empty()) {
+    throw Error(
+        "ik: the target's orientation is given twice, as a quaternion (QX QY QZ QW after "
+        "X Y Z) and as --rpy R P Y: give one of them");
+  }
+  if (n != 3 && n != 7) {
     throw Error(fmt::format("ik: expected a target X Y Z ({}), optionally followed by a "
                             "quaternion QX QY QZ QW or given --rpy R P Y, or --csv FILE; got {} "
                             "value{}",

@@ -39,6 +39,7 @@ int run_jacobian(const JacobianOptions& o) {
   const RobotSetup setup = make_robot_setup(o.common.robot, units);
   const Model& model = setup.model;
   const int frame = o.frame.empty() ? setup.tool_frame : frame_option(model, o.frame, "--frame");
+  require_movable_joints(model, "jacobian");
   if (static_cast<int>(o.q.size()) != model.dof()) {
     throw Error(fmt::format("jacobian: expected {} joint values ({}), got {}", model.dof(),
                             joint_list_text(model, units), o.q.size()));

@@ -33,6 +33,15 @@ double parse_number_argument(const std::string& text, const std::string& what) {
   return *value;
 }
 
+void require_movable_joints(const Model& model, std::string_view where) {
+  if (model.dof() > 0) return;
+  throw Error(
+      fmt::format("{}: the chain of model '{}' from '{}' to '{}' has no movable joint "
+                  "(fixed joints only), so it takes no joint values: pick a --tip below a "
+                  "movable joint, or another --base (`armkin info` lists the frames)",
+                  where, model.name(), model.frames().front().name, model.frames().back().name));
+}
+
 std::string joint_list_text(const Model& model, const Units& units) {
   std::string out;
   for (int i = 0; i < model.dof(); ++i) {
@@ -45,6 +54,7 @@ std::string joint_list_text(const Model& model, const Units& units) {
 
 Eigen::VectorXd parse_joint_values(const Model& model, const std::vector<std::string>& values,
                                    const Units& units, const std::string& where) {
+  require_movable_joints(model, where);
   if (static_cast<int>(values.size()) != model.dof()) {
     throw Error(fmt::format("{}: expected {} joint values for model '{}' ({}), got {}", where,
                             model.dof(), model.name(), joint_list_text(model, units),

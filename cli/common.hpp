@@ -40,6 +40,10 @@ double parse_number_argument(const std::string& text, const std::string& what);
 Eigen::VectorXd parse_joint_values(const Model& model, const std::vector<std::string>& values,
                                    const Units& units, const std::string& where);
 
+/// Throws Error, naming `where` and the chain, when the model has no degree of freedom (a chain
+/// of fixed joints only): nothing to give joint values for.
+void require_movable_joints(const Model& model, std::string_view where);
+
 /// "theta1 [deg], theta2 [deg], d [mm]".
 std::string joint_list_text(const Model& model, const Units& units);
 

@@ -4,12 +4,14 @@
 
 #include <cstdio>
 #include <exception>
+#include <string>
 #include <vector>
 
 #include "armkin/error.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 #include "robot_options.hpp"
+#include "suggest.hpp"
 
 #ifndef ARMKIN_VERSION
 #define ARMKIN_VERSION "unknown"
@@ -31,9 +33,23 @@ int main(int argc, char** argv) {
   commands.push_back(add_jacobian_command(app));
   commands.push_back(add_serve_command(app));
   commands.push_back(add_render_command(app));
+  // Options before the subcommand are its own (`armkin --length m fk ...`); unknown commands and
+  // options get the nearest name (suggest.hpp).
+  const std::vector<std::string> args = subcommand_first({argv + 1, argv + argc}, commands);
+  if (const auto message = unknown_command_message(args, commands)) {
+    fmt::print(stderr, "armkin: error: {}\n", *message);
+    return kExitBadInput;
+  }
   try {
-    app.parse(argc, argv);
+    std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
+    app.parse(reversed);
   } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() != 0) {
+      if (const auto message = unknown_option_message(args, commands)) {
+        fmt::print(stderr, "armkin: error: {}\n", *message);
+        return kExitBadInput;
+      }
+    }
     const int code = app.exit(e);  // prints help, version or the error message
     return code == 0 ? kExitOk : kExitBadInput;
   }

@@ -36,6 +36,13 @@ const Parameter& find_parameter(const BuiltinRobot& robot, std::string_view name
     if (p.name == name) return p;
     names.push_back(p.name);
   }
+  if (names.empty()) {
+    throw Error(
+        fmt::format("--param {}: robot '{}' has no parameters (its dimensions are "
+                    "fixed); for other dimensions, describe the arm in a DH table "
+                    "(--dh FILE) or a URDF file (--urdf FILE)",
+                    name, robot.name));
+  }
   throw Error(fmt::format("--param: robot '{}' has no parameter '{}': expected one of {}",
                           robot.name, name, fmt::join(names, ", ")));
 }
@@ -142,7 +149,15 @@ Model load_model(const RobotOptions& options, const Units& units,
   if (!options.urdf.empty()) {
     std::vector<std::string> notes;
     Model model = load_urdf_file(options.urdf, ChainSelection{options.base, options.tip}, &notes);
-    for (const std::string& n : notes) note(fmt::format("{}: {}", options.urdf, n));
+    int urdfdom_warnings = 0;
+    for (const std::string& n : notes) {
+      note(fmt::format("{}: {}", options.urdf, n));
+      if (n.starts_with("urdfdom: ")) ++urdfdom_warnings;
+    }
+    if (urdfdom_warnings > 1) {
+      note(fmt::format("{}: {} distinct urdfdom warnings above, each shown once", options.urdf,
+                       urdfdom_warnings));
+    }
     description = fmt::format("URDF file '{}', chain {} -> {}", options.urdf,
                               model.frames().front().name, model.frames().back().name);
     return model;

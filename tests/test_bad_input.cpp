@@ -46,7 +46,8 @@ CliRun expect_cli(const std::vector<std::string>& args, int code, const std::str
 // ---- Command line ------------------------------------------------------------------------
 
 TEST(BadInput, UnknownFlag) {
-  expect_cli({"ik", "--bogus", "0", "450", "310"}, 2, "The following argument was not expected");
+  expect_cli({"ik", "--bogus", "0", "450", "310"}, 2,
+             "ik: unknown option '--bogus' (`armkin ik --help` lists the options)");
 }
 
 TEST(BadInput, BadOptionValue) {
@@ -190,7 +191,8 @@ TEST(BadInput, UnreadableFile) {
 TEST(BadInput, EmptyFile) {
   const TempDir dir;
   expect_cli({"info", "--urdf", dir.write("empty.urdf", "")}, 2,
-             "empty.urdf: not a valid URDF, urdfdom says: Error document empty.");
+             "empty.urdf: not a URDF: expected an XML document (<robot name=...>), got an "
+             "empty file");
   expect_cli({"info", "--dh", dir.write("empty.dh", "")}, 2,
              "empty.dh:1: missing directive 'convention' (standard or modified)");
   // An empty CSV is no rows: the header alone, and success.

@@ -12,6 +12,7 @@ Bad input raises armkin.Error (a ValueError) with the C++ message; expected nume
 
 import os as _os
 
+from ._armkin import __version__  # "major.minor.patch", as the C++ project's
 from ._armkin import (
     BuiltinRobot,
     ChainSelection,
@@ -68,6 +69,23 @@ from ._armkin import (
 )
 from . import robots
 from .units import deg, rad
+
+
+def _field_repr(self):
+    """ClassName(field=value, ...) from the class's properties, each value cut to 60 characters."""
+    fields = []
+    for name, attribute in type(self).__dict__.items():
+        if name.startswith("_") or not isinstance(attribute, property):
+            continue
+        text = repr(getattr(self, name))
+        fields.append(f"{name}={text if len(text) <= 60 else text[:57] + '...'}")
+    return f"{type(self).__name__}({', '.join(fields)})"
+
+
+# Every bound class prints its fields rather than "<armkin._armkin.X object at 0x...>".
+for _cls in [v for v in list(globals().values()) if isinstance(v, type)]:
+    if _cls.__module__ == "armkin._armkin" and _cls.__repr__ is object.__repr__:
+        _cls.__repr__ = _field_repr
 
 
 def load_urdf(path, base=None, tip=None, ik_options=None, notes=None):

@@ -11,6 +11,7 @@ PYBIND11_MODULE(_armkin, m) {
   // armkin::Error (bad input) becomes armkin.Error, a ValueError, with the same message.
   py::register_exception<armkin::Error>(m, "Error", PyExc_ValueError);
   m.attr("Error").attr("__module__") = "armkin";
+  m.attr("__version__") = ARMKIN_VERSION;  // the CMake project's version
 
   armkin::python::bind_pose(m);
   armkin::python::bind_model(m);

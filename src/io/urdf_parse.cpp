@@ -5,7 +5,9 @@
 #include <fmt/ranges.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <mutex>
+#include <string_view>
 
 #include "armkin/error.hpp"
 
@@ -55,8 +57,45 @@ std::string urdf_joint_type_name(int type) {
   }
 }
 
+namespace {
+
+/// Throws Error unless `xml` looks like an XML document: after an optional UTF-8 byte-order mark
+/// and white space, a '<' (urdfdom's own message for anything else is "Error document empty.").
+void check_looks_like_xml(const std::string& xml, const std::string& source) {
+  std::string_view text(xml);
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string_view::npos) {
+    throw Error(fmt::format("{}: not a URDF: expected an XML document (<robot name=...>), got {}",
+                            source, text.empty() ? "an empty file" : "only white space"));
+  }
+  if (text[first] == '<') return;
+  std::string start(text.substr(first, 24));
+  if (const size_t eol = start.find_first_of("\r\n"); eol != std::string::npos) start.resize(eol);
+  for (char& c : start) {
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+  }
+  throw Error(
+      fmt::format("{}: not a URDF: expected an XML document starting with '<' "
+                  "(<robot name=...>), got text starting with '{}'",
+                  source, start));
+}
+
+/// The warnings once each, in first-seen order (urdfdom gives some twice for one cause, e.g. an
+/// undefined material: once for the link's visual, once for its list of visuals).
+std::vector<std::string> once_each(const std::vector<std::string>& warnings) {
+  std::vector<std::string> texts;
+  for (const std::string& text : warnings) {
+    if (std::find(texts.begin(), texts.end(), text) == texts.end()) texts.push_back(text);
+  }
+  return texts;
+}
+
+}  // namespace
+
 urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& source,
                                          std::vector<std::string>* warnings) {
+  check_looks_like_xml(xml, source);
   CapturingHandler capture;
   urdf::ModelInterfaceSharedPtr model;
   std::string exception_text;
@@ -79,7 +118,7 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::stri
     throw Error(fmt::format("{}: not a valid URDF, urdfdom says: {}", source, why));
   }
   if (warnings != nullptr) {
-    for (const auto& text : capture.warnings) warnings->push_back("urdfdom: " + text);
+    for (const auto& text : once_each(capture.warnings)) warnings->push_back("urdfdom: " + text);
   }
   return model;
 }
