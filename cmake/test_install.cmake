@@ -39,10 +39,11 @@ function(check_prefix prefix)
     message(FATAL_ERROR "installed `armkin table` failed (${rc}):\n${out}${err}")
   endif()
   expect_in("${out}" "Question 1")
-  # `armkin serve` finds its page under <prefix>/share/armkin/viewer; it is stopped after 5 s.
+  # `armkin serve` finds its page under <prefix>/share/armkin/viewer (and serves it, or says that
+  # three.js is missing there when viewer/setup.sh was not run); it is stopped after 5 s.
   execute_process(COMMAND ${prefix}/bin/armkin serve --port 0 WORKING_DIRECTORY ${elsewhere}
                   TIMEOUT 5 OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  expect_in("${err}" "from ${prefix}/share/armkin/viewer")
+  expect_in("${err}" "${prefix}/share/armkin/viewer")
 
   # Installed files name no path of the source or build tree.
   file(GLOB_RECURSE cmake_files ${prefix}/lib*/cmake/armkin/*.cmake)
