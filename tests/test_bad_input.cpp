@@ -209,7 +209,8 @@ TEST(BadInput, MalformedUrdf) {
   };
   const std::string limit = R"(<limit lower="-1" upper="1" effort="1" velocity="1"/>)";
   expect_cli({"info", "--urdf", dir.write("text.urdf", "not xml at all")}, 2,
-             "text.urdf: not a valid URDF, urdfdom says:");
+             "text.urdf: not a URDF: expected an XML document starting with '<' (<robot "
+             "name=...>), got text starting with 'not xml at all'");
   expect_cli({"info", "--urdf", dir.write("nolimit.urdf", joint("revolute", ""))}, 2,
              "nolimit.urdf: not a valid URDF, urdfdom says: Joint [j] is of type REVOLUTE but it "
              "does not specify limits");

@@ -58,7 +58,7 @@ TEST(DataModel, MismatchIsAnErrorNamingBothModels) {
   message = error_of([&] { manipulability(rrp, arm_data, 1); });
   EXPECT_NE(message.find("this Data was made for"), std::string::npos) << message;
   message = error_of([&] {
-    rrp_pose_ik(RrpIk(RrpParameters{}), rrp, arm_data, rrp.tool_frame(),
+    (void)rrp_pose_ik(RrpIk(RrpParameters{}), rrp, arm_data, rrp.tool_frame(),
                 Eigen::Isometry3d::Identity(), std::nullopt, 1e-6);
   });
   EXPECT_NE(message.find("rrp_pose_ik: this Data was made for"), std::string::npos) << message;
