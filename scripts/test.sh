@@ -20,13 +20,15 @@ print_phases() {
   return "$status"
 }
 trap print_phases EXIT
-# phase NAME COMMAND...: runs COMMAND and records its wall time under NAME.
+# phase NAME COMMAND...: runs COMMAND and records its wall time under NAME (a failure too).
 phase() {
-  local name=$1 t0
+  local name=$1 t0 status=0
   shift
   t0=$(date +%s)
-  "$@"
+  "$@" || status=$?
+  [ "$status" = 0 ] || name+=" (failed)"
   phases+=("$name" $(( $(date +%s) - t0 )))
+  return "$status"
 }
 
 source scripts/ccache.sh
