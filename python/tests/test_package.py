@@ -47,3 +47,15 @@ def test_every_class_prints_its_fields():
     assert "max_iterations=" in text, text
     assert "ChainSelection(" in repr(armkin.ChainSelection("base_link", "tool0"))
     assert "'tool0'" in repr(armkin.ChainSelection("base_link", "tool0"))
+
+
+def test_fk_outside_the_limits_warns_and_computes():
+    rrp = armkin.robots.rrp()
+    with pytest.warns(UserWarning, match="outside the joint limits of model 'rrp'"):
+        pose = rrp.fk([0.0, 0.0, 1.0])  # d = 1 m, beyond d_max = 0.3 m
+    assert np.isclose(pose.position[2], 0.31)
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rrp.fk([0.0, 0.0, 0.1])  # within the limits: no warning
