@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "armkin/error.hpp"
+#include "detail/dynamics_plan.hpp"
 #include "detail/kinematic_plan.hpp"
 
 namespace armkin {
@@ -83,7 +84,10 @@ ModelBuilder::ModelBuilder(std::string model_name, std::string root_frame) {
   if (root_frame.empty()) throw Error("model root frame: expected a non-empty name");
   model_.name_ = std::move(model_name);
   model_.frames_.push_back(Frame{std::move(root_frame), -1, -1});
+  model_.inertias_.emplace_back();
 }
+
+ModelBuilder::ModelBuilder(Model model) : model_(std::move(model)) {}
 
 ModelBuilder& ModelBuilder::add_joint(std::string name, JointType type,
                                       std::string_view parent_frame, std::string child_frame,
@@ -137,6 +141,7 @@ ModelBuilder& ModelBuilder::add_joint(std::string name, JointType type,
   model_.frames_.push_back(Frame{std::move(child_frame), static_cast<int>(model_.joints_.size()),
                                  joint.parent_frame});
   model_.joints_.push_back(std::move(joint));
+  model_.inertias_.emplace_back();
   return *this;
 }
 
@@ -158,6 +163,14 @@ ModelBuilder& ModelBuilder::set_mimic(std::string_view follower, std::string_vie
 
 ModelBuilder& ModelBuilder::add_parameter(std::string name, double value, std::string unit) {
   model_.parameters_.push_back(Parameter{std::move(name), value, std::move(unit)});
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::add_inertia(std::string_view frame, const Inertia& inertia) {
+  const int f = model_.frame_index(frame);
+  inertia.validate(fmt::format("inertia of link '{}' of model '{}'", frame, model_.name_));
+  auto& slot = model_.inertias_[static_cast<size_t>(f)];
+  slot = slot ? combined(*slot, inertia) : inertia;
   return *this;
 }
 
@@ -186,13 +199,27 @@ Model ModelBuilder::build() && {
     }
   }
   model_.plan_ = std::make_shared<const detail::KinematicPlan>(detail::make_kinematic_plan(model_));
+  model_.dynamics_plan_ =
+      std::make_shared<const detail::DynamicsPlan>(detail::make_dynamics_plan(model_));
   return std::move(model_);
 }
 
 namespace {
 const detail::KinematicPlan kEmptyPlan;  // a default-constructed Model has no joints
-}
+const detail::DynamicsPlan kEmptyDynamicsPlan;
+}  // namespace
 
 const detail::KinematicPlan& Model::plan() const { return plan_ ? *plan_ : kEmptyPlan; }
+
+const detail::DynamicsPlan& Model::dynamics_plan() const {
+  return dynamics_plan_ ? *dynamics_plan_ : kEmptyDynamicsPlan;
+}
+
+bool Model::has_inertias() const {
+  for (const auto& inertia : inertias_) {
+    if (inertia) return true;
+  }
+  return false;
+}
 
 }  // namespace armkin

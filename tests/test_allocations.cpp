@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "armkin/dynamics/algorithms.hpp"
 #include "armkin/ik/numeric.hpp"
 #include "armkin/ik/rrp.hpp"
 #include "armkin/io/urdf.hpp"
@@ -119,6 +120,41 @@ TEST(Allocations, KinematicsAllocateNothingAfterDataIsBuilt) {
     EXPECT_EQ(testing::thread_allocations() - before, 0) << model.name();
     EXPECT_TRUE(std::isfinite(sink)) << model.name();
   }
+}
+
+// The dynamics algorithms on every test model with inertias (prismatic, fixed and mimic joints,
+// merged links), with a tool wrench acting.
+TEST(Allocations, DynamicsAllocateNothingAfterDataIsBuilt) {
+  if (!testing::counts_allocations()) GTEST_SKIP() << "allocations are not counted in this build";
+  int tested = 0;
+  for (const Model& model : test_models()) {
+    if (!model.has_inertias()) continue;
+    DynamicsData data(model);
+    data.wrench_tool_root << 1, 2, 3, 0.1, 0.2, 0.3;
+    std::mt19937_64 rng(7);
+    std::vector<Eigen::VectorXd> qs;
+    for (int k = 0; k < 8; ++k) qs.push_back(testing::random_configuration(model, rng));
+    const Eigen::VectorXd qd = Eigen::VectorXd::Constant(model.dof(), 0.3);
+    // Forward dynamics needs a positive definite mass matrix (not every chain has one).
+    bool fd = true;
+    try {
+      (void)forward_dynamics(model, data, qs[0], qd, qd);
+    } catch (const Error&) {
+      fd = false;
+    }
+    const long before = testing::thread_allocations();
+    double sink = 0.0;
+    for (const Eigen::VectorXd& q : qs) {
+      sink += inverse_dynamics(model, data, q, qd, qd)[0];
+      sink += gravity_torques(model, data, q)[0] + coriolis_torques(model, data, q, qd)[0];
+      sink += mass_matrix(model, data, q)(0, 0) + potential_energy(model, data, q);
+      if (fd) sink += forward_dynamics(model, data, q, qd, qd)[0];
+    }
+    EXPECT_EQ(testing::thread_allocations() - before, 0) << model.name();
+    EXPECT_TRUE(std::isfinite(sink)) << model.name();
+    ++tested;
+  }
+  EXPECT_GE(tested, 10);
 }
 
 TEST(Allocations, CounterSeesAllocations) {

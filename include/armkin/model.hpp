@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "armkin/dynamics/inertia.hpp"
+
 namespace armkin {
 
 enum class JointType { revolute, continuous, prismatic, fixed };
@@ -60,6 +62,7 @@ struct Parameter {
 /// (non-fixed, non-mimic joints) in joint order, in rad (revolute, continuous) and m (prismatic).
 namespace detail {
 struct KinematicPlan;
+struct DynamicsPlan;
 }
 
 class Model {
@@ -91,9 +94,19 @@ class Model {
   /// Internal: the joints flattened for the kinematics algorithms (built with the model).
   const detail::KinematicPlan& plan() const;
 
+  /// Inertia carried by a frame (link), in that frame; empty when the link has none. URDF
+  /// loading adds to a chain link the links rigidly fixed to it off the chain (docs/dynamics.md).
+  const std::optional<Inertia>& inertia(int frame) const { return inertias_[static_cast<size_t>(frame)]; }
+  /// True when at least one frame carries an inertia.
+  bool has_inertias() const;
+  /// Internal: the moving bodies with their merged inertias, for the dynamics algorithms.
+  const detail::DynamicsPlan& dynamics_plan() const;
+
  private:
   friend class ModelBuilder;
   std::shared_ptr<const detail::KinematicPlan> plan_;
+  std::shared_ptr<const detail::DynamicsPlan> dynamics_plan_;
+  std::vector<std::optional<Inertia>> inertias_;  ///< one per frame
   std::string name_;
   std::vector<Frame> frames_;
   std::vector<Joint> joints_;
@@ -105,6 +118,8 @@ class Model {
 class ModelBuilder {
  public:
   ModelBuilder(std::string model_name, std::string root_frame);
+  /// Starts from an existing model, e.g. to add a payload to its tool (add_inertia).
+  explicit ModelBuilder(Model model);
 
   /// Adds a moving or fixed joint from an existing frame to a new frame. Limits in rad or m;
   /// they are ignored for fixed joints and replaced by +-inf for continuous ones.
@@ -116,6 +131,9 @@ class ModelBuilder {
   ModelBuilder& set_mimic(std::string_view follower, std::string_view source, double multiplier,
                           double offset);
   ModelBuilder& add_parameter(std::string name, double value, std::string unit);
+  /// Adds a rigid body to frame `frame` (given in that frame), combined with what it carries
+  /// already. Throws Error for an unknown frame or a bad inertia (Inertia::validate).
+  ModelBuilder& add_inertia(std::string_view frame, const Inertia& inertia);
 
   /// Checks mimic chains and assigns configuration indices.
   Model build() &&;

@@ -95,6 +95,41 @@ void apply_mimics(const urdf::ModelInterface& urdf,
   }
 }
 
+Inertia to_inertia(const urdf::Inertial& inertial) {
+  Eigen::Matrix3d I;
+  I << inertial.ixx, inertial.ixy, inertial.ixz, inertial.ixy, inertial.iyy, inertial.iyz,
+      inertial.ixz, inertial.iyz, inertial.izz;
+  return Inertia::from_principal_frame(inertial.mass, to_isometry(inertial.origin), I);
+}
+
+// Gives every link of the chain its <inertial>, plus those of the links fixed to it off the chain
+// (a gripper behind the tip), found through fixed joints only and expressed in the chain link's
+// frame. Links behind a moving joint off the chain are left out (docs/dynamics.md).
+void add_inertias(const urdf::ModelInterface& urdf, const std::vector<std::string>& links,
+                  const std::string& source, ModelBuilder& builder) {
+  const std::set<std::string> on_chain(links.begin(), links.end());
+  for (const auto& name : links) {
+    // Depth-first through the fixed joints below `name`, with each link's pose in it.
+    std::vector<std::pair<urdf::LinkConstSharedPtr, Eigen::Isometry3d>> stack = {
+        {urdf.getLink(name), Eigen::Isometry3d::Identity()}};
+    while (!stack.empty()) {
+      const auto [link, T_chain_link] = stack.back();
+      stack.pop_back();
+      if (link->inertial) {
+        with_source(source, [&] {
+          builder.add_inertia(name, to_inertia(*link->inertial).expressed_in(T_chain_link));
+        });
+      }
+      for (const auto& joint : link->child_joints) {
+        if (on_chain.count(joint->child_link_name) != 0) continue;
+        if (joint->type != urdf::Joint::FIXED) continue;
+        stack.emplace_back(urdf.getLink(joint->child_link_name),
+                           T_chain_link * to_isometry(joint->parent_to_joint_origin_transform));
+      }
+    }
+  }
+}
+
 Model build_chain(const urdf::ModelInterface& urdf, const UrdfTree& tree,
                   const ChainSelection& chain, std::vector<std::string>* notes) {
   const std::string& source = tree.source;
@@ -130,6 +165,7 @@ Model build_chain(const urdf::ModelInterface& urdf, const UrdfTree& tree,
     });
   }
   apply_mimics(urdf, path, source, builder, notes);
+  add_inertias(urdf, links, source, builder);
   Model model;
   with_source(source, [&] { model = std::move(builder).build(); });
   return model;

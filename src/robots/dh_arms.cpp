@@ -1,6 +1,9 @@
 #include "armkin/robots/dh_arms.hpp"
 
 #include <numbers>
+#include <string>
+
+#include "armkin/dynamics/inertia.hpp"
 
 namespace armkin {
 
@@ -75,6 +78,34 @@ DhTable ur5_dh_table() {
 
 DhTable ur5e_dh_table() {
   return ur_table("ur5e", 0.1625, -0.425, -0.3922, 0.1333, 0.0997, 0.0996);
+}
+
+Model make_puma560_model() {
+  // Corke, Robotics Toolbox for MATLAB, mdl_puma560.m (after Armstrong, Khatib & Burdick, "The
+  // explicit dynamic model and inertial parameters of the PUMA 560 arm", ICRA 1986): mass (kg),
+  // centre of mass in DH frame {i} (m), principal moments Ixx, Iyy, Izz about it (kg m^2).
+  struct LinkInertia {
+    double mass;
+    Eigen::Vector3d com;
+    Eigen::Vector3d moments;
+  };
+  const LinkInertia links[6] = {
+      {0.0, {0, 0, 0}, {0, 0.35, 0}},
+      {17.4, {-0.3638, 0.006, 0.2275}, {0.13, 0.524, 0.539}},
+      {4.8, {-0.0203, -0.0141, 0.070}, {0.066, 0.086, 0.0125}},
+      {0.82, {0, 0.019, 0}, {1.8e-3, 1.3e-3, 1.8e-3}},
+      {0.34, {0, 0, 0}, {0.3e-3, 0.4e-3, 0.3e-3}},
+      {0.09, {0, 0, 0.032}, {0.15e-3, 0.15e-3, 0.04e-3}},
+  };
+  ModelBuilder builder(make_dh_model(puma560_dh_table()));
+  for (int i = 0; i < 6; ++i) {
+    Inertia inertia;
+    inertia.mass = links[i].mass;
+    inertia.com = links[i].com;
+    inertia.I_com = links[i].moments.asDiagonal();
+    builder.add_inertia("link" + std::to_string(i + 1), inertia);
+  }
+  return std::move(builder).build();
 }
 
 }  // namespace armkin

@@ -73,7 +73,8 @@ std::vector<BuiltinRobot> make_registry() {
                     "PUMA 560, standard DH of Corke & Armstrong-Helouvry 1994 (6R)",
                     {},
                     [](const std::map<std::string, double>& o) {
-                      return build_fixed_table("puma560", o, &puma560_dh_table);
+                      (void)build_fixed_table("puma560", o, &puma560_dh_table);  // checks o
+                      return make_puma560_model();
                     }});
   robots.push_back({"stanford_arm",
                     "Stanford (Scheinman) arm, standard DH, prismatic joint 3 (RRPRRR)",

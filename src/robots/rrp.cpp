@@ -27,7 +27,24 @@ constexpr Field kFields[] = {
     {"theta2_max", &RrpParameters::theta2_upper, "rad"},
     {"d_min", &RrpParameters::d_lower, "m"},
     {"d_max", &RrpParameters::d_upper, "m"},
+    {"m_column", &RrpParameters::m_column, "kg"},
+    {"m_tube", &RrpParameters::m_tube, "kg"},
+    {"m_boom", &RrpParameters::m_boom, "kg"},
 };
+
+constexpr double kLinkRadius = 0.025;  // m, of the cylinders that model the links
+
+// A solid cylinder of `mass` kg and length `length` m along axis `axis` of its frame, centred at
+// `centre`.
+Inertia cylinder(double mass, double length, int axis, const Eigen::Vector3d& centre) {
+  Inertia inertia;
+  inertia.mass = mass;
+  inertia.com = centre;
+  const double across = mass * (3 * kLinkRadius * kLinkRadius + length * length) / 12.0;
+  inertia.I_com = Eigen::Vector3d::Constant(across).asDiagonal();
+  inertia.I_com(axis, axis) = mass * kLinkRadius * kLinkRadius / 2.0;
+  return inertia;
+}
 
 void check_range(std::string_view joint, double lower, double upper) {
   if (!(lower <= upper)) {
@@ -48,6 +65,11 @@ void RrpParameters::validate() const {
   check_range("theta1", theta1_lower, theta1_upper);
   check_range("theta2", theta2_lower, theta2_upper);
   check_range("d", d_lower, d_upper);
+  for (const double mass : {m_column, m_tube, m_boom}) {
+    if (mass < 0.0) {
+      throw Error(fmt::format("rrp parameters: link mass {} kg: expected a mass >= 0", mass));
+    }
+  }
   // |L1| + the longest boom bounds every coordinate of the tool: it must not overflow.
   const double size = std::abs(L1) + std::max(std::abs(L2 + d_lower), std::abs(L2 + d_upper));
   if (!std::isfinite(size)) {
@@ -70,7 +92,7 @@ void RrpParameters::set(std::string_view name, double value) {
     }
   }
   throw Error(fmt::format("unknown rrp parameter '{}': expected one of L1, L2, theta1_min, "
-                          "theta1_max, theta2_min, theta2_max, d_min, d_max",
+                          "theta1_max, theta2_min, theta2_max, d_min, d_max, m_column, m_tube, m_boom",
                           name));
 }
 
@@ -90,6 +112,11 @@ Model make_rrp_model(const RrpParameters& p) {
                  Eigen::Vector3d::UnitX(), p.theta2_lower, p.theta2_upper)
       .add_joint("d", JointType::prismatic, "shoulder", "tool", boom_origin,
                  Eigen::Vector3d::UnitY(), p.d_lower, p.d_upper);
+  // The column turns about z from the base to the shoulder; the tube lies along the shoulder's y
+  // axis from 0 to L2; the inner boom ends at the tool, so it lies from -L2 to 0 in the tool frame.
+  builder.add_inertia("turret", cylinder(p.m_column, p.L1, 2, {0, 0, p.L1 / 2}))
+      .add_inertia("shoulder", cylinder(p.m_tube, p.L2, 1, {0, p.L2 / 2, 0}))
+      .add_inertia("tool", cylinder(p.m_boom, p.L2, 1, {0, -p.L2 / 2, 0}));
   for (const Field& field : kFields) {
     builder.add_parameter(std::string(field.name), p.*field.member, std::string(field.unit));
   }

@@ -9,6 +9,11 @@ namespace armkin {
 /// Chen (1991). Tool frame = DH frame {6}. FK(0) puts the tool at (0.4521, -0.15005, 0.4318) m.
 DhTable puma560_dh_table();
 
+/// The PUMA 560 model of puma560_dh_table() with the link inertias of Armstrong, Khatib and
+/// Burdick (1986) as Corke's Robotics Toolbox lists them (mdl_puma560.m): link masses 0, 17.4,
+/// 4.8, 0.82, 0.34, 0.09 kg, each in its DH frame {i}. Motor and gear inertias are left out.
+Model make_puma560_model();
+
 /// Stanford (Scheinman) arm, standard DH, prismatic joint 3 (0.3048 .. 1.27 m, theta3 = -pi/2),
 /// a3 = 0 as in Corke's mdl_stanford.m. FK(0) puts the tool at (0, 0.154, 0.675) m.
 DhTable stanford_arm_dh_table();

@@ -20,12 +20,18 @@ struct RrpParameters {
   double theta2_upper = std::numbers::pi / 2;
   double d_lower = 0.0;                        ///< boom extension limits, m
   double d_upper = 0.300;
+  // Masses for the dynamics (kg), each link a solid cylinder of radius 25 mm (docs/dynamics.md):
+  // the column from the base to the shoulder, the outer boom tube (shoulder, length L2) and the
+  // sliding inner boom (length L2, its end at the tool).
+  double m_column = 4.0;  ///< turns with theta1, axis z from 0 to L1
+  double m_tube = 2.0;    ///< tilts with theta2, along the boom from the shoulder to L2
+  double m_boom = 1.0;    ///< slides with d, along the boom, ending at the tool
 
-  /// Throws Error unless every value is finite, |L1| + |L2 + d| stays finite, L2 + d_upper > 0
-  /// and each lower <= upper.
+  /// Throws Error unless every value is finite, |L1| + |L2 + d| stays finite, L2 + d_upper > 0,
+  /// each lower <= upper and every mass >= 0.
   void validate() const;
   /// Sets a parameter by its name (L1, L2, theta1_min, theta1_max, theta2_min, theta2_max, d_min,
-  /// d_max) to an SI value; throws Error for an unknown name.
+  /// d_max, m_column, m_tube, m_boom) to an SI value; throws Error for an unknown name.
   void set(std::string_view name, double value);
 };
 

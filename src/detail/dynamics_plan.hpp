@@ -1,0 +1,43 @@
+#pragma once
+// DynamicsPlan: a model's moving joints as rigid bodies for the dynamics algorithms, built once
+// with the model. Fixed joints are folded away: each frame belongs rigidly to the body of its
+// nearest moving ancestor joint (or to the root), and its inertia is merged into that body's.
+// Internal to armkin.
+#include <Eigen/Geometry>
+#include <vector>
+
+namespace armkin {
+class Model;
+}
+
+namespace armkin::detail {
+
+/// One moving joint and the rigid body it carries (its child frame and every frame fixed to it).
+struct DynamicsBody {
+  Eigen::Matrix3d R_parent_joint = Eigen::Matrix3d::Identity();  ///< parent body -> joint, q = 0
+  Eigen::Vector3d p_parent_joint = Eigen::Vector3d::Zero();      ///< m, in the parent body
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();               ///< unit, joint (= body) frame
+  bool prismatic = false;
+  int parent = -1;   ///< parent body, -1 for the root
+  int q_index = -1;  ///< entry of q that drives the joint (its source's for a mimic)
+  double gain = 1.0;  ///< joint value = gain * q[q_index] + offset (1 and 0 unless mimic)
+  double offset = 0.0;
+  int joint = -1;  ///< index into Model::joints()
+  // Merged inertia about the body origin, body axes: mass (kg), first moment h = m c (kg m),
+  // rotational inertia about the origin (kg m^2).
+  double mass = 0.0;
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d I_origin = Eigen::Matrix3d::Zero();
+};
+
+struct DynamicsPlan {
+  std::vector<DynamicsBody> bodies;  ///< topological order (parent before child)
+  std::vector<int> frame_body;       ///< per frame: the body it is fixed to, -1 for the root
+  std::vector<Eigen::Isometry3d> T_body_frame;  ///< per frame: its pose in that body
+  double base_mass = 0.0;  ///< kg fixed to the root (moves with no joint: no torque)
+};
+
+/// The plan of `model`'s bodies.
+DynamicsPlan make_dynamics_plan(const Model& model);
+
+}  // namespace armkin::detail
