@@ -25,3 +25,11 @@ if(TARGET armkin_kdl_oracle)
                                             fmt::fmt)
   target_compile_options(compare_kdl PRIVATE ${ARMKIN_WARNINGS})
 endif()
+
+# dynamics_kdl: inverse dynamics, mass matrix and forward dynamics of armkin and KDL, one run.
+if(TARGET armkin_kdl_oracle)
+  add_executable(dynamics_kdl dynamics_kdl.cpp)
+  target_link_libraries(dynamics_kdl PRIVATE armkin::armkin armkin_kdl_oracle benchmark::benchmark
+                                             benchmark::benchmark_main)
+  target_compile_options(dynamics_kdl PRIVATE ${ARMKIN_WARNINGS})
+endif()

@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "armkin/dynamics/algorithms.hpp"
 #include "armkin/pose.hpp"
 #include "commands.hpp"
 #include "common.hpp"
@@ -40,6 +41,17 @@ Json mimic_json(const Model& model, const Joint& joint, const Units& units) {
   return {{"joint", source.name},
           {"multiplier", json_number(joint.mimic->multiplier)},
           {"offset", json_number(units.joint_from_si(joint, joint.mimic->offset))}};
+}
+
+// Each link's mass (kg) with what it moves with: "joint NAME" or "the root".
+std::vector<std::pair<std::string, double>> link_masses(const Model& model) {
+  std::vector<std::pair<std::string, double>> masses;
+  for (size_t f = 0; f < model.frames().size(); ++f) {
+    if (const auto& inertia = model.inertia(static_cast<int>(f))) {
+      masses.emplace_back(model.frames()[f].name, inertia->mass);
+    }
+  }
+  return masses;
 }
 
 int run_info(const InfoOptions& o) {
@@ -87,6 +99,13 @@ int run_info(const InfoOptions& o) {
                             {"unit", std::string(units.parameter_unit(p))}});
     }
     out["parameters"] = std::move(parameters);
+    Json masses = Json::array();
+    for (const auto& [link, mass] : link_masses(model)) {
+      masses.push_back({{"link", link}, {"mass_kg", json_number(mass)}});
+    }
+    out["masses"] = std::move(masses);
+    out["total_mass_kg"] = json_number(total_mass(model));
+    out["moving_mass_kg"] = json_number(moving_mass(model));
     out["tool_frame"] = tool;
     out["closed_form_ik"] = setup.rrp_ik.has_value();
     out["ik_solver"] = setup.ik_solver_name();
@@ -134,6 +153,18 @@ int run_info(const InfoOptions& o) {
                         std::string(units.parameter_unit(p))});
   }
   fmt::print("{}", parameters.render(1));
+  print_line("");
+  const auto masses = link_masses(model);
+  if (masses.empty()) {
+    print_line("masses: none (no link has an inertia: the dynamics commands need <inertial>)");
+  } else {
+    print_line("masses (kg; links fixed to a link off the chain are included in it):");
+    TextTable table;
+    for (const auto& [link, mass] : masses) table.add_row({"  " + link, fixed(mass, 4)});
+    fmt::print("{}", table.render(1));
+    print_line(fmt::format("  total {} kg, moved by the joints {} kg", fixed(total_mass(model), 4),
+                           fixed(moving_mass(model), 4)));
+  }
   print_line("");
   print_line(fmt::format("tool frame: {}", tool));
   print_line(fmt::format("closed-form IK: {}", setup.rrp_ik ? "yes (spherical RRP arm detected)" : "no"));

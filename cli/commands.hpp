@@ -28,5 +28,9 @@ Subcommand add_jacobian_command(CLI::App& parent);
 Subcommand add_serve_command(CLI::App& parent);
 /// `armkin render`: an SVG figure of one pose (cmd_render.cpp).
 Subcommand add_render_command(CLI::App& parent);
+/// `armkin dynamics`: joint torques by inverse dynamics (cmd_dynamics.cpp).
+Subcommand add_dynamics_command(CLI::App& parent);
+/// `armkin simulate`: forward dynamics in time, a CSV log (cmd_simulate.cpp).
+Subcommand add_simulate_command(CLI::App& parent);
 
 }  // namespace armkin::cli

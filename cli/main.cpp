@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
   commands.push_back(add_jacobian_command(app));
   commands.push_back(add_serve_command(app));
   commands.push_back(add_render_command(app));
+  commands.push_back(add_dynamics_command(app));
+  commands.push_back(add_simulate_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

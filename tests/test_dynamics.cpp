@@ -4,6 +4,7 @@
 // joints as a gear, the PUMA 560 against Corke's published figures, and bad input.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <random>
 
 #include "armkin/dynamics/algorithms.hpp"
@@ -13,6 +14,7 @@
 #include "armkin/kinematics.hpp"
 #include "armkin/robots/dh_arms.hpp"
 #include "armkin/robots/registry.hpp"
+#include "armkin/robots/rrp.hpp"
 #include "robot_catalog.hpp"
 
 namespace armkin {
@@ -24,7 +26,7 @@ using testing::error_of;
 /// URDF (UR5, Panda, iiwa14, PR2's prismatic torso).
 std::vector<Model> dynamics_models() {
   std::vector<Model> models = {make_builtin_robot("rrp"), make_builtin_robot("puma560")};
-  models.push_back(load_urdf_file(testing::robot_file("ur5.urdf")));
+  models.push_back(load_urdf_file(testing::robot_file("ur5.urdf"), {"base_link", "tool0"}));
   models.push_back(load_urdf_file(testing::robot_file("panda.urdf"), {"panda_link0", "panda_hand_tcp"}));
   models.push_back(load_urdf_file(testing::robot_file("iiwa14.urdf"), {"base", "iiwa_link_7"}));
   models.push_back(
@@ -48,15 +50,16 @@ TEST(Dynamics, MassMatrixSymmetricPositiveDefiniteAndConsistentWithRnea) {
       EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-14 * scale(M)) << model.name();
       const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(M);
       EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0) << model.name();
-      // tau = M qdd + C qd + g, each term from its own call.
+      // tau = M qdd + C qd + g, each term from its own call (each returns data.tau: copy it).
       const Eigen::VectorXd tau = inverse_dynamics(model, data, q, qd, qdd);
-      const Eigen::VectorXd rebuilt =
-          M * qdd + coriolis_torques(model, data, q, qd) + gravity_torques(model, data, q);
+      const Eigen::VectorXd coriolis = coriolis_torques(model, data, q, qd);
+      const Eigen::VectorXd gravity = gravity_torques(model, data, q);
+      const Eigen::VectorXd rebuilt = M * qdd + coriolis + gravity;
       EXPECT_LT((tau - rebuilt).cwiseAbs().maxCoeff(), 1e-10 * scale(tau)) << model.name();
       // Forward dynamics inverts inverse dynamics.
       const Eigen::VectorXd back = forward_dynamics(model, data, q, qd, tau);
       EXPECT_LT((back - qdd).cwiseAbs().maxCoeff(), 1e-9) << model.name();
-      // Kinetic energy is 1/2 qd^T M qd and the mass matrix column i is ID(q, 0, e_i) - g.
+      // Kinetic energy is 1/2 qd^T M qd.
       EXPECT_NEAR(kinetic_energy(model, data, q, qd), 0.5 * qd.dot(M * qd), 1e-12 * scale(M));
     }
   }

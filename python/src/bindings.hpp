@@ -32,6 +32,8 @@ void bind_io(py::module_& m);
 void bind_ik(py::module_& m);
 /// The high-level Robot class.
 void bind_robot(py::module_& m);
+/// Dynamics methods on Robot (after bind_robot).
+void bind_dynamics(py::module_& m);
 
 /// The armkin.IkStatus member (an enum.IntEnum with the C++ values) of `status`.
 py::object status_object(IkStatus status);

@@ -17,4 +17,5 @@ PYBIND11_MODULE(_armkin, m) {
   armkin::python::bind_io(m);
   armkin::python::bind_ik(m);
   armkin::python::bind_robot(m);
+  armkin::python::bind_dynamics(m);
 }

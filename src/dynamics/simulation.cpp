@@ -198,10 +198,10 @@ void simulate(const Model& model, const Eigen::VectorXd& q0, const Eigen::Vector
     stepper.step(sample.t_s, s);
     if (options.joint_stops) {
       for (Eigen::Index i = 0; i < s.q.size(); ++i) {
-        if (s.q[i] < lower[i]) {
+        if (s.q[i] <= lower[i]) {
           s.q[i] = lower[i];
           s.qd[i] = std::max(s.qd[i], 0.0);
-        } else if (s.q[i] > upper[i]) {
+        } else if (s.q[i] >= upper[i]) {
           s.q[i] = upper[i];
           s.qd[i] = std::min(s.qd[i], 0.0);
         }
