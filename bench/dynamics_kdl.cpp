@@ -36,7 +36,8 @@ Arm make_arm(const std::string& file, const std::string& base, const std::string
   text << in.rdbuf();
   KDL::Tree tree;
   std::streambuf* saved = std::cerr.rdbuf(nullptr);  // kdl_parser's root-inertia warning
-  const bool ok = kdl_parser::treeFromString(text.str(), tree) && tree.getChain(base, tip, arm.chain);
+  const bool ok =
+      kdl_parser::treeFromString(text.str(), tree) && tree.getChain(base, tip, arm.chain);
   std::cerr.rdbuf(saved);
   if (!ok) throw std::runtime_error("KDL could not load " + path);
   std::mt19937_64 rng(42);
@@ -45,7 +46,8 @@ Arm make_arm(const std::string& file, const std::string& base, const std::string
   for (int k = 0; k < 64; ++k) {
     Eigen::VectorXd q(dof), qd(dof), qdd(dof);
     for (int i = 0; i < dof; ++i) {
-      q[i] = std::uniform_real_distribution<double>(std::max(lo[i], -3.0), std::min(hi[i], 3.0))(rng);
+      q[i] =
+          std::uniform_real_distribution<double>(std::max(lo[i], -3.0), std::min(hi[i], 3.0))(rng);
       qd[i] = std::uniform_real_distribution<double>(-1, 1)(rng);
       qdd[i] = std::uniform_real_distribution<double>(-1, 1)(rng);
     }
@@ -66,16 +68,21 @@ const Arm& iiwa() {
   return arm;
 }
 
-const Arm& arm_of(const benchmark::State& state) { return state.range(0) == 0 ? panda() : iiwa(); }
+const Arm& arm_of(const benchmark::State& state) {
+  return state.range(0) == 0 ? panda() : iiwa();
+}
 
-void name_arm(benchmark::State& state) { state.SetLabel(state.range(0) == 0 ? "panda" : "iiwa14"); }
+void name_arm(benchmark::State& state) {
+  state.SetLabel(state.range(0) == 0 ? "panda" : "iiwa14");
+}
 
 void BM_ArmkinRnea(benchmark::State& state) {
   const Arm& arm = arm_of(state);
   armkin::DynamicsData data(arm.model);
   size_t k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(armkin::inverse_dynamics(arm.model, data, arm.q[k], arm.qd[k], arm.qdd[k]).data());
+    benchmark::DoNotOptimize(
+        armkin::inverse_dynamics(arm.model, data, arm.q[k], arm.qd[k], arm.qdd[k]).data());
     k = (k + 1) & 63;
   }
   name_arm(state);

@@ -160,7 +160,8 @@ Subcommand add_dynamics_command(CLI::App& parent) {
   app->footer(
       "Torques in N m (revolute) and N (prismatic), SI whatever the display units; gravity\n"
       "0 0 -9.81 m/s^2 in the root frame unless --gravity. Without --qd and --qdd, tau is the\n"
-      "gravity torque. Links fixed to a chain link count with it; see docs/dynamics.md.\n"
+      "gravity torque. Give the joint values first: --qd, --qdd and --payload take several.\n"
+      "Links fixed to a chain link count with it; see docs/dynamics.md.\n"
       "Batch (--csv FILE): columns q (the joints), optionally qd_<joint> and qdd_<joint> for\n"
       "every joint (a header names them; without one, dof or 3 dof cells per row). Output:\n"
       "tau_<joint>...,status per row (ok or invalid_input with empty cells and a message on\n"

@@ -148,6 +148,7 @@ TEST(Allocations, DynamicsAllocateNothingAfterDataIsBuilt) {
       sink += inverse_dynamics(model, data, q, qd, qd)[0];
       sink += gravity_torques(model, data, q)[0] + coriolis_torques(model, data, q, qd)[0];
       sink += mass_matrix(model, data, q)(0, 0) + potential_energy(model, data, q);
+      sink += kinetic_energy(model, data, q, qd);
       if (fd) sink += forward_dynamics(model, data, q, qd, qd)[0];
     }
     EXPECT_EQ(testing::thread_allocations() - before, 0) << model.name();

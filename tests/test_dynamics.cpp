@@ -27,14 +27,17 @@ using testing::error_of;
 std::vector<Model> dynamics_models() {
   std::vector<Model> models = {make_builtin_robot("rrp"), make_builtin_robot("puma560")};
   models.push_back(load_urdf_file(testing::robot_file("ur5.urdf"), {"base_link", "tool0"}));
-  models.push_back(load_urdf_file(testing::robot_file("panda.urdf"), {"panda_link0", "panda_hand_tcp"}));
+  models.push_back(
+      load_urdf_file(testing::robot_file("panda.urdf"), {"panda_link0", "panda_hand_tcp"}));
   models.push_back(load_urdf_file(testing::robot_file("iiwa14.urdf"), {"base", "iiwa_link_7"}));
   models.push_back(
       load_urdf_file(testing::robot_file("pr2.urdf"), {"base_link", "r_gripper_tool_frame"}));
   return models;
 }
 
-double scale(const Eigen::MatrixXd& m) { return std::max(1.0, m.cwiseAbs().maxCoeff()); }
+double scale(const Eigen::MatrixXd& m) {
+  return std::max(1.0, m.cwiseAbs().maxCoeff());
+}
 
 TEST(Dynamics, MassMatrixSymmetricPositiveDefiniteAndConsistentWithRnea) {
   const int count = testing::test_count(100);
@@ -78,8 +81,10 @@ TEST(Dynamics, GravityTorquesAreTheGradientOfPotentialEnergy) {
         Eigen::VectorXd qp = q, qm = q;
         qp[i] += h;
         qm[i] -= h;
-        const double dV = (potential_energy(model, data, qp) - potential_energy(model, data, qm)) / (2 * h);
-        EXPECT_NEAR(g[i], dV, 1e-6 * std::max(1.0, std::abs(g[i]))) << model.name() << " joint " << i;
+        const double dV =
+            (potential_energy(model, data, qp) - potential_energy(model, data, qm)) / (2 * h);
+        EXPECT_NEAR(g[i], dV, 1e-6 * std::max(1.0, std::abs(g[i])))
+            << model.name() << " joint " << i;
       }
     }
   }
@@ -197,7 +202,8 @@ TEST(Dynamics, UrdfInertiasMergeFixedLinksAndLeaveOutMovingBranches) {
   EXPECT_NEAR(moving_mass(model), 2.5 + 1, 1e-12);
   // The merged centre: (2 * (0.2, 0, 0) + 0.5 * (0.3 + Rz(0.5) (0, 0.05, 0), 0.1)) / 2.5.
   const Eigen::Vector3d gripper_c =
-      Eigen::Vector3d(0.3, 0, 0.1) + Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0, 0.05, 0);
+      Eigen::Vector3d(0.3, 0, 0.1) +
+      Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0, 0.05, 0);
   EXPECT_LT((arm.com - (2 * Eigen::Vector3d(0.2, 0, 0) + 0.5 * gripper_c) / 2.5).norm(), 1e-15);
   // The tip link has no inertia: its prismatic joint moves no mass, forward dynamics says so.
   DynamicsData data(model);
@@ -215,7 +221,8 @@ TEST(Dynamics, MimicJointsActAsAGear) {
   tip_mass.mass = 0.7;
   tip_mass.com = {0.05, 0.01, 0};
   tip_mass.I_com = Eigen::Vector3d(1e-3, 2e-3, 3e-3).asDiagonal();
-  const Model geared = with_payload(load_urdf_string(branchy_urdf(true), {"base", "tip"}), tip_mass);
+  const Model geared =
+      with_payload(load_urdf_string(branchy_urdf(true), {"base", "tip"}), tip_mass);
   const Model free = with_payload(load_urdf_string(branchy_urdf(false), {"base", "tip"}), tip_mass);
   ASSERT_EQ(geared.dof(), 2);
   ASSERT_EQ(free.dof(), 3);
@@ -249,7 +256,8 @@ TEST(Dynamics, BadInputIsAnError) {
                   "built for another model");
   Inertia bad;
   bad.mass = -1;
-  EXPECT_CONTAINS(error_of([&] { (void)with_payload(model, bad); }), "expected a finite value >= 0");
+  EXPECT_CONTAINS(error_of([&] { (void)with_payload(model, bad); }),
+                  "expected a finite value >= 0");
   // A model without inertias: every torque is zero, forward dynamics an Error.
   const Model bare = load_urdf_file(testing::robot_file("abb_irb2400.urdf"));
   EXPECT_FALSE(bare.has_inertias());

@@ -71,13 +71,15 @@ KDL::Chain chain_with_fixed_links(const KDL::Tree& tree, const std::string& base
         stack.emplace_back(child, F);
       }
     }
-    out.addSegment(KDL::Segment(segment.getName(), segment.getJoint(), segment.getFrameToTip(),
-                                inertia));
+    out.addSegment(
+        KDL::Segment(segment.getName(), segment.getJoint(), segment.getFrameToTip(), inertia));
   }
   return out;
 }
 
-Eigen::VectorXd to_eigen(const KDL::JntArray& a) { return a.data; }
+Eigen::VectorXd to_eigen(const KDL::JntArray& a) {
+  return a.data;
+}
 
 double relative(const Eigen::MatrixXd& ours, const Eigen::MatrixXd& kdl) {
   return (ours - kdl).cwiseAbs().maxCoeff() / std::max(1.0, kdl.cwiseAbs().maxCoeff());
@@ -109,27 +111,28 @@ Worst compare(const Model& model, const KDL::Chain& chain, int count, std::uint6
       qdd(i) = 2 * speed(rng);
     }
     EXPECT_GE(id.CartToJnt(q, qd, qdd, none, out), 0);
-    w.tau = std::max(w.tau, relative(inverse_dynamics(model, data, q.data, qd.data, qdd.data),
-                                     to_eigen(out)));
+    w.tau = std::max(
+        w.tau, relative(inverse_dynamics(model, data, q.data, qd.data, qdd.data), to_eigen(out)));
     EXPECT_GE(dyn.JntToMass(q, H), 0);
     w.mass = std::max(w.mass, relative(mass_matrix(model, data, q.data), H.data));
     EXPECT_GE(dyn.JntToCoriolis(q, qd, out), 0);
-    w.coriolis = std::max(w.coriolis, relative(coriolis_torques(model, data, q.data, qd.data),
-                                               to_eigen(out)));
+    w.coriolis = std::max(w.coriolis,
+                          relative(coriolis_torques(model, data, q.data, qd.data), to_eigen(out)));
     EXPECT_GE(dyn.JntToGravity(q, out), 0);
     w.gravity = std::max(w.gravity, relative(gravity_torques(model, data, q.data), to_eigen(out)));
     // Forward dynamics of the torques of qdd: KDL's and ours, against qdd itself.
     EXPECT_GE(id.CartToJnt(q, qd, qdd, none, out), 0);
     KDL::JntArray qdd_kdl(n);
     EXPECT_GE(fd.CartToJnt(q, qd, out, none, qdd_kdl), 0);
-    w.fd = std::max(w.fd, relative(forward_dynamics(model, data, q.data, qd.data, out.data),
-                                   qdd_kdl.data));
+    w.fd = std::max(
+        w.fd, relative(forward_dynamics(model, data, q.data, qd.data, out.data), qdd_kdl.data));
     // A wrench at the tool: ours in root axes, KDL's on the last segment in its own axes.
     Eigen::Matrix<double, 6, 1> wrench;
     for (int i = 0; i < 6; ++i) wrench[i] = 20 * speed(rng);
     forward_kinematics(model, kin, q.data);
     const Eigen::Matrix3d R = kin.T_root_frame[static_cast<size_t>(model.tool_frame())].linear();
-    const Eigen::Vector3d f = R.transpose() * wrench.head<3>(), m = R.transpose() * wrench.tail<3>();
+    const Eigen::Vector3d f = R.transpose() * wrench.head<3>(),
+                          m = R.transpose() * wrench.tail<3>();
     KDL::Wrenches ext = none;
     ext.back() = KDL::Wrench(KDL::Vector(f.x(), f.y(), f.z()), KDL::Vector(m.x(), m.y(), m.z()));
     EXPECT_GE(id.CartToJnt(q, qd, qdd, ext, out), 0);

@@ -49,8 +49,8 @@ TEST(Simulation, EnergyIsConservedWithoutTorqueOrDamping) {
   q_ur5 << 0.3, -0.4, 0.8, -0.5, 1.0, 0.2;
   q_puma << 0.2, 0.3, -0.4, 0.5, 0.6, 0.1;
   const Eigen::Vector3d q_rrp(0.1, 0.6, 0.15);
-  for (const auto& [model, q] : {std::pair<const Model&, Eigen::VectorXd>{ur5, q_ur5},
-                                 {puma, q_puma}, {rrp, q_rrp}}) {
+  for (const auto& [model, q] :
+       {std::pair<const Model&, Eigen::VectorXd>{ur5, q_ur5}, {puma, q_puma}, {rrp, q_rrp}}) {
     EXPECT_LT(energy_drift(model, q, Integrator::rk4, 1e-3), 1e-6) << model.name();
     EXPECT_LT(energy_drift(model, q, Integrator::semi_implicit_euler, 1e-3), 1e-2) << model.name();
   }
@@ -145,12 +145,13 @@ TEST(Simulation, BadInputIsAnError) {
                                Eigen::VectorXd& tau) { tau.setConstant(std::nan("")); };
   EXPECT_CONTAINS(error_of([&] { simulate(rrp, zero, zero, nan_law, options, ignore); }),
                   "expected 3 finite torques");
-  EXPECT_CONTAINS(error_of([&] { (void)SampledSignal({0.0, 0.0}, {zero, zero}, "tau.csv"); }),
-                  "tau.csv: sample 2 at t = 0 s does not follow");
   EXPECT_CONTAINS(error_of([&] {
-                    (void)sampled_torque(rrp, SampledSignal({0.0}, {Eigen::Vector2d::Zero()}));
+                    (void)SampledSignal({0.0, 0.0}, {zero, zero}, "tau.csv");
                   }),
-                  "expected 3 columns");
+                  "tau.csv: sample 2 at t = 0 s does not follow");
+  EXPECT_CONTAINS(
+      error_of([&] { (void)sampled_torque(rrp, SampledSignal({0.0}, {Eigen::Vector2d::Zero()})); }),
+      "expected 3 columns");
 }
 
 }  // namespace

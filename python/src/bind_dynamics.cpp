@@ -56,7 +56,8 @@ py::array_t<double> per_state(const Robot& robot, std::vector<StateArg> args, py
     }
   }
   DynamicsData data(model);
-  if (!gravity.is_none()) data.gravity_root = vector_arg(gravity, 3, fmt::format("{} gravity", what));
+  if (!gravity.is_none())
+    data.gravity_root = vector_arg(gravity, 3, fmt::format("{} gravity", what));
   std::vector<Eigen::VectorXd> rows(args.size());
   const auto compute = [&](py::ssize_t i) {
     for (size_t k = 0; k < args.size(); ++k) rows[k] = row_of(args[k], i);
@@ -87,11 +88,13 @@ void bind_dynamics(py::module_& m) {
           [](const Robot& r, py::handle q, py::handle qd, py::handle qdd, py::handle gravity) {
             const Model& model = r.model();
             constexpr const char* what = "Robot.inverse_dynamics";
-            return per_state(
-                r, {state_arg(model, q, what), state_arg(model, qd, what), state_arg(model, qdd, what)},
-                gravity, what, [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
-                  return inverse_dynamics(model, d, a[0], a[1], a[2]);
-                });
+            return per_state(r,
+                             {state_arg(model, q, what), state_arg(model, qd, what),
+                              state_arg(model, qdd, what)},
+                             gravity, what,
+                             [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
+                               return inverse_dynamics(model, d, a[0], a[1], a[2]);
+                             });
           },
           py::arg("q"), py::arg("qd"), py::arg("qdd"), py::arg("gravity") = py::none(),
           "joint torques (N m, N) for q (rad, m), qd, qdd: (dof,) each, or (N, dof) rows; gravity "
@@ -113,9 +116,8 @@ void bind_dynamics(py::module_& m) {
           [](const Robot& r, py::handle q, py::handle qd) {
             const Model& model = r.model();
             constexpr const char* what = "Robot.coriolis_torques";
-            return per_state(r, {state_arg(model, q, what), state_arg(model, qd, what)},
-                             py::none(), what,
-                             [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
+            return per_state(r, {state_arg(model, q, what), state_arg(model, qd, what)}, py::none(),
+                             what, [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
                                return coriolis_torques(model, d, a[0], a[1]);
                              });
           },
@@ -125,11 +127,13 @@ void bind_dynamics(py::module_& m) {
           [](const Robot& r, py::handle q, py::handle qd, py::handle tau, py::handle gravity) {
             const Model& model = r.model();
             constexpr const char* what = "Robot.forward_dynamics";
-            return per_state(
-                r, {state_arg(model, q, what), state_arg(model, qd, what), state_arg(model, tau, what)},
-                gravity, what, [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
-                  return forward_dynamics(model, d, a[0], a[1], a[2]);
-                });
+            return per_state(r,
+                             {state_arg(model, q, what), state_arg(model, qd, what),
+                              state_arg(model, tau, what)},
+                             gravity, what,
+                             [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
+                               return forward_dynamics(model, d, a[0], a[1], a[2]);
+                             });
           },
           py::arg("q"), py::arg("qd"), py::arg("tau"), py::arg("gravity") = py::none(),
           "joint accelerations (rad/s^2, m/s^2) under torques tau: (dof,) or (N, dof)")
@@ -184,22 +188,24 @@ void bind_dynamics(py::module_& m) {
              py::object torque, const std::string& integrator, bool stops, double damping) {
             const Model& model = r.model();
             const Eigen::VectorXd q = vector_arg(q0, model.dof(), "Robot.simulate q0");
-            const Eigen::VectorXd qd = qd0.is_none() ? Eigen::VectorXd::Zero(model.dof())
-                                                     : vector_arg(qd0, model.dof(), "Robot.simulate qd0");
+            const Eigen::VectorXd qd = qd0.is_none()
+                                           ? Eigen::VectorXd::Zero(model.dof())
+                                           : vector_arg(qd0, model.dof(), "Robot.simulate qd0");
             if (integrator != "rk4" && integrator != "euler") {
-              throw Error(fmt::format("Robot.simulate integrator: expected 'rk4' or 'euler', got '{}'",
-                                      integrator));
+              throw Error(fmt::format(
+                  "Robot.simulate integrator: expected 'rk4' or 'euler', got '{}'", integrator));
             }
             SimulationOptions options;
             options.duration_s = duration;
             options.dt_s = dt;
-            options.integrator = integrator == "rk4" ? Integrator::rk4 : Integrator::semi_implicit_euler;
+            options.integrator =
+                integrator == "rk4" ? Integrator::rk4 : Integrator::semi_implicit_euler;
             options.joint_stops = stops;
             options.damping = damping;
             TorqueLaw law = zero_torque();
             if (!torque.is_none()) {
-              law = [&model, torque](double t, const Eigen::VectorXd& qs, const Eigen::VectorXd& qds,
-                                     Eigen::VectorXd& tau) {
+              law = [&model, torque](double t, const Eigen::VectorXd& qs,
+                                     const Eigen::VectorXd& qds, Eigen::VectorXd& tau) {
                 tau = vector_arg(torque(t, to_numpy_vector(qs), to_numpy_vector(qds)), model.dof(),
                                  "Robot.simulate torque(t, q, qd)");
               };
@@ -214,11 +220,13 @@ void bind_dynamics(py::module_& m) {
               log[3].push_back(s.tau);
             });
             py::dict out;
-            out["t"] = to_numpy_vector(Eigen::Map<const Eigen::VectorXd>(t.data(), static_cast<Eigen::Index>(t.size())));
+            out["t"] = to_numpy_vector(
+                Eigen::Map<const Eigen::VectorXd>(t.data(), static_cast<Eigen::Index>(t.size())));
             const char* names[4] = {"q", "qd", "qdd", "tau"};
             for (int k = 0; k < 4; ++k) {
               Eigen::MatrixXd rows(static_cast<Eigen::Index>(t.size()), model.dof());
-              for (size_t i = 0; i < t.size(); ++i) rows.row(static_cast<Eigen::Index>(i)) = log[k][i].transpose();
+              for (size_t i = 0; i < t.size(); ++i)
+                rows.row(static_cast<Eigen::Index>(i)) = log[k][i].transpose();
               out[names[k]] = to_numpy(rows);
             }
             return out;

@@ -25,6 +25,8 @@ DynamicsPlan make_dynamics_plan(const Model& model) {
     body.p_parent_joint = T_body_joint.translation();
     body.axis = joint.axis;
     body.prismatic = joint.type == JointType::prismatic;
+    body.axis_index = joint.axis_index;
+    if (joint.axis_index >= 0) body.axis_sign = joint.axis[joint.axis_index] < 0 ? -1.0 : 1.0;
     body.parent = plan.frame_body[parent];
     body.joint = static_cast<int>(j);
     body.q_index = joint.q_index;

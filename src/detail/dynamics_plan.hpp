@@ -18,9 +18,11 @@ struct DynamicsBody {
   Eigen::Vector3d p_parent_joint = Eigen::Vector3d::Zero();      ///< m, in the parent body
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();               ///< unit, joint (= body) frame
   bool prismatic = false;
-  int parent = -1;   ///< parent body, -1 for the root
-  int q_index = -1;  ///< entry of q that drives the joint (its source's for a mimic)
-  double gain = 1.0;  ///< joint value = gain * q[q_index] + offset (1 and 0 unless mimic)
+  int axis_index = -1;     ///< 0, 1, 2 when the axis is +-x, +-y, +-z (a faster rotation), else -1
+  double axis_sign = 1.0;  ///< the sign of that coordinate axis
+  int parent = -1;         ///< parent body, -1 for the root
+  int q_index = -1;        ///< entry of q that drives the joint (its source's for a mimic)
+  double gain = 1.0;       ///< joint value = gain * q[q_index] + offset (1 and 0 unless mimic)
   double offset = 0.0;
   int joint = -1;  ///< index into Model::joints()
   // Merged inertia about the body origin, body axes: mass (kg), first moment h = m c (kg m),

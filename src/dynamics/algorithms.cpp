@@ -7,10 +7,10 @@
 
 #include <cmath>
 
-#include "armkin/error.hpp"
-#include "armkin/kinematics.hpp"
 #include "../detail/axis_rotation.hpp"
 #include "../detail/dynamics_plan.hpp"
+#include "armkin/error.hpp"
+#include "armkin/kinematics.hpp"
 
 namespace armkin {
 
@@ -28,8 +28,8 @@ void check_data(const Model& model, const DynamicsData& data, const char* where)
   }
 }
 
-void check_vector(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& x,
-                  const char* where, const char* what) {
+void check_vector(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& x, const char* where,
+                  const char* what) {
   if (x.size() != model.dof() || !x.allFinite()) {
     check_configuration(model, x, fmt::format("{}: {}", where, what));
   }
@@ -44,8 +44,19 @@ void place_bodies(const DynamicsPlan& plan, DynamicsData& data,
     if (body.prismatic) {
       data.R_parent_body[b] = body.R_parent_joint;
       data.p_parent_body[b] = body.p_parent_joint + body.R_parent_joint * (body.axis * value);
+    } else if (body.axis_index >= 0) {
+      // R0 Rot(axis k, value): columns a and b of R0 mixed, column k kept.
+      const int k = body.axis_index, ka = (k + 1) % 3, kb = (k + 2) % 3;
+      const double s = body.axis_sign * std::sin(value), c = std::cos(value);
+      const Matrix3d& R0 = body.R_parent_joint;
+      Matrix3d& R = data.R_parent_body[b];
+      R.col(k) = R0.col(k);
+      R.col(ka) = c * R0.col(ka) + s * R0.col(kb);
+      R.col(kb) = c * R0.col(kb) - s * R0.col(ka);
+      data.p_parent_body[b] = body.p_parent_joint;
     } else {
-      data.R_parent_body[b].noalias() = body.R_parent_joint * detail::axis_rotation(body.axis, std::sin(value), std::cos(value));
+      data.R_parent_body[b].noalias() =
+          body.R_parent_joint * detail::axis_rotation(body.axis, std::sin(value), std::cos(value));
       data.p_parent_body[b] = body.p_parent_joint;
     }
   }
@@ -59,8 +70,8 @@ inline double joint_force(const DynamicsBody& body, const Vector3d& n, const Vec
 /// Recursive Newton-Euler into data.tau; qd or qdd may be data.zeros. With `gravity` false,
 /// neither gravity nor the tool wrench acts.
 void rnea(const Model& model, DynamicsData& data, const Eigen::Ref<const Eigen::VectorXd>& q,
-          const Eigen::Ref<const Eigen::VectorXd>& qd,
-          const Eigen::Ref<const Eigen::VectorXd>& qdd, bool gravity) {
+          const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& qdd,
+          bool gravity) {
   const DynamicsPlan& plan = model.dynamics_plan();
   place_bodies(plan, data, q);
   const Vector3d a_root = gravity ? Vector3d(-data.gravity_root) : Vector3d::Zero();
@@ -284,7 +295,9 @@ double kinetic_energy(const Model& model, DynamicsData& data,
                       const Eigen::Ref<const Eigen::VectorXd>& qd) {
   check_vector(model, qd, "kinetic energy", "qd");
   mass_matrix(model, data, q);
-  return 0.5 * qd.dot(data.M * qd);
+  double twice = 0.0;  // qd^T M qd without a temporary vector
+  for (Eigen::Index j = 0; j < qd.size(); ++j) twice += qd[j] * data.M.col(j).dot(qd);
+  return 0.5 * twice;
 }
 
 double potential_energy(const Model& model, DynamicsData& data,

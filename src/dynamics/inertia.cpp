@@ -27,7 +27,9 @@ Inertia Inertia::from_principal_frame(double mass, const Eigen::Isometry3d& T_li
   return inertia;
 }
 
-Eigen::Matrix3d Inertia::I_origin() const { return I_com + parallel_axis(mass, com); }
+Eigen::Matrix3d Inertia::I_origin() const {
+  return I_com + parallel_axis(mass, com);
+}
 
 Inertia Inertia::expressed_in(const Eigen::Isometry3d& T_A_link) const {
   Inertia out;

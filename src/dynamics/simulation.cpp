@@ -16,9 +16,10 @@ SampledSignal::SampledSignal(std::vector<double> t_s, std::vector<Eigen::VectorX
                              std::string_view what)
     : t_(std::move(t_s)), values_(std::move(values)) {
   if (t_.empty() || t_.size() != values_.size()) {
-    throw Error(fmt::format("{}: expected at least one sample with one time each, got {} times "
-                            "and {} values",
-                            what, t_.size(), values_.size()));
+    throw Error(
+        fmt::format("{}: expected at least one sample with one time each, got {} times "
+                    "and {} values",
+                    what, t_.size(), values_.size()));
   }
   for (size_t i = 0; i < t_.size(); ++i) {
     if (!std::isfinite(t_[i]) || !values_[i].allFinite()) {
@@ -29,9 +30,10 @@ SampledSignal::SampledSignal(std::vector<double> t_s, std::vector<Eigen::VectorX
                               values_[i].size(), values_[0].size()));
     }
     if (i > 0 && !(t_[i] > t_[i - 1])) {
-      throw Error(fmt::format("{}: sample {} at t = {} s does not follow t = {} s: expected "
-                              "increasing times",
-                              what, i + 1, t_[i], t_[i - 1]));
+      throw Error(
+          fmt::format("{}: sample {} at t = {} s does not follow t = {} s: expected "
+                      "increasing times",
+                      what, i + 1, t_[i], t_[i - 1]));
     }
   }
 }
@@ -85,16 +87,15 @@ TorqueLaw tracking_controller(const Model& model, SampledSignal reference, Contr
                               double kp, double kd) {
   check_width(model, reference, "reference trajectory");
   if (!std::isfinite(kp) || !std::isfinite(kd) || kp < 0 || kd < 0) {
-    throw Error(fmt::format("tracking controller: gains kp = {}, kd = {}: expected finite values "
-                            ">= 0",
-                            kp, kd));
+    throw Error(
+        fmt::format("tracking controller: gains kp = {}, kd = {}: expected finite values "
+                    ">= 0",
+                    kp, kd));
   }
   auto data = std::make_shared<DynamicsData>(model);
   return [&model, data, reference = std::move(reference), kind, kp, kd](
-             double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-             Eigen::VectorXd& tau) {
-    const Eigen::VectorXd command =
-        kp * (reference.value(t) - q) + kd * (reference.slope(t) - qd);
+             double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& tau) {
+    const Eigen::VectorXd command = kp * (reference.value(t) - q) + kd * (reference.slope(t) - qd);
     if (kind == Controller::pd_gravity) {
       tau = command + gravity_torques(model, *data, q);
     } else {
@@ -122,10 +123,10 @@ class Stepper {
                                       const Eigen::VectorXd& qd) {
     law_(t, q, qd, tau_);
     if (tau_.size() != model_.dof() || !tau_.allFinite()) {
-      throw Error(fmt::format("simulation at t = {} s: the torque law gave {} values{}, expected "
-                              "{} finite torques",
-                              t, tau_.size(), tau_.allFinite() ? "" : " (not finite)",
-                              model_.dof()));
+      throw Error(
+          fmt::format("simulation at t = {} s: the torque law gave {} values{}, expected "
+                      "{} finite torques",
+                      t, tau_.size(), tau_.allFinite() ? "" : " (not finite)", model_.dof()));
     }
     return forward_dynamics(model_, data_, q, qd, tau_ - options_.damping * qd);
   }
@@ -167,20 +168,22 @@ void simulate(const Model& model, const Eigen::VectorXd& q0, const Eigen::Vector
   check_configuration(model, qd0, "simulation: initial qd");
   if (!(options.dt_s > 0) || !std::isfinite(options.dt_s) || !(options.duration_s >= 0) ||
       !std::isfinite(options.duration_s)) {
-    throw Error(fmt::format("simulation: step {} s and duration {} s: expected a finite step > 0 "
-                            "and a finite duration >= 0",
-                            options.dt_s, options.duration_s));
+    throw Error(
+        fmt::format("simulation: step {} s and duration {} s: expected a finite step > 0 "
+                    "and a finite duration >= 0",
+                    options.dt_s, options.duration_s));
   }
   if (!(options.damping >= 0) || !std::isfinite(options.damping) ||
       !options.gravity_root.allFinite()) {
-    throw Error(fmt::format("simulation: damping {}: expected a finite value >= 0 (and a finite "
-                            "gravity)",
-                            options.damping));
+    throw Error(
+        fmt::format("simulation: damping {}: expected a finite value >= 0 (and a finite "
+                    "gravity)",
+                    options.damping));
   }
   const double steps_real = std::round(options.duration_s / options.dt_s);
   if (steps_real > 1e9) {
-    throw Error(fmt::format("simulation: {} steps of {} s: expected at most 1e9 steps",
-                            steps_real, options.dt_s));
+    throw Error(fmt::format("simulation: {} steps of {} s: expected at most 1e9 steps", steps_real,
+                            options.dt_s));
   }
   const auto steps = static_cast<long>(steps_real);
   const Eigen::VectorXd lower = model.lower_limits(), upper = model.upper_limits();
@@ -208,9 +211,10 @@ void simulate(const Model& model, const Eigen::VectorXd& q0, const Eigen::Vector
       }
     }
     if (!s.q.allFinite() || !s.qd.allFinite()) {
-      throw Error(fmt::format("simulation: the state is no longer finite at t = {} s: expected a "
-                              "smaller step than {} s",
-                              sample.t_s + options.dt_s, options.dt_s));
+      throw Error(
+          fmt::format("simulation: the state is no longer finite at t = {} s: expected a "
+                      "smaller step than {} s",
+                      sample.t_s + options.dt_s, options.dt_s));
     }
   }
 }

@@ -19,11 +19,11 @@ struct DynamicsData {
   /// moment about the tool origin (N m), both in root axes: [f; n]. Zero by default.
   Eigen::Matrix<double, 6, 1> wrench_tool_root = Eigen::Matrix<double, 6, 1>::Zero();
 
-  Eigen::VectorXd tau;       ///< joint torques (N m) and forces (N), one per degree of freedom
-  Eigen::MatrixXd M;         ///< joint-space mass matrix, dof x dof (kg m^2, kg m, kg)
-  Eigen::VectorXd qdd;       ///< forward dynamics' joint accelerations (rad/s^2, m/s^2)
-  Eigen::MatrixXd L;         ///< forward dynamics: the Cholesky factor of M (lower)
-  Eigen::VectorXd zeros;     ///< dof zeros, for the terms that leave qd or qdd out
+  Eigen::VectorXd tau;    ///< joint torques (N m) and forces (N), one per degree of freedom
+  Eigen::MatrixXd M;      ///< joint-space mass matrix, dof x dof (kg m^2, kg m, kg)
+  Eigen::VectorXd qdd;    ///< forward dynamics' joint accelerations (rad/s^2, m/s^2)
+  Eigen::MatrixXd L;      ///< forward dynamics: the Cholesky factor of M (lower)
+  Eigen::VectorXd zeros;  ///< dof zeros, for the terms that leave qd or qdd out
 
   // Per body (moving joint), in body axes: placement in the parent body, spatial velocity,
   // acceleration and force (angular part, linear part), composite inertia (mass, first moment,

@@ -8,9 +8,9 @@ namespace armkin {
 /// Mass, centre of mass and rotational inertia of a rigid body, expressed in the frame of the
 /// link that carries it (SI: kg, m, kg m^2).
 struct Inertia {
-  double mass = 0.0;                                         ///< kg, >= 0
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();             ///< centre of mass in the link frame, m
-  Eigen::Matrix3d I_com = Eigen::Matrix3d::Zero();           ///< about the centre, link axes, kg m^2
+  double mass = 0.0;                                ///< kg, >= 0
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();    ///< centre of mass in the link frame, m
+  Eigen::Matrix3d I_com = Eigen::Matrix3d::Zero();  ///< about the centre, link axes, kg m^2
 
   /// A body of `mass` kg at `com` (link frame) with inertia tensor `I_frame` given in the axes of
   /// a frame F whose pose in the link frame is T_link_F (URDF's <inertial><origin>).

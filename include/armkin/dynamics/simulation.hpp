@@ -61,12 +61,12 @@ enum class Integrator {
 };
 
 struct SimulationOptions {
-  double dt_s = 1e-3;        ///< fixed step, s (> 0)
-  double duration_s = 1.0;   ///< simulated time, s (>= 0)
+  double dt_s = 1e-3;       ///< fixed step, s (> 0)
+  double duration_s = 1.0;  ///< simulated time, s (>= 0)
   Integrator integrator = Integrator::rk4;
-  double damping = 0.0;      ///< viscous friction on every joint, N m s/rad (N s/m), >= 0
-  bool joint_stops = true;   ///< limits as inelastic stops: the value is held at the limit and
-                             ///< the speed into the stop set to zero after each step
+  double damping = 0.0;     ///< viscous friction on every joint, N m s/rad (N s/m), >= 0
+  bool joint_stops = true;  ///< limits as inelastic stops: the value is held at the limit and
+                            ///< the speed into the stop set to zero after each step
   Eigen::Vector3d gravity_root{0.0, 0.0, -9.81};  ///< m/s^2, root frame
 };
 
