@@ -171,6 +171,8 @@ ModelBuilder& ModelBuilder::add_inertia(std::string_view frame, const Inertia& i
   inertia.validate(fmt::format("inertia of link '{}' of model '{}'", frame, model_.name_));
   auto& slot = model_.inertias_[static_cast<size_t>(f)];
   slot = slot ? combined(*slot, inertia) : inertia;
+  slot->validate(fmt::format("inertia of link '{}' of model '{}' with what it carries", frame,
+                             model_.name_));
   return *this;
 }
 

@@ -258,6 +258,13 @@ TEST(Dynamics, BadInputIsAnError) {
   bad.mass = -1;
   EXPECT_CONTAINS(error_of([&] { (void)with_payload(model, bad); }),
                   "expected a finite value >= 0");
+  // Inertias that overflow once moved to their joint.
+  const std::string huge = R"(<robot name="huge"><link name="a"/>
+    <link name="b"><inertial><origin xyz="1e200 0 0"/><mass value="1e300"/>
+      <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+    <joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint></robot>)";
+  EXPECT_CONTAINS(error_of([&] { (void)load_urdf_string(huge); }),
+                  "the inertia carried by joint 'j' is not finite");
   // A model without inertias: every torque is zero, forward dynamics an Error.
   const Model bare = load_urdf_file(testing::robot_file("abb_irb2400.urdf"));
   EXPECT_FALSE(bare.has_inertias());

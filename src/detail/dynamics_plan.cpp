@@ -1,5 +1,10 @@
 #include "dynamics_plan.hpp"
 
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "armkin/error.hpp"
 #include "armkin/model.hpp"
 
 namespace armkin::detail {
@@ -55,6 +60,13 @@ DynamicsPlan make_dynamics_plan(const Model& model) {
     plan.bodies[b].mass = merged[b].mass;
     plan.bodies[b].h = merged[b].mass * merged[b].com;
     plan.bodies[b].I_origin = merged[b].I_origin();
+    if (!std::isfinite(plan.bodies[b].mass) || !plan.bodies[b].h.allFinite() ||
+        !plan.bodies[b].I_origin.allFinite()) {
+      throw Error(fmt::format(
+          "model '{}': the inertia carried by joint '{}' is not finite (links "
+          "too heavy or too far from it): expected finite inertias",
+          model.name(), model.joints()[static_cast<size_t>(plan.bodies[b].joint)].name));
+    }
   }
   return plan;
 }
