@@ -144,8 +144,7 @@ Subcommand add_dynamics_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "dynamics", "Inverse dynamics: the joint torques for joint values, speeds, accelerations");
   app->add_option("q", o->q, "joint values in q order (--angle, --length units)")->type_name("");
-  app->add_option("--qd", o->qd, "joint speeds (units per second; default 0)")
-      ->type_name("V...");
+  app->add_option("--qd", o->qd, "joint speeds (units per second; default 0)")->type_name("V...");
   app->add_option("--qdd", o->qdd, "joint accelerations (units per second^2; default 0)")
       ->type_name("A...");
   app->add_flag("--mass-matrix", o->mass_matrix, "print the joint-space mass matrix too");

@@ -77,8 +77,8 @@ int run_simulate(const SimulateOptions& o) {
   } else if (!o.track_csv.empty()) {
     const Controller kind =
         o.controller == "pd" ? Controller::pd_gravity : Controller::computed_torque;
-    law = tracking_controller(model, read_signal(model, o.track_csv, "", true, units), kind,
-                              o.kp, o.kd);
+    law = tracking_controller(model, read_signal(model, o.track_csv, "", true, units), kind, o.kp,
+                              o.kd);
   }
   std::vector<std::string> header = {"t"};
   for (const char* prefix : {"", "qd_", "qdd_", "tau_"}) {

@@ -21,9 +21,10 @@ void add_dynamics_options(CLI::App& app, DynamicsOptions& options) {
 
 Model dynamics_model(const Model& model, const DynamicsOptions& options, const Units& units) {
   if (!model.has_inertias()) {
-    throw Error(fmt::format("model '{}' has no inertias (no link has an <inertial>): expected a "
-                            "model with masses for the dynamics",
-                            model.name()));
+    throw Error(
+        fmt::format("model '{}' has no inertias (no link has an <inertial>): expected a "
+                    "model with masses for the dynamics",
+                    model.name()));
   }
   if (options.payload.empty()) return model;
   if (options.payload.size() != 1 && options.payload.size() != 4) {

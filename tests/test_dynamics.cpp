@@ -106,8 +106,8 @@ TEST(Dynamics, Puma560GravityTorquesMatchCorke) {
   EXPECT_LT((gravity_torques(model, data, qn) - expected_n).cwiseAbs().maxCoeff(), 5e-5)
       << gravity_torques(model, data, qn).transpose();
   EXPECT_NEAR(total_mass(model), 17.4 + 4.8 + 0.82 + 0.34 + 0.09, 1e-12);
-  // Joint 1's own inertia about its axis (0.35 kg m^2) is what M(0, 0) has when the rest is
-  // folded onto the axis? Not quite: check M(0,0) >= 0.35 and M(5,5) = Izz of link 6.
+  // M(0, 0) holds link 1's 0.35 kg m^2 about the base axis plus the rest of the arm; the last
+  // joint moves only link 6 about its own z axis through its centre: M(5, 5) = its Izz.
   const Eigen::MatrixXd M = mass_matrix(model, data, qz);
   EXPECT_GT(M(0, 0), 0.35);
   EXPECT_NEAR(M(5, 5), 0.04e-3, 1e-15);

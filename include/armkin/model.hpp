@@ -96,7 +96,9 @@ class Model {
 
   /// Inertia carried by a frame (link), in that frame; empty when the link has none. URDF
   /// loading adds to a chain link the links rigidly fixed to it off the chain (docs/dynamics.md).
-  const std::optional<Inertia>& inertia(int frame) const { return inertias_[static_cast<size_t>(frame)]; }
+  const std::optional<Inertia>& inertia(int frame) const {
+    return inertias_[static_cast<size_t>(frame)];
+  }
   /// True when at least one frame carries an inertia.
   bool has_inertias() const;
   /// Internal: the moving bodies with their merged inertias, for the dynamics algorithms.
