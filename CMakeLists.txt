@@ -58,7 +58,13 @@ set(ARMKIN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-con
 set(ARMKIN_SOURCES
   src/batch.cpp
   src/data.cpp
+  src/detail/dynamics_plan.cpp
   src/detail/kinematic_plan.cpp
+  src/dynamics/algorithms.cpp
+  src/dynamics/data.cpp
+  src/dynamics/inertia.cpp
+  src/dynamics/payload.cpp
+  src/dynamics/simulation.cpp
   src/ik/numeric.cpp
   src/ik/numeric_chain.cpp
   src/ik/numeric_lm.cpp
@@ -128,6 +134,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 set(ARMKIN_CLI_SOURCES
   cli/api.cpp
   cli/batch_io.cpp
+  cli/cmd_dynamics.cpp
   cli/cmd_fk.cpp
   cli/cmd_ik.cpp
   cli/cmd_info.cpp
@@ -135,8 +142,10 @@ set(ARMKIN_CLI_SOURCES
   cli/cmd_render.cpp
   cli/cmd_robots.cpp
   cli/cmd_serve.cpp
+  cli/cmd_simulate.cpp
   cli/cmd_table.cpp
   cli/common.cpp
+  cli/dynamics_options.cpp
   cli/json_request.cpp
   cli/output.cpp
   cli/robot_options.cpp

@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   commands.push_back(add_jacobian_command(app));
   commands.push_back(add_serve_command(app));
   commands.push_back(add_render_command(app));
+  commands.push_back(add_dynamics_command(app));
+  commands.push_back(add_simulate_command(app));
   // Options before the subcommand are its own (`armkin --length m fk ...`); unknown commands and
   // options get the nearest name (suggest.hpp).
   const std::vector<std::string> args = subcommand_first({argv + 1, argv + argc}, commands);

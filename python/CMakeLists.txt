@@ -25,6 +25,7 @@ set(ARMKIN_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/armkin)
 set(ARMKIN_PYTHON_SOURCES
   src/arrays.cpp
   src/batch.cpp
+  src/bind_dynamics.cpp
   src/bind_ik.cpp
   src/bind_io.cpp
   src/bind_model.cpp

@@ -11,12 +11,15 @@ set(ARMKIN_TEST_SOURCES
   test_batch.cpp
   test_cli.cpp
   test_cli_batch.cpp
+  test_cli_dynamics.cpp
   test_cli_messages.cpp
   test_cli_models.cpp
   test_cli_run.cpp
   test_csv.cpp
   test_data_model.cpp
   test_dh.cpp
+  test_dynamics.cpp
+  test_dynamics_kdl.cpp
   test_fuzz_regressions.cpp
   test_huge_input.cpp
   test_ik_budgets.cpp
@@ -30,6 +33,7 @@ set(ARMKIN_TEST_SOURCES
   test_rrp.cpp
   test_rrp_batch.cpp
   test_rrp_edges.cpp
+  test_simulation.cpp
   test_sincos.cpp
   test_urdf.cpp
 )

@@ -18,4 +18,5 @@ PYBIND11_MODULE(_armkin, m) {
   armkin::python::bind_io(m);
   armkin::python::bind_ik(m);
   armkin::python::bind_robot(m);
+  armkin::python::bind_dynamics(m);
 }
