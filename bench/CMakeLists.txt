@@ -25,3 +25,11 @@ if(TARGET armkin_kdl_oracle)
                                             fmt::fmt)
   target_compile_options(compare_kdl PRIVATE ${ARMKIN_WARNINGS})
 endif()
+
+# compare_analytic: the 6R closed forms against the numerical solver and KDL LMA, one run.
+if(TARGET armkin_kdl_oracle)
+  add_executable(compare_analytic compare_analytic.cpp)
+  target_link_libraries(compare_analytic PRIVATE armkin::armkin armkin_kdl_oracle
+                                                 benchmark::benchmark benchmark::benchmark_main)
+  target_compile_options(compare_analytic PRIVATE ${ARMKIN_WARNINGS})
+endif()

@@ -1,5 +1,5 @@
 // The threaded batch APIs on 1 and 2 threads (BatchOptions::threads = the benchmark argument),
-// wall-clock items per second: UR5 numerical IK of many pose targets (BatchIk), UR5 FK of one
+// wall-clock items per second: UR5 numerical IK of many pose targets (IkSolver, numerical), UR5 FK of one
 // frame (fk_batch), and the RRP closed-form IK kernel (threaded rrp_ik_batch). The ratio of the
 // /2 and /1 lines is the 2-thread speed-up; run it when the machine is otherwise idle.
 #include <benchmark/benchmark.h>
@@ -10,6 +10,7 @@
 #include "armkin/batch.hpp"
 #include "armkin/data.hpp"
 #include "armkin/ik/rrp_batch.hpp"
+#include "armkin/ik/solver.hpp"
 #include "armkin/io/urdf.hpp"
 #include "armkin/kinematics.hpp"
 #include "armkin/robots/rrp.hpp"
@@ -57,7 +58,9 @@ void BM_BatchIkUr5Numeric(benchmark::State& state) {
     }
     return out;
   }();
-  armkin::BatchIk ik(model, model.tool_frame());
+  armkin::IkSolverOptions solver_options;
+  solver_options.choice = armkin::IkSolverChoice::numeric;
+  armkin::IkSolver ik(model, model.tool_frame(), solver_options);
   std::vector<double> q(n * 6);
   std::vector<armkin::IkStatus> status(n);
   const armkin::BatchOptions options = threads_of(state);

@@ -291,7 +291,9 @@ Json ViewerApi::fk_json(std::string_view body) const {
 
 Json ViewerApi::ik_json(std::string_view body) const {
   const Model& model = setup_.model;
-  const json request = parse_json_object(body, "ik", {"seed", "target"}, kApiMaxBodyBytes, kApiMaxDepth);
+  const json request =
+      parse_json_object(body, "ik", {"all", "quaternion", "seed", "target"}, kApiMaxBodyBytes,
+                        kApiMaxDepth);
   const std::string L(units_.length_name());
   if (!request.contains("target")) {
     throw Error(fmt::format("ik: missing key 'target': expected {{\"target\": [x, y, z]}} in {}", L));
@@ -309,7 +311,29 @@ Json ViewerApi::ik_json(std::string_view body) const {
   }
   const Eigen::Vector3d p(units_.length_to_si(target[0]), units_.length_to_si(target[1]),
                           units_.length_to_si(target[2]));
-  const IkResult result = setup_.solve_ik(p, seed);
+  bool all = false;
+  if (request.contains("all") && !request.at("all").is_null()) {
+    if (!request.at("all").is_boolean()) {
+      throw Error(fmt::format("ik: key 'all': expected true or false, got {}",
+                              request.at("all").dump()));
+    }
+    all = request.at("all").get<bool>();
+  }
+  std::optional<Eigen::Quaterniond> orientation;
+  if (request.contains("quaternion") && !request.at("quaternion").is_null()) {
+    const std::vector<double> v =
+        json_number_array(request, "quaternion", {"qx", "qy", "qz", "qw"}, "ik");
+    const Eigen::Quaterniond quaternion(v[3], v[0], v[1], v[2]);
+    if (!(quaternion.norm() > 1e-12)) {
+      throw Error("ik: key 'quaternion': expected a non-zero quaternion [qx, qy, qz, qw]");
+    }
+    orientation = quaternion.normalized();
+  }
+  Eigen::Isometry3d T_root_tool = Eigen::Isometry3d::Identity();
+  T_root_tool.translation() = p;
+  if (orientation) T_root_tool.linear() = orientation->toRotationMatrix();
+  const IkResult result = orientation ? setup_.solve_ik_pose(T_root_tool, seed, all)
+                                      : setup_.solve_ik(p, seed, all);
 
   Json out = Json::object();
   out["status"] = std::string(to_string(result.status));
@@ -323,7 +347,8 @@ Json ViewerApi::ik_json(std::string_view body) const {
     solutions.push_back({{"joints", joints_json(model, s.q, units_)},
                          {"q", q_json(model, s.q, units_)},
                          {"valid", s.valid},
-                         {"position_error", json_number(units_.length_from_si(s.position_error))}});
+                         {"position_error", json_number(units_.length_from_si(s.position_error))},
+                         {"orientation_error", json_number(units_.angle_from_si(s.orientation_error))}});
   }
   out["solutions"] = std::move(solutions);
   out["distance_outside"] = json_number(units_.length_from_si(result.distance_outside));

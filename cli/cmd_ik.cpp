@@ -6,7 +6,7 @@
 #include <map>
 #include <memory>
 
-#include "armkin/batch.hpp"
+#include "armkin/ik/solver.hpp"
 #include "armkin/error.hpp"
 #include "armkin/io/csv.hpp"
 #include "armkin/pose.hpp"
@@ -82,9 +82,9 @@ Eigen::Matrix3d rotation_from_quaternion(double x, double y, double z, double w,
 }
 
 IkResult solve(const RobotSetup& setup, const Target& target,
-               const std::optional<Eigen::VectorXd>& seed) {
-  return target.pose ? setup.solve_ik_pose(target.T_root_tool, seed)
-                     : setup.solve_ik(target.T_root_tool.translation(), seed);
+               const std::optional<Eigen::VectorXd>& seed, bool all) {
+  return target.pose ? setup.solve_ik_pose(target.T_root_tool, seed, all)
+                     : setup.solve_ik(target.T_root_tool.translation(), seed, all);
 }
 
 Target parse_target(const IkOptions& o, const Units& units) {
@@ -135,7 +135,7 @@ int run_single(const IkOptions& o, const RobotSetup& setup, const Units& units,
   const Model& model = setup.model;
   const Target target = parse_target(o, units);
   const Eigen::Vector3d p = target.T_root_tool.translation();
-  const IkResult result = solve(setup, target, seed);
+  const IkResult result = solve(setup, target, seed, o.all);
   const std::string& root = model.frames()[0].name;
   const std::string& tool = model.frames()[static_cast<size_t>(setup.tool_frame)].name;
 
@@ -228,7 +228,7 @@ int run_batch(const IkOptions& o, const RobotSetup& setup, const Units& units,
   // x, y, z alone: a position target; with qx, qy, qz, qw (as fk --csv writes): a pose.
   NumericCsvReader reader(*input.stream, {"x", "y", "z", "qx", "qy", "qz", "qw"}, 3,
                           {"status", "solution"});
-  // One block at a time: read and check, solve on every thread (BatchIk, one solver per
+  // One block at a time: read and check, solve on every thread (IkSolver, one solver per
   // thread), format on every thread, print in input order with the messages of its rows.
   std::vector<NumericRow> rows(batch_block_rows(input));
   std::size_t count = read_csv_block(reader, rows, input);  // a bad header throws before output
@@ -241,9 +241,11 @@ int run_batch(const IkOptions& o, const RobotSetup& setup, const Units& units,
   const std::string empty_joints(static_cast<size_t>(model.dof()), ',');
   const std::string empty_cells = (o.all ? "," : "") + empty_joints;
 
-  BatchIk solver(model, setup.tool_frame);
+  IkSolver& solver = *setup.ik;
   const BatchOptions options = batch_options(o.threads);
-  const Eigen::VectorXd* seed_ptr = seed ? &*seed : nullptr;
+  const std::span<const double> seeds =
+      seed ? std::span<const double>(seed->data(), static_cast<std::size_t>(seed->size()))
+           : std::span<const double>();
   constexpr std::size_t kZeroQuaternion = static_cast<std::size_t>(-1);
   constexpr std::size_t kBadRow = static_cast<std::size_t>(-2);
   std::vector<std::size_t> slot(rows.size());  // target index of each row, or why it has none
@@ -291,7 +293,7 @@ int run_batch(const IkOptions& o, const RobotSetup& setup, const Units& units,
     }
     results.resize(targets.size());
     lines.resize(targets.size());
-    solver.solve(targets, results, options, seed_ptr);
+    solver.solve(targets, results, options, seeds, o.all);
     parallel_for(targets.size(), options, kFormatGrain, [&](std::size_t begin, std::size_t end, int) {
       for (std::size_t t = begin; t < end; ++t) {
         const IkResult& result = results[t];
@@ -377,7 +379,8 @@ Subcommand add_ik_command(CLI::App& parent) {
       ->type_name("R P Y")
       ->expected(3);
   app->add_flag("--all", o->all,
-                "print every solution with its validity and position error (preferred first)");
+                "print every solution with its validity and position error (preferred first; the numerical "
+                "solver then collects the distinct solutions)");
   app->add_option("--seed", o->seed,
                   "joint values to prefer, in q order and display units: free joints take them and "
                   "solutions are ordered by distance to them. Takes every value that follows: "
@@ -393,9 +396,13 @@ Subcommand add_ik_command(CLI::App& parent) {
   csv->excludes(target);
   csv->excludes(app->get_option("--json"));
   app->footer(
-      "Solvers: closed form for spherical RRP arms (position; a pose target keeps the solutions\n"
-      "whose orientation matches), numerical (Levenberg-Marquardt inside the joint limits, seeded\n"
-      "restarts, deterministic) for every other chain.\n"
+      "Solvers (picked from the model; --solver auto|analytic|numeric forces one): closed form for\n"
+      "spherical RRP arms (position; a pose target keeps the solutions whose orientation matches);\n"
+      "analytic for 6R arms with a spherical wrist or three parallel axes (pose targets: every\n"
+      "branch and every +-2 pi copy within the limits, docs/ik.md); numerical (Levenberg-Marquardt\n"
+      "inside the joint limits, seeded restarts, deterministic) for every other chain and target.\n"
+      "--all lists every solution: a closed form's, or the distinct ones the numerical solver finds\n"
+      "within its budget. `armkin info` names the solver, or why a 6R arm has no closed form.\n"
       "Status: solved; singular (solved, but a joint is free: it takes the seed value or 0);\n"
       "unreachable (the message says by how much); outside_limits (reachable only outside the\n"
       "joint limits); not_converged (the numerical solver's budget ran out). Text output prints the status, the message and the\n"

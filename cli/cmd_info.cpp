@@ -88,8 +88,10 @@ int run_info(const InfoOptions& o) {
     }
     out["parameters"] = std::move(parameters);
     out["tool_frame"] = tool;
-    out["closed_form_ik"] = setup.rrp_ik.has_value();
+    out["closed_form_ik"] = setup.ik && (setup.ik->rrp() || setup.ik->analytic());
     out["ik_solver"] = setup.ik_solver_name();
+    out["ik_method"] = setup.ik ? std::string(to_string(setup.ik->method())) : "none";
+    out["ik_closed_form_reason"] = setup.ik ? setup.ik->analytic_reason() : "";
     out["units"] = units.to_json();
     print_line(out.dump(2));
     return kExitOk;
@@ -136,8 +138,13 @@ int run_info(const InfoOptions& o) {
   fmt::print("{}", parameters.render(1));
   print_line("");
   print_line(fmt::format("tool frame: {}", tool));
-  print_line(fmt::format("closed-form IK: {}", setup.rrp_ik ? "yes (spherical RRP arm detected)" : "no"));
-  print_line(fmt::format("IK solver: {}", setup.ik_solver_name()));
+  const bool closed_form = setup.ik && (setup.ik->rrp() || setup.ik->analytic());
+  print_line(fmt::format("closed-form IK: {}",
+                         closed_form ? fmt::format("yes ({})", setup.ik_solver_name()) : "no"));
+  const bool explain = setup.ik && !closed_form && !setup.ik->analytic_reason().empty() &&
+                       setup.ik->method() == IkMethod::numeric;
+  print_line(fmt::format("IK solver: {}{}", setup.ik_solver_name(),
+                         explain ? "; no closed form: " + setup.ik->analytic_reason() : ""));
   return kExitOk;
 }
 

@@ -69,64 +69,49 @@ void add_robot_options(CLI::App& app, RobotOptions& options) {
                  "chain tip link, the tool frame (default: the single deepest leaf)")
       ->type_name("LINK")
       ->group("Model");
+  app.add_option("--solver", options.solver,
+                 "IK solver: auto (a closed form when the chain has one, else numerical), analytic "
+                 "(the closed form, or an error saying why there is none) or numeric")
+      ->type_name("auto|analytic|numeric")
+      ->group("Model");
   urdf->excludes(robot)->excludes(dh);
   dh->excludes(robot);
 }
 
-bool RobotSetup::has_ik() const { return rrp_ik.has_value() || numeric_ik != nullptr; }
+bool RobotSetup::has_ik() const { return ik && ik->method() != IkMethod::none; }
 
-std::string RobotSetup::ik_solver_name() const {
-  if (rrp_ik) return "closed form (spherical RRP arm)";
-  if (numeric_ik) return "numerical (Levenberg-Marquardt with joint limits and restarts)";
-  return "none";
-}
+std::string RobotSetup::ik_solver_name() const { return ik ? ik->description() : "none"; }
 
 namespace {
 
-void check_seed(const Model& model, const std::optional<Eigen::VectorXd>& seed) {
-  if (seed && seed->size() != model.dof()) {
-    throw Error(fmt::format("--seed: expected {} joint values ({}), got {}", model.dof(),
-                            fmt::join(model.dof_names(), ", "), seed->size()));
+IkSolver& ik_solver(const RobotSetup& setup, const std::optional<Eigen::VectorXd>& seed) {
+  if (seed && seed->size() != setup.model.dof()) {
+    throw Error(fmt::format("--seed: expected {} joint values ({}), got {}", setup.model.dof(),
+                            fmt::join(setup.model.dof_names(), ", "), seed->size()));
   }
-}
-
-NumericIk& numeric_solver(const RobotSetup& setup) {
-  if (!setup.numeric_ik) {
+  if (!setup.has_ik()) {
     throw Error(fmt::format("no IK solver for model '{}' (tool frame '{}'): the chain has no "
                             "moving joint",
                             setup.model.name(),
                             setup.model.frames()[static_cast<size_t>(setup.tool_frame)].name));
   }
-  return *setup.numeric_ik;
+  return *setup.ik;
 }
 
 }  // namespace
 
 IkResult RobotSetup::solve_ik(const Eigen::Vector3d& p_root_tool,
-                              const std::optional<Eigen::VectorXd>& seed) const {
-  check_seed(model, seed);
-  if (rrp_ik) {
-    std::optional<Eigen::Vector3d> seed3;
-    if (seed) seed3 = Eigen::Vector3d((*seed)[0], (*seed)[1], (*seed)[2]);
-    return rrp_ik->solve(p_root_tool, seed3);
-  }
-  return numeric_solver(*this).solve(IkTarget::position(p_root_tool),
-                                     seed ? &*seed : nullptr);
+                              const std::optional<Eigen::VectorXd>& seed, bool all) const {
+  IkSolver& solver = ik_solver(*this, seed);
+  const IkTarget target = IkTarget::position(p_root_tool);
+  return all ? solver.solve_all(target, seed) : solver.solve(target, seed);
 }
 
 IkResult RobotSetup::solve_ik_pose(const Eigen::Isometry3d& T_root_tool,
-                                   const std::optional<Eigen::VectorXd>& seed) const {
-  check_seed(model, seed);
-  if (!rrp_ik) {
-    return numeric_solver(*this).solve(IkTarget::pose(T_root_tool), seed ? &*seed : nullptr);
-  }
-  // The RRP arm sets the position; its orientation follows. Keep the solutions that also match
-  // the target orientation (within the numerical solver's default tolerance).
-  std::optional<Eigen::Vector3d> seed3;
-  if (seed) seed3 = Eigen::Vector3d((*seed)[0], (*seed)[1], (*seed)[2]);
-  Data data(model);
-  return rrp_pose_ik(*rrp_ik, model, data, tool_frame, T_root_tool, seed3,
-                     NumericIkOptions{}.orientation_tolerance);
+                                   const std::optional<Eigen::VectorXd>& seed, bool all) const {
+  IkSolver& solver = ik_solver(*this, seed);
+  const IkTarget target = IkTarget::pose(T_root_tool);
+  return all ? solver.solve_all(target, seed) : solver.solve(target, seed);
 }
 
 namespace {
@@ -192,17 +177,12 @@ RobotSetup make_robot_setup(const RobotOptions& options, const Units& units) {
     tool_frame = model.find_frame(options.tip).value_or(-1);
     if (tool_frame < 0) (void)model.frame_index(options.tip);  // throws, listing the frames
   }
-  RobotSetup setup{std::move(model), std::move(description), tool_frame, std::nullopt,
-                   std::move(overrides), nullptr};
-  if (auto structure = detect_rrp(setup.model, tool_frame)) setup.rrp_ik.emplace(*structure);
-  if (setup.model.dof() > 0) {
-    try {
-      setup.numeric_ik = std::make_shared<NumericIk>(setup.model, tool_frame);
-    } catch (const Error&) {
-      // No moving joint between the root and the tool: FK still works, IK says why it cannot.
-    }
-  }
-  return setup;
+  IkSolverOptions ik_options;
+  ik_options.choice = parse_ik_solver_choice(options.solver, "--solver");
+  // A chain without a moving joint gets method none: FK still works, IK says why it cannot.
+  auto ik = std::make_shared<IkSolver>(model, tool_frame, ik_options);
+  return RobotSetup{std::move(model), std::move(description), tool_frame, std::move(overrides),
+                    std::move(ik)};
 }
 
 std::string robot_help_text() {

@@ -12,7 +12,7 @@
 
 #include "armkin/ik/numeric.hpp"
 #include "armkin/ik/result.hpp"
-#include "armkin/ik/rrp.hpp"
+#include "armkin/ik/solver.hpp"
 #include "armkin/model.hpp"
 #include "units.hpp"
 
@@ -26,9 +26,10 @@ struct RobotOptions {
   std::string dh;                   ///< DH table file, instead of a built-in robot
   std::string base;                 ///< URDF chain base link (default: the root link)
   std::string tip;                  ///< chain tip link / tool frame (default: the deepest leaf)
+  std::string solver = "auto";      ///< IK solver: auto, analytic or numeric
 };
 
-/// Adds --robot, --param (repeatable), --urdf, --dh, --base and --tip to a subcommand.
+/// Adds --robot, --param (repeatable), --urdf, --dh, --base, --tip and --solver to a subcommand.
 void add_robot_options(CLI::App& app, RobotOptions& options);
 
 /// One overridden parameter, for headers that say what differs from the defaults.
@@ -42,24 +43,25 @@ struct RobotSetup {
   Model model;
   std::string description;                   ///< one line about where the model came from
   int tool_frame = 0;                        ///< index into model.frames(); IK targets this frame
-  std::optional<RrpIk> rrp_ik;               ///< closed form when detect_rrp found an RRP arm
   std::vector<ParameterOverride> overrides;  ///< --param values that changed a default
-  /// Numerical solver of the root -> tool chain (pose targets; position targets without a closed
-  /// form). Shared so that a RobotSetup can be copied; not thread-safe.
-  std::shared_ptr<NumericIk> numeric_ik;
+  /// The IK of the root -> tool chain (the library's front door: it picks the solver). Shared so
+  /// that a RobotSetup can be copied; not thread-safe.
+  std::shared_ptr<IkSolver> ik;
 
   /// True when some IK solver serves the tool frame.
   bool has_ik() const;
   /// A few words naming the IK solver ("closed form (spherical RRP arm)"), or "none".
   std::string ik_solver_name() const;
   /// Position IK of the tool frame for p_root_tool (m, root frame), seed in model q units
-  /// (rad, m). Throws Error when no solver is available or the seed has the wrong size.
+  /// (rad, m); `all`: every solution (IkSolver::solve_all). Throws Error when no solver is
+  /// available or the seed has the wrong size.
   IkResult solve_ik(const Eigen::Vector3d& p_root_tool,
-                    const std::optional<Eigen::VectorXd>& seed = std::nullopt) const;
-  /// Full pose IK of the tool frame for T_root_tool. On a closed-form RRP arm, the position is
-  /// solved in closed form and each solution's orientation error decides its validity too.
+                    const std::optional<Eigen::VectorXd>& seed = std::nullopt,
+                    bool all = false) const;
+  /// Full pose IK of the tool frame for T_root_tool, as solve_ik.
   IkResult solve_ik_pose(const Eigen::Isometry3d& T_root_tool,
-                         const std::optional<Eigen::VectorXd>& seed = std::nullopt) const;
+                         const std::optional<Eigen::VectorXd>& seed = std::nullopt,
+                         bool all = false) const;
 };
 
 /// Builds the robot from the options; parameter values are read in `units`. Throws Error for an

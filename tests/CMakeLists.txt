@@ -11,7 +11,8 @@ target_include_directories(armkin_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # in
 target_compile_options(armkin_tests PRIVATE -fopenmp-simd)  # as the library, for src/detail
 target_compile_definitions(armkin_tests PRIVATE
   ARMKIN_CLI="$<TARGET_FILE:armkin_cli>"
-  ARMKIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  ARMKIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ARMKIN_PYTHON_BUILD_DIR="${CMAKE_BINARY_DIR}/python")  # test_ik_front_doors.cpp, when built
 add_dependencies(armkin_tests armkin_cli)
 # The viewer's API handlers and SVG figures (cli/), tested in-process; the served page for the
 # HTTP tests of test_api.cpp and the browser test below.

@@ -1,5 +1,5 @@
-// The threaded batch APIs: parallel_for's chunks, exceptions and inline runs; fk_batch, BatchIk
-// and the threaded RRP kernels give the one-row answers, in input order, bit for bit the same
+// The threaded batch APIs: parallel_for's chunks, exceptions and inline runs; fk_batch and the
+// threaded RRP kernels (IkSolver's batches: test_ik_solver.cpp) give the one-row answers, in input order, bit for bit the same
 // for 1, 2 and 7 threads.
 #include <gtest/gtest.h>
 
@@ -163,113 +163,6 @@ TEST(BatchFk, BadInputThrowsNamingTheFirstBadRow) {
             std::string::npos);
   EXPECT_NE(error_of([&] { fk_batch(model, 99, q, T); }).find("frame index 99 is out of range"),
             std::string::npos);
-}
-
-TEST(BatchIk, NumericResultsAreTheOneTargetAnswersForAnyThreadCount) {
-  const Model model = ur5();
-  const int tool = model.tool_frame();
-  std::mt19937_64 rng(11);
-  std::vector<IkTarget> targets;
-  Data data(model);
-  for (int i = 0; i < 60; ++i) {
-    forward_kinematics(model, data, random_configuration(model, rng));
-    targets.push_back(IkTarget::pose(data.T_root_frame[static_cast<size_t>(tool)]));
-  }
-  targets.push_back(IkTarget::position(Eigen::Vector3d(0.3, 0.2, 0.4)));
-  targets.push_back(IkTarget::position(Eigen::Vector3d(5.0, 0.0, 0.0)));  // unreachable
-  // No time cap: the answers must not depend on how busy the machine is.
-  NumericIkOptions ik_options;
-  ik_options.max_time_s = std::numeric_limits<double>::infinity();
-  NumericIk one(model, tool, ik_options);
-  const std::size_t n = targets.size(), dof = 6;
-  std::vector<double> q_expected(n * dof, 0.0);
-  std::vector<IkStatus> status_expected(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const IkResult r = one.solve(targets[i]);
-    status_expected[i] = r.status;
-    if (!r.solutions.empty()) {
-      for (std::size_t j = 0; j < dof; ++j) q_expected[i * dof + j] = r.solutions.front().q[j];
-    }
-  }
-  EXPECT_EQ(status_expected.back(), IkStatus::unreachable);
-  BatchIk batch(model, tool, ik_options);
-  EXPECT_EQ(batch.rrp(), nullptr);
-  for (const BatchOptions& options : thread_counts()) {
-    std::vector<double> q(n * dof, -1.0);
-    std::vector<IkStatus> status(n);
-    batch.solve(targets, q, status, options);
-    EXPECT_TRUE(same_bits(q, q_expected)) << options.threads << " threads";
-    EXPECT_EQ(status, status_expected) << options.threads << " threads";
-    std::vector<IkResult> results(n);
-    batch.solve(targets, results, options);
-    for (std::size_t i = 0; i < n; ++i) {
-      ASSERT_EQ(results[i].status, status_expected[i]);
-      if (!results[i].solutions.empty()) {
-        EXPECT_TRUE(std::memcmp(results[i].solutions.front().q.data(), &q_expected[i * dof],
-                                dof * sizeof(double)) == 0);
-      }
-    }
-  }
-  const Eigen::VectorXd short_seed = Eigen::VectorXd::Zero(3);
-  std::vector<double> q(n * dof);
-  std::vector<IkStatus> status(n);
-  EXPECT_NE(error_of([&] { batch.solve(targets, q, status, {}, &short_seed); })
-                .find("expected a seed of 6 joint values"),
-            std::string::npos);
-  EXPECT_NE(error_of([&] { batch.solve(targets, std::span<double>(q).first(6), status); })
-                .find("joint values (row-major)"),
-            std::string::npos);
-}
-
-TEST(BatchIk, RrpArmUsesTheClosedFormForPositionsAndPoses) {
-  const RrpParameters p;
-  const Model model = make_rrp_model(p);
-  const int tool = model.tool_frame();
-  BatchIk batch(model, tool);
-  ASSERT_NE(batch.rrp(), nullptr);
-  const RrpIk ik(p);
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-0.7, 0.7);
-  std::vector<IkTarget> targets;
-  Data data(model);
-  for (int i = 0; i < 3000; ++i) targets.push_back(IkTarget::position({u(rng), u(rng), u(rng)}));
-  targets.push_back(IkTarget::position({0.0, 0.0, 0.31 + 0.45}));  // on the base axis: singular
-  for (int i = 0; i < 50; ++i) {
-    forward_kinematics(model, data, random_configuration(model, rng));
-    Eigen::Isometry3d T = data.T_root_frame[static_cast<size_t>(tool)];
-    targets.push_back(IkTarget::pose(T));
-    T.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()) * T.linear();
-    targets.push_back(IkTarget::pose(T));  // an orientation this arm cannot take there
-  }
-  const Eigen::VectorXd seed = Eigen::Vector3d(0.5, 0.1, 0.1);
-  std::vector<IkResult> reference(targets.size());
-  for (const BatchOptions& options : thread_counts()) {
-    std::vector<IkResult> results(targets.size());
-    batch.solve(targets, results, options, &seed);
-    for (std::size_t i = 0; i < targets.size(); ++i) {
-      const IkTarget& t = targets[i];
-      const IkResult expected =
-          t.position_only
-              ? ik.solve(t.T_root_tip.translation(), Eigen::Vector3d(seed))
-              : rrp_pose_ik(ik, model, data, tool, t.T_root_tip, Eigen::Vector3d(seed), 1e-5);
-      ASSERT_EQ(results[i].status, expected.status) << i;
-      ASSERT_EQ(results[i].solutions.size(), expected.solutions.size()) << i;
-      for (std::size_t s = 0; s < expected.solutions.size(); ++s) {
-        ASSERT_TRUE(results[i].solutions[s].q == expected.solutions[s].q) << i;
-        ASSERT_EQ(results[i].solutions[s].valid, expected.solutions[s].valid) << i;
-      }
-      EXPECT_EQ(results[i].message, expected.message);
-    }
-  }
-  std::vector<IkResult> results(targets.size());
-  batch.solve(targets, results, {2, 1}, &seed);
-  int unreachable_poses = 0, singular = 0;
-  for (const IkResult& r : results) {
-    unreachable_poses += r.status == IkStatus::unreachable && !r.solutions.empty();
-    singular += r.status == IkStatus::singular;
-  }
-  EXPECT_EQ(unreachable_poses, 50);
-  EXPECT_GE(singular, 1);
 }
 
 TEST(RrpBatchThreaded, SameBitsAsTheOneThreadKernelForAnyThreadCount) {

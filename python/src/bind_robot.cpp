@@ -141,7 +141,7 @@ void bind_robot(py::module_& m) {
           "the model's parameters by name, SI values")
       .def_property_readonly(
           "solver", [](const Robot& r) { return std::string(r.solver()); },
-          "'rrp', 'numeric' or 'none': the solver of position targets")
+          "'rrp', 'analytic', 'numeric' or 'none': the solver IkSolver picked for the tool frame")
       .def_property_readonly("rrp", &Robot::rrp, py::return_value_policy::reference_internal,
                              "the closed-form RrpIk, or None")
       .def_property_readonly("ik_options", &Robot::ik_options)

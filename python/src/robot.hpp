@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -11,6 +12,7 @@
 #include "armkin/data.hpp"
 #include "armkin/ik/numeric.hpp"
 #include "armkin/ik/rrp.hpp"
+#include "armkin/ik/solver.hpp"
 #include "armkin/jacobian.hpp"
 #include "armkin/model.hpp"
 #include "armkin/parallel.hpp"
@@ -28,9 +30,11 @@ class Robot {
   int tool_frame() const { return tool_frame_; }
   const NumericIkOptions& ik_options() const { return options_; }
   /// The closed-form solver, when detect_rrp found an RRP arm from the root to the tool; or null.
-  const RrpIk* rrp() const { return rrp_ ? &*rrp_ : nullptr; }
-  /// "rrp", "numeric" or "none": which solver answers position targets.
-  std::string_view solver() const;
+  const RrpIk* rrp() const { return solver_->rrp(); }
+  /// "rrp", "analytic", "numeric" or "none": the solver IkSolver picked (to_string(IkMethod)).
+  std::string_view solver() const { return to_string(solver_->method()); }
+  /// The solver in a few words (IkSolver::description).
+  std::string solver_description() const { return solver_->description(); }
 
   /// Pose of `frame` in frame `relative_to` (T_relative_frame, m) at q (rad, m). Throws Error on
   /// a q of the wrong size or with a non-finite entry.
@@ -40,10 +44,9 @@ class Robot {
   Jacobian jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, int frame,
                     JacobianFrame expressed_in);
 
-  /// IK of the tool frame. Position-only targets with unit weights go to the RRP solver when there
-  /// is one, every other target to the numerical solver. `seed` has dof() entries (rad, m). With
-  /// `all`, every solution found (the numerical solver then collects distinct ones); else the
-  /// preferred one. Throws Error when the robot has no solver for the target.
+  /// IK of the tool frame through IkSolver (which picks the solver). `seed` has dof() entries
+  /// (rad, m). With `all`, every solution (IkSolver::solve_all); else the preferred one only.
+  /// Throws Error when the robot has no solver for the target.
   IkResult ik(const IkTarget& target, const std::optional<Eigen::VectorXd>& seed, bool all);
 
   /// Positions (out: N x 3, m) or poses (out: N x 16, row-major T_root_frame) of `frame` for
@@ -58,23 +61,21 @@ class Robot {
   /// frame, m) into q (N x dof) and its IkStatus code into status[i]; 0 where no solution was
   /// found. A row that is not finite or not a rigid transform gets invalid_input. `seeds`, when
   /// given, holds one row (for every target) or N rows of dof() values. Runs on options.threads
-  /// threads, each with its own solver (the same answers for any count). Safe without the GIL.
+  /// threads by IkSolver's batch (the same answers for any count). Safe without the GIL: calls on
+  /// one robot take turns.
   void ik_rows(const ConstRows& targets, const ConstRows* seeds, const Rows& q,
                std::int8_t* status, const BatchOptions& options = {}) const;
 
  private:
-  /// The numerical solver, or Error saying why there is none.
-  NumericIk& numeric(bool all);
-  void require_numeric() const;
+  /// Throws Error when no moving joint serves the tool frame.
+  void require_solver() const;
 
   Model model_;
   Data data_;
   int tool_frame_ = 0;
   NumericIkOptions options_;
-  std::optional<RrpIk> rrp_;
-  std::unique_ptr<NumericIk> numeric_;      ///< first-solution solver; null without moving joints
-  std::unique_ptr<NumericIk> numeric_all_;  ///< all_solutions solver, built on first use
-  std::string no_numeric_reason_;           ///< why numeric_ is null
+  std::unique_ptr<IkSolver> solver_;
+  std::unique_ptr<std::mutex> solver_mutex_;  ///< one IK call at a time on solver_
 };
 
 }  // namespace armkin::python

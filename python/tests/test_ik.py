@@ -65,12 +65,12 @@ def test_numeric_ik_of_poses_on_every_builtin():
         robot = armkin.robots.builtin(name, ik_options=options)
         for q in random_configurations(robot, 5, rng(21)):
             pose = robot.fk(q)
-            result = robot.ik(pose) if robot.solver == "numeric" else robot.ik(pose.position)
+            result = robot.ik(pose) if robot.solver != "rrp" else robot.ik(pose.position)
             assert result.ok(), f"{name}: {result.status.name} {result.message}"
             solution = result.solutions[0]
             np.testing.assert_allclose(robot.fk(solution.q).position, pose.position, atol=1e-5)
             assert robot.within_limits(solution.q, 1e-9)
-            if robot.solver == "numeric":
+            if robot.solver != "rrp":
                 assert armkin.rotation_distance(robot.fk(solution.q).rotation,
                                                 pose.rotation) < 1e-5
 
@@ -104,7 +104,9 @@ def test_low_level_numeric_solver(ur5):
     result = ik.solve(target)
     assert result.ok()
     np.testing.assert_allclose(ur5.fk(result.q).matrix, T.matrix, atol=1e-5)
-    assert np.array_equal(result.q, ur5.ik(T).q)  # same solver, same options, same answer
+    # Robot.ik answers poses in closed form on the UR5; the numerical answer is one of its solutions.
+    assert ur5.solver == "analytic"
+    assert any(np.allclose(s.q, result.q, atol=1e-6) for s in ur5.ik(T, all=True).solutions)
     np.testing.assert_allclose(ik.default_seed(), (model.lower_limits() + model.upper_limits()) / 2)
     free_yaw = armkin.IkTarget.pose(T)
     free_yaw.weights = [1, 1, 1, 1, 1, 0]

@@ -138,7 +138,7 @@ def test_fk_batch_matches_fk(ur5):
 
 
 def test_robot_properties(ur5, rrp):
-    assert ur5.dof == 6 and ur5.tool == "tool0" and ur5.solver == "numeric"
+    assert ur5.dof == 6 and ur5.tool == "tool0" and ur5.solver == "analytic"
     assert ur5.joint_names[0] == "shoulder_pan_joint"
     assert ur5.frame_names[ur5.tool_frame] == "tool0"
     assert ur5.rrp is None

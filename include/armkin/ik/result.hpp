@@ -25,6 +25,9 @@ struct IkSolution {
   bool valid = false;             ///< every joint within its limits
   double position_error = 0.0;    ///< |p_fk(q) - p_target|, m
   double orientation_error = 0.0; ///< rad; 0 for position-only targets
+  int limit_joint = -1;           ///< q index of the joint farthest outside its limits; -1: none
+  double limit_excess = 0.0;      ///< how far that joint lies outside its limits, rad or m
+  bool singular = false;          ///< a free joint took the seed's value (closed forms)
 };
 
 struct [[nodiscard]] IkResult {

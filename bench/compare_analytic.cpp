@@ -1,0 +1,124 @@
+// The analytic 6R solvers against the numerical solver and KDL's LMA on the same targets, one
+// run: all solutions of one pose target (AnalyticIk into a reused result), the numerical solver's
+// first solution, KDL LMA's solution, and the detection of the family per model.
+// build-bench/bench/compare_analytic --benchmark_repetitions=5 --benchmark_report_aggregates_only
+#include <benchmark/benchmark.h>
+
+#include <kdl/chainiksolverpos_lma.hpp>
+#include <kdl_parser/kdl_parser.hpp>
+#include <memory>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "armkin/data.hpp"
+#include "armkin/ik/analytic.hpp"
+#include "armkin/ik/numeric.hpp"
+#include "armkin/io/urdf.hpp"
+#include "armkin/kinematics.hpp"
+
+namespace {
+
+constexpr int kTargets = 256;
+
+struct Arm {
+  std::string name, file, base, tip;
+};
+
+struct Setup {
+  armkin::Model model;
+  KDL::Chain chain;
+  std::vector<Eigen::Isometry3d> targets;
+};
+
+std::shared_ptr<Setup> load(const Arm& arm) {
+  const std::string path = std::string(ARMKIN_DATA_DIR) + "/robots/" + arm.file;
+  auto s =
+      std::make_shared<Setup>(Setup{armkin::load_urdf_file(path, {arm.base, arm.tip}), {}, {}});
+  KDL::Tree tree;
+  if (!kdl_parser::treeFromFile(path, tree) || !tree.getChain(arm.base, arm.tip, s->chain)) {
+    throw std::runtime_error("KDL cannot read the chain of " + path);
+  }
+  std::mt19937_64 rng(7);
+  armkin::Data data(s->model);
+  for (int k = 0; k < kTargets; ++k) {
+    Eigen::VectorXd q(s->model.dof());
+    for (int i = 0; i < s->model.dof(); ++i) {
+      const double lo = std::max(s->model.lower_limits()[i], -3.1);
+      const double hi = std::min(s->model.upper_limits()[i], 3.1);
+      q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+    }
+    armkin::forward_kinematics(s->model, data, q);
+    s->targets.push_back(data.T_root_frame.back());
+  }
+  return s;
+}
+
+KDL::Frame kdl_frame(const Eigen::Isometry3d& T) {
+  KDL::Frame f;
+  for (int r = 0; r < 3; ++r) {
+    f.p(r) = T.translation()[r];
+    for (int c = 0; c < 3; ++c) f.M(r, c) = T.linear()(r, c);
+  }
+  return f;
+}
+
+void register_arm(const Arm& arm) {
+  auto s = load(arm);
+  const int tip = s->model.tool_frame();
+  benchmark::RegisterBenchmark(
+      ("analytic_all/" + arm.name).c_str(), [s, tip](benchmark::State& st) {
+        const armkin::AnalyticDetection d = armkin::detect_analytic(s->model, tip);
+        if (!d.structure) {
+          st.SkipWithError(d.reason.c_str());
+          return;
+        }
+        const armkin::AnalyticIk ik(s->model, *d.structure);
+        armkin::IkResult result;
+        for (int k = 0; k < kTargets; ++k) ik.solve(s->targets[k], nullptr, result);  // warm
+        std::size_t i = 0, solutions = 0;
+        for (auto _ : st) {
+          ik.solve(s->targets[i++ % kTargets], nullptr, result);
+          solutions += result.solutions.size();
+          benchmark::DoNotOptimize(result.solutions.data());
+        }
+        st.counters["solutions"] =
+            static_cast<double>(solutions) / static_cast<double>(st.iterations());
+      });
+  benchmark::RegisterBenchmark(
+      ("numeric_first/" + arm.name).c_str(), [s, tip](benchmark::State& st) {
+        armkin::NumericIk ik(s->model, tip);
+        armkin::IkResult result;
+        std::size_t i = 0;
+        for (auto _ : st) {
+          ik.solve(armkin::IkTarget::pose(s->targets[i++ % kTargets]), result);
+          benchmark::DoNotOptimize(result.solutions.data());
+        }
+      });
+  benchmark::RegisterBenchmark(("kdl_lma/" + arm.name).c_str(), [s](benchmark::State& st) {
+    KDL::ChainIkSolverPos_LMA ik(s->chain);
+    KDL::JntArray q0(s->chain.getNrOfJoints()), q(s->chain.getNrOfJoints());
+    std::size_t i = 0;
+    for (auto _ : st) {
+      benchmark::DoNotOptimize(ik.CartToJnt(q0, kdl_frame(s->targets[i++ % kTargets]), q));
+    }
+  });
+  benchmark::RegisterBenchmark(("detect/" + arm.name).c_str(), [s, tip](benchmark::State& st) {
+    for (auto _ : st) {
+      armkin::AnalyticDetection d = armkin::detect_analytic(s->model, tip);
+      benchmark::DoNotOptimize(d.structure);
+    }
+  });
+}
+
+const bool registered = [] {
+  for (const Arm& arm : {Arm{"ur5", "ur5.urdf", "base_link", "tool0"},
+                         Arm{"kr210", "kuka_kr210.urdf", "base_link", "tool0"},
+                         Arm{"irb2400", "abb_irb2400.urdf", "base_link", "tool0"}}) {
+    register_arm(arm);
+  }
+  return true;
+}();
+
+}  // namespace

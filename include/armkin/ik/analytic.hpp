@@ -1,0 +1,81 @@
+#pragma once
+// Closed-form IK of 6R arms, detected from the axis lines of the model (docs/ik.md): a spherical
+// wrist (axes 4, 5, 6 meet in a point, axes 2 and 3 parallel: PUMA, KUKA, ABB, Fanuc) or three
+// consecutive parallel axes (2, 3, 4, with axes 5 and 6 meeting: the UR family). Every branch,
+// every in-limit +-2 pi copy, each polished by Newton steps on the exact model.
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "armkin/ik/result.hpp"
+#include "armkin/model.hpp"
+
+namespace armkin {
+
+enum class AnalyticFamily {
+  spherical_wrist,  ///< axes 4, 5, 6 meet in a point; axes 2 and 3 parallel
+  three_parallel,   ///< axes 2, 3, 4 parallel; axes 5 and 6 meet (UR family)
+};
+
+/// "spherical wrist" or "three parallel axes".
+std::string_view to_string(AnalyticFamily family);
+
+/// Tolerance of detection: two axes count as parallel when the sine of their angle is at most
+/// this, as meeting when their lines pass within this many metres. Chains off by more go to the
+/// numerical solver; chains within it are solved for the ideal geometry, then polished on the
+/// exact model (residuals ~1e-12).
+inline constexpr double kAnalyticAxisTolerance = 1e-6;
+
+/// The chain as a product of exponentials at q = 0, in the root frame.
+struct AnalyticStructure {
+  AnalyticFamily family = AnalyticFamily::spherical_wrist;
+  Eigen::Vector3d h[6];  ///< unit axis of each joint
+  Eigen::Vector3d p[6];  ///< a point on each axis (the joint origin), m
+  Eigen::Isometry3d M = Eigen::Isometry3d::Identity();  ///< T_root_tip at q = 0
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< wrist centre, or axes 5 and 6's meeting
+  int q_index[6] = {0, 0, 0, 0, 0, 0};               ///< model q index of each joint
+  double lower[6] = {}, upper[6] = {};               ///< limits, rad (+-inf: continuous)
+};
+
+/// What detection found: the structure, or why no family applies (which axes failed which test,
+/// by how much).
+struct AnalyticDetection {
+  std::optional<AnalyticStructure> structure;
+  std::string reason;
+};
+
+/// Detects a closed-form family in the chain root -> tip_frame from its axis lines (not the link
+/// origins; fixed joints anywhere, any tool offset after the last joint).
+AnalyticDetection detect_analytic(const Model& model, int tip_frame,
+                                  double tolerance = kAnalyticAxisTolerance);
+
+/// The closed-form solver of a detected chain. Thread-safe (solves are const).
+class AnalyticIk {
+ public:
+  AnalyticIk(const Model& model, const AnalyticStructure& structure);
+
+  /// Every solution of the pose T_root_tip into `result` (storage reused: once warm, a solve
+  /// allocates nothing): each branch, then each +-2 pi copy within limits; valid first, then by
+  /// distance to the seed (model q; else mid-limits), deterministic; outside-limit ones name the
+  /// joint and excess; at a wrist or alignment singularity the free joint takes the seed's value
+  /// (status singular). Unreachable: no solution, distance_outside says by how much.
+  /// `position_only`: not served here (IkSolver sends those to the numerical solver).
+  void solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed,
+             IkResult& result) const;
+  IkResult solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed = nullptr) const;
+
+  AnalyticFamily family() const { return s_.family; }
+  const AnalyticStructure& structure() const { return s_; }
+  /// "analytic (spherical wrist)" or "analytic (three parallel axes)".
+  std::string description() const;
+  /// Pose of the tip for the six joint values x (rad), by the product of exponentials.
+  Eigen::Isometry3d tip_pose(const double* x) const;
+
+ private:
+  AnalyticStructure s_;
+  int dof_ = 0;
+  Eigen::VectorXd default_q_;  ///< model q for the joints off the chain, and the default seed
+};
+
+}  // namespace armkin

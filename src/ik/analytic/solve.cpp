@@ -1,0 +1,462 @@
+// The closed forms of the 6R families (subproblem decomposition), Newton polishing on the exact
+// product of exponentials, the +-2 pi copies within limits, statuses and ordering.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <span>
+
+#include "armkin/ik/analytic.hpp"
+#include "subproblems.hpp"
+
+namespace armkin {
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using detail::Angles;
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+/// Pose residual (m, rad) a polished solution must reach to count as a solution.
+constexpr double kAcceptResidual = 1e-9;
+/// Below this |sin| the free pair of a singular wrist is one joint (the first takes the seed).
+constexpr double kSingular = 1e-9;
+/// Two base solutions closer than this (rad, every joint) are one.
+constexpr double kSame = 1e-9;
+/// Most copies of one joint kept (limits up to +-4 pi give 4).
+constexpr int kMaxCopies = 4;
+/// Most branches of one target (2 x 2 x 2, plus the singular ones).
+constexpr int kMaxBranches = 16;
+
+/// Rotation of angle t about the unit axis k (Rodrigues).
+Mat3 rot(const Vec3& k, double t) {
+  const double s = std::sin(t), c = std::cos(t), v = 1.0 - c;
+  Mat3 R;
+  R << c + k.x() * k.x() * v, k.x() * k.y() * v - k.z() * s, k.x() * k.z() * v + k.y() * s,
+      k.y() * k.x() * v + k.z() * s, c + k.y() * k.y() * v, k.y() * k.z() * v - k.x() * s,
+      k.z() * k.x() * v - k.y() * s, k.z() * k.y() * v + k.x() * s, c + k.z() * k.z() * v;
+  return R;
+}
+
+/// A unit vector perpendicular to the unit vector k.
+Vec3 perpendicular(const Vec3& k) {
+  const Vec3 a = std::abs(k.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  return k.cross(a).normalized();
+}
+
+double wrap(double a) {
+  a = std::remainder(a, kTwoPi);
+  return a <= -std::numbers::pi ? a + kTwoPi : a;
+}
+
+struct Branch {
+  double x[6];
+  bool singular = false;
+};
+
+/// The branches of one target, with the smallest gaps of the subproblems that had no exact answer.
+struct Branches {
+  Branch b[kMaxBranches];
+  int count = 0;
+  double position_gap = std::numeric_limits<double>::infinity();
+  double orientation_gap = std::numeric_limits<double>::infinity();
+  bool shoulder_free = false;  ///< the target on axis 1: joint 1 took the seed's value
+  void add(const double* x, bool singular) {
+    if (count == kMaxBranches) return;
+    std::copy(x, x + 6, b[count].x);
+    b[count].singular = singular || shoulder_free;
+    ++count;
+  }
+};
+
+/// Joint 1's angles (as -theta of subproblem 4); when the target lies on axis 1 every angle
+/// solves it: joint 1 takes the seed's value (gap -1 marks it).
+Angles first_joint(Angles a, const double* seed) {
+  if (a.count == 0 && a.exact) {
+    a.count = 1;
+    a.theta[0] = -seed[0];
+    a.gap = -1.0;
+  }
+  return a;
+}
+
+/// Wrist: q4, q5, q6 with R(h4, q4) R(h5, q5) R(h6, q6) = Rw; x[0..2] set already.
+void solve_wrist(const AnalyticStructure& s, const Mat3& Rw, double seed4, double* x,
+                 Branches& out) {
+  const Vec3& h4 = s.h[3];
+  const Vec3& h5 = s.h[4];
+  const Vec3& h6 = s.h[5];
+  const Vec3 u = Rw * h6;
+  const Vec3 w6 = perpendicular(h6);
+  auto finish = [&](bool singular) {
+    const Mat3 R45 = rot(h4, x[3]) * rot(h5, x[4]);
+    const Angles a6 = detail::subproblem1(h6, w6, R45.transpose() * Rw * w6);
+    x[5] = a6.count ? a6.theta[0] : 0.0;
+    out.add(x, singular);
+  };
+  if (h4.cross(u).norm() < kSingular) {
+    // R5 h6 along h4: q4 and q6 turn about one line; q4 takes the seed's value.
+    x[3] = seed4;
+    const Angles a5 = detail::subproblem1(h5, h6, rot(h4, -x[3]) * u);
+    if (!a5.exact) {
+      out.orientation_gap = std::min(out.orientation_gap, a5.gap);
+      return;
+    }
+    x[4] = a5.theta[0];
+    finish(true);
+    return;
+  }
+  const detail::AnglePairs a = detail::subproblem2(h4, h5, u, h6);
+  if (!a.exact) {
+    out.orientation_gap = std::min(out.orientation_gap, a.gap);
+    return;
+  }
+  for (int i = 0; i < a.count; ++i) {
+    x[3] = -a.first.theta[i];
+    x[4] = a.second.theta[i];
+    finish(false);
+  }
+}
+
+void solve_spherical(const AnalyticStructure& s, const Eigen::Isometry3d& G, const double* seed,
+                     Branches& out) {
+  const Vec3 Wt = G * s.centre;
+  const Angles a1 = first_joint(
+      detail::subproblem4(s.h[1], s.h[0], Wt - s.p[0], s.h[1].dot(s.centre - s.p[0])), seed);
+  if (!a1.exact) {
+    out.position_gap = std::min(out.position_gap, a1.gap);
+    return;
+  }
+  out.shoulder_free = a1.gap < 0.0;
+  double x[6];
+  for (int i1 = 0; i1 < a1.count; ++i1) {
+    x[0] = -a1.theta[i1];
+    const Mat3 R1 = rot(s.h[0], x[0]);
+    const Vec3 v = s.p[0] + R1.transpose() * (Wt - s.p[0]);
+    const Angles a3 =
+        detail::subproblem3(s.h[2], s.centre - s.p[2], s.p[1] - s.p[2], (v - s.p[1]).norm());
+    if (!a3.exact) {
+      out.position_gap = std::min(out.position_gap, a3.gap);
+      continue;
+    }
+    for (int i3 = 0; i3 < a3.count; ++i3) {
+      x[2] = a3.theta[i3];
+      const Mat3 R3 = rot(s.h[2], x[2]);
+      const Vec3 r3W = s.p[2] + R3 * (s.centre - s.p[2]);
+      const Angles a2 = detail::subproblem1(s.h[1], r3W - s.p[1], v - s.p[1]);
+      x[1] = a2.count ? a2.theta[0] : seed[1];
+      const Mat3 R123 = R1 * rot(s.h[1], x[1]) * R3;
+      solve_wrist(s, R123.transpose() * G.linear(), seed[3], x, out);
+    }
+  }
+}
+
+void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G,
+                          const double* seed, Branches& out) {
+  const Vec3& h2 = s.h[1];
+  const Mat3 GR = G.linear();
+  const Angles a1 = first_joint(
+      detail::subproblem4(h2, s.h[0], G * s.centre - s.p[0], h2.dot(s.centre - s.p[0])), seed);
+  if (!a1.exact) {
+    out.position_gap = std::min(out.position_gap, a1.gap);
+    return;
+  }
+  out.shoulder_free = a1.gap < 0.0;
+  const double s3 = s.h[2].dot(h2) > 0.0 ? 1.0 : -1.0;
+  const double s4 = s.h[3].dot(h2) > 0.0 ? 1.0 : -1.0;
+  const Vec3 u2 = perpendicular(h2);
+  double x[6];
+  for (int i1 = 0; i1 < a1.count; ++i1) {
+    x[0] = -a1.theta[i1];
+    const Mat3 R1 = rot(s.h[0], x[0]);
+    const Vec3 g2 = GR.transpose() * (R1 * h2);
+    const Angles a5 = detail::subproblem4(h2, s.h[4], s.h[5], h2.dot(R1.transpose() * GR * s.h[5]));
+    if (!a5.exact) {
+      out.orientation_gap = std::min(out.orientation_gap, a5.gap);
+      continue;
+    }
+    for (int i5 = 0; i5 < a5.count; ++i5) {
+      x[4] = a5.theta[i5];
+      const Mat3 R5 = rot(s.h[4], x[4]);
+      const Vec3 pv = R5.transpose() * h2;
+      bool singular = false;
+      if (s.h[5].cross(pv).norm() < kSingular) {
+        x[5] = seed[5];  // h2 along axis 6: q6 turns with q2 + q3 + q4
+        singular = true;
+      } else {
+        const Angles a6 = detail::subproblem1(s.h[5], pv, g2);
+        x[5] = a6.count ? -a6.theta[0] : seed[5];
+      }
+      const Mat3 R6 = rot(s.h[5], x[5]);
+      const Mat3 R234 = R1.transpose() * GR * R6.transpose() * R5.transpose();
+      const Angles at = detail::subproblem1(h2, u2, R234 * u2);
+      const double theta = at.count ? at.theta[0] : 0.0;
+      // e2 e3 p4 from the target: G e6^-1 e5^-1 p4, then e1^-1.
+      const Vec3 b5 = s.p[4] + R5.transpose() * (s.p[3] - s.p[4]);
+      const Vec3 b6 = s.p[5] + R6.transpose() * (b5 - s.p[5]);
+      const Vec3 Y = s.p[0] + R1.transpose() * (G * b6 - s.p[0]);
+      const Angles a3 =
+          detail::subproblem3(s.h[2], s.p[3] - s.p[2], s.p[1] - s.p[2], (Y - s.p[1]).norm());
+      if (!a3.exact) {
+        out.position_gap = std::min(out.position_gap, a3.gap);
+        continue;
+      }
+      for (int i3 = 0; i3 < a3.count; ++i3) {
+        x[2] = a3.theta[i3];
+        const Vec3 r3p4 = s.p[2] + rot(s.h[2], x[2]) * (s.p[3] - s.p[2]);
+        const Angles a2 = detail::subproblem1(h2, r3p4 - s.p[1], Y - s.p[1]);
+        x[1] = a2.count ? a2.theta[0] : seed[1];
+        x[3] = s4 * (theta - x[1] - s3 * x[2]);
+        out.add(x, singular);
+      }
+    }
+  }
+}
+
+/// Position and orientation residual of x against T, and the 6 x 6 Jacobian when asked.
+void residual(const AnalyticStructure& s, const double* x, const Eigen::Isometry3d& T,
+              Eigen::Matrix<double, 6, 1>& e, Eigen::Matrix<double, 6, 6>* J) {
+  Mat3 R = Mat3::Identity();
+  Vec3 t = Vec3::Zero();
+  Vec3 w[6], r[6];
+  for (int i = 0; i < 6; ++i) {
+    w[i] = R * s.h[i];
+    r[i] = R * s.p[i] + t;
+    const Mat3 Ri = rot(s.h[i], x[i]);
+    t += R * (s.p[i] - Ri * s.p[i]);
+    R = R * Ri;
+  }
+  const Vec3 p_tip = R * s.M.translation() + t;
+  const Mat3 R_tip = R * s.M.linear();
+  e.head<3>() = T.translation() - p_tip;
+  const Eigen::AngleAxisd aa(T.linear() * R_tip.transpose());
+  e.tail<3>() = aa.angle() * aa.axis();
+  if (J != nullptr) {
+    for (int i = 0; i < 6; ++i) {
+      J->col(i).head<3>() = w[i].cross(p_tip - r[i]);
+      J->col(i).tail<3>() = w[i];
+    }
+  }
+}
+
+/// Newton steps on the exact chain until the residual is below 1e-13 (at most 4); returns the
+/// final position and orientation residuals.
+void polish(const AnalyticStructure& s, double* x, const Eigen::Isometry3d& T, double& pos,
+            double& ori) {
+  Eigen::Matrix<double, 6, 1> e;
+  Eigen::Matrix<double, 6, 6> J;
+  residual(s, x, T, e, nullptr);
+  for (int it = 0; it < 4 && e.norm() > 1e-13; ++it) {
+    residual(s, x, T, e, &J);
+    const Eigen::Matrix<double, 6, 6> A =
+        J.transpose() * J + 1e-18 * Eigen::Matrix<double, 6, 6>::Identity();
+    const Eigen::Matrix<double, 6, 1> dx = A.ldlt().solve(J.transpose() * e);
+    if (!dx.allFinite()) break;
+    for (int i = 0; i < 6; ++i) x[i] += dx[i];
+    residual(s, x, T, e, nullptr);
+  }
+  pos = e.head<3>().norm();
+  ori = e.tail<3>().norm();
+}
+
+}  // namespace
+
+AnalyticIk::AnalyticIk(const Model& model, const AnalyticStructure& structure)
+    : s_(structure), dof_(model.dof()), default_q_(model.dof()) {
+  const Eigen::VectorXd lo = model.lower_limits(), hi = model.upper_limits();
+  for (int i = 0; i < dof_; ++i) {
+    default_q_[i] = std::isfinite(lo[i]) && std::isfinite(hi[i]) ? 0.5 * (lo[i] + hi[i]) : 0.0;
+  }
+}
+
+std::string AnalyticIk::description() const {
+  return fmt::format("analytic ({})", to_string(s_.family));
+}
+
+Eigen::Isometry3d AnalyticIk::tip_pose(const double* x) const {
+  Mat3 R = Mat3::Identity();
+  Vec3 t = Vec3::Zero();
+  for (int i = 0; i < 6; ++i) {
+    const Mat3 Ri = rot(s_.h[i], x[i]);
+    t += R * (s_.p[i] - Ri * s_.p[i]);
+    R = R * Ri;
+  }
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R * s_.M.linear();
+  T.translation() = R * s_.M.translation() + t;
+  return T;
+}
+
+IkResult AnalyticIk::solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed) const {
+  IkResult result;
+  solve(T_root_tip, seed, result);
+  return result;
+}
+
+void AnalyticIk::solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed,
+                       IkResult& result) const {
+  result.iterations = 0;
+  result.restarts = 0;
+  result.distance_outside = 0.0;
+  result.message.clear();
+  if (!T_root_tip.matrix().allFinite() || (seed != nullptr && !seed->allFinite())) {
+    result.status = IkStatus::invalid_input;
+    result.solutions.clear();
+    result.message = "IK target: the pose or the seed is not finite";
+    return;
+  }
+  // Reference of the ordering and values of free joints: the seed, else mid-limits.
+  double ref[6];
+  for (int i = 0; i < 6; ++i) {
+    ref[i] = seed != nullptr ? (*seed)[s_.q_index[i]] : default_q_[s_.q_index[i]];
+  }
+  const Eigen::Isometry3d G = T_root_tip * s_.M.inverse(Eigen::Isometry);
+  Branches br;
+  if (s_.family == AnalyticFamily::spherical_wrist) {
+    solve_spherical(s_, G, ref, br);
+  } else {
+    solve_three_parallel(s_, G, ref, br);
+  }
+
+  // Polish, keep the true solutions, drop repeats.
+  Branch kept[kMaxBranches];
+  int n_kept = 0;
+  double best_miss = std::numeric_limits<double>::infinity();
+  for (int b = 0; b < br.count; ++b) {
+    double* x = br.b[b].x;
+    double pos = 0.0, ori = 0.0;
+    polish(s_, x, T_root_tip, pos, ori);
+    best_miss = std::min(best_miss, pos);
+    if (!(pos <= kAcceptResidual && ori <= kAcceptResidual)) continue;
+    for (double& v : std::span(x, 6)) v = wrap(v);
+    bool repeat = false;
+    for (int k = 0; k < n_kept && !repeat; ++k) {
+      double d = 0.0;
+      for (int i = 0; i < 6; ++i) d = std::max(d, std::abs(wrap(kept[k].x[i] - x[i])));
+      repeat = d < kSame;
+    }
+    if (repeat) continue;
+    kept[n_kept++] = br.b[b];
+  }
+
+  if (n_kept == 0) {
+    result.solutions.clear();
+    result.status = IkStatus::unreachable;
+    if (std::isfinite(br.position_gap)) {
+      result.distance_outside = br.position_gap;
+      result.message = fmt::format(
+          "the target lies outside the workspace: the wrist position misses by {:.6g} m",
+          br.position_gap);
+    } else if (std::isfinite(br.orientation_gap)) {
+      result.message = fmt::format(
+          "the arm reaches the position but not the orientation (off by {:.3g})",
+          br.orientation_gap);
+    } else {
+      result.distance_outside = std::isfinite(best_miss) ? best_miss : 0.0;
+      result.message = "no closed-form branch reaches the target";
+    }
+    return;
+  }
+
+  // Every +-2 pi copy within the limits; a joint with none keeps its closest copy (invalid).
+  std::size_t n = 0;
+  auto next_solution = [&]() -> IkSolution& {
+    if (n == result.solutions.size()) result.solutions.emplace_back();
+    IkSolution& out = result.solutions[n++];
+    out.q.resize(dof_);
+    out.q = seed != nullptr ? *seed : default_q_;
+    return out;
+  };
+  for (int k = 0; k < n_kept; ++k) {
+    double copies[6][kMaxCopies];
+    int counts[6];
+    int worst_joint = -1;
+    double worst_excess = 0.0;
+    for (int i = 0; i < 6; ++i) {
+      const double v = kept[k].x[i], lo = s_.lower[i], hi = s_.upper[i];
+      int c = 0;
+      if (!std::isfinite(lo) || !std::isfinite(hi)) {
+        copies[i][c++] = v + kTwoPi * std::round((ref[i] - v) / kTwoPi);  // nearest the reference
+      } else {
+        for (double m = std::ceil((lo - v) / kTwoPi); v + kTwoPi * m <= hi && c < kMaxCopies; ++m) {
+          copies[i][c++] = v + kTwoPi * m;
+        }
+      }
+      if (c == 0) {  // none in limits: the copy nearest the interval
+        const double below = v + kTwoPi * std::floor((lo - v) / kTwoPi);
+        const double above = below + kTwoPi;
+        const double excess_below = lo - below, excess_above = above - hi;
+        copies[i][c++] = excess_below <= excess_above ? below : above;
+        const double excess = std::min(excess_below, excess_above);
+        if (excess > worst_excess) worst_excess = excess, worst_joint = i;
+      }
+      counts[i] = c;
+    }
+    int index[6] = {0, 0, 0, 0, 0, 0};
+    while (true) {
+      IkSolution& sol = next_solution();
+      double x[6];
+      for (int i = 0; i < 6; ++i) {
+        x[i] = copies[i][index[i]];
+        sol.q[s_.q_index[i]] = x[i];
+      }
+      sol.valid = worst_joint < 0;
+      sol.limit_joint = worst_joint < 0 ? -1 : s_.q_index[worst_joint];
+      sol.limit_excess = worst_excess;
+      sol.singular = kept[k].singular;
+      Eigen::Matrix<double, 6, 1> e;
+      residual(s_, x, T_root_tip, e, nullptr);
+      sol.position_error = e.head<3>().norm();
+      sol.orientation_error = e.tail<3>().norm();
+      int j = 0;
+      while (j < 6 && ++index[j] == counts[j]) index[j++] = 0;
+      if (j == 6) break;
+    }
+  }
+  result.solutions.resize(n);
+
+  // Valid first, then nearest the reference, then lexicographic: a total, deterministic order.
+  auto distance = [&](const IkSolution& s) {
+    double d = 0.0;
+    for (int i = 0; i < 6; ++i) d += (s.q[s_.q_index[i]] - ref[i]) * (s.q[s_.q_index[i]] - ref[i]);
+    return d;
+  };
+  std::sort(result.solutions.begin(), result.solutions.end(),
+            [&](const IkSolution& a, const IkSolution& b) {
+              if (a.valid != b.valid) return a.valid;
+              const double da = distance(a), db = distance(b);
+              if (da != db) return da < db;
+              for (int i = 0; i < 6; ++i) {
+                const double va = a.q[s_.q_index[i]], vb = b.q[s_.q_index[i]];
+                if (va != vb) return va < vb;
+              }
+              return false;
+            });
+  const IkSolution& best = result.solutions.front();
+  if (!best.valid) {
+    result.status = IkStatus::outside_limits;
+    result.message = fmt::format(
+        "reachable only outside the joint limits: the closest solution has joint {} {:.6g} rad "
+        "outside its limits",
+        best.limit_joint + 1, best.limit_excess);
+  } else if (best.singular && br.shoulder_free) {
+    result.status = IkStatus::singular;
+    result.message =
+        "shoulder singular: the wrist centre lies on axis 1; joint 1 takes the seed's value (or "
+        "mid-limits)";
+  } else if (best.singular) {
+    result.status = IkStatus::singular;
+    result.message = s_.family == AnalyticFamily::spherical_wrist
+                         ? "wrist singular: axes 4 and 6 are aligned; joint 4 takes the seed's "
+                           "value (or mid-limits) and joint 6 makes up the rest"
+                         : "wrist singular: axis 6 is parallel to axes 2, 3, 4; joint 6 takes the "
+                           "seed's value (or mid-limits)";
+  } else {
+    result.status = IkStatus::solved;
+  }
+}
+
+}  // namespace armkin

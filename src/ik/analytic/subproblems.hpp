@@ -1,0 +1,45 @@
+#pragma once
+// The Paden-Kahan subproblems: the geometric pieces a closed-form 6R solution is made of. Every
+// rotation R(k, theta) is about a unit axis k through the origin (right-handed, rad). Each
+// returns its solutions (0, 1 or 2) and whether they are exact; without an exact solution it gives
+// the least-squares one and says how far from exact it is. Nothing allocates.
+#include <Eigen/Core>
+
+namespace armkin::detail {
+
+/// Up to two angles (rad) and how exact they are.
+struct Angles {
+  double theta[2] = {0.0, 0.0};
+  int count = 0;           ///< 0: none (singular for subproblem 1), 1 or 2
+  bool exact = true;       ///< false: least-squares answer (count 1), `gap` from exact
+  double gap = 0.0;        ///< how far the equation is from solvable: m for positions, 1 for units
+};
+
+/// Subproblem 1: theta with R(k, theta) p = q. Exact when p and q have the same component along k
+/// and the same distance from it (within `tolerance`); else the theta that brings R p closest to
+/// q. count 0 when p lies on the axis (every theta is a solution).
+Angles subproblem1(const Eigen::Vector3d& k, const Eigen::Vector3d& p, const Eigen::Vector3d& q,
+                   double tolerance = 1e-9);
+
+/// Subproblem 4: theta with h^T R(k, theta) p = d. Two solutions (one when they coincide); none
+/// exact when |d| is out of reach: then the closest one, gap = the shortfall. count 0 when
+/// h^T R p varies by at most 1e-9 with theta (every theta, exact when d matches to 1e-9).
+Angles subproblem4(const Eigen::Vector3d& h, const Eigen::Vector3d& k, const Eigen::Vector3d& p,
+                   double d);
+
+/// Subproblem 3: theta with |R(k, theta) p - q| = delta (delta >= 0): subproblem 4 in disguise.
+Angles subproblem3(const Eigen::Vector3d& k, const Eigen::Vector3d& p, const Eigen::Vector3d& q,
+                   double delta);
+
+/// Subproblem 2: (theta1, theta2) with R(k1, theta1) p = R(k2, theta2) q, k1 not parallel to k2.
+/// Solution i is (theta1[i], theta2[i]) of `first`, `second`.
+struct AnglePairs {
+  Angles first, second;
+  int count = 0;
+  bool exact = true;
+  double gap = 0.0;
+};
+AnglePairs subproblem2(const Eigen::Vector3d& k1, const Eigen::Vector3d& k2,
+                       const Eigen::Vector3d& p, const Eigen::Vector3d& q);
+
+}  // namespace armkin::detail

@@ -1,0 +1,304 @@
+#include "armkin/ik/solver.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+
+#include "armkin/data.hpp"
+#include "armkin/error.hpp"
+#include "armkin/ik/analytic.hpp"
+#include "armkin/ik/rrp_batch.hpp"
+#include "armkin/ik/serial_chain.hpp"
+
+namespace armkin {
+
+std::string_view to_string(IkSolverChoice choice) {
+  switch (choice) {
+    case IkSolverChoice::automatic: return "auto";
+    case IkSolverChoice::analytic: return "analytic";
+    case IkSolverChoice::numeric: return "numeric";
+  }
+  return "auto";
+}
+
+IkSolverChoice parse_ik_solver_choice(std::string_view text, std::string_view where) {
+  if (text == "auto") return IkSolverChoice::automatic;
+  if (text == "analytic") return IkSolverChoice::analytic;
+  if (text == "numeric") return IkSolverChoice::numeric;
+  throw Error(fmt::format("{}: expected auto, analytic or numeric, got '{}'", where, text));
+}
+
+std::string_view to_string(IkMethod method) {
+  switch (method) {
+    case IkMethod::rrp: return "rrp";
+    case IkMethod::analytic: return "analytic";
+    case IkMethod::numeric: return "numeric";
+    case IkMethod::none: return "none";
+  }
+  return "none";
+}
+
+/// One thread's solvers and scratch.
+struct IkSolver::Worker {
+  explicit Worker(const Model& model) : data(model) {}
+  Data data;                               ///< FK of the RRP pose check
+  std::unique_ptr<NumericIk> numeric;      ///< first-solution solver, built on first use
+  std::unique_ptr<NumericIk> numeric_all;  ///< all_solutions solver, built on first use
+  Eigen::VectorXd seed;                    ///< the running target's seed (batches)
+  IkResult result;                         ///< the running target's answer (q/status batches)
+};
+
+IkSolver::IkSolver(const Model& model, int tip_frame, IkSolverOptions options)
+    : model_(model), tip_frame_(tip_frame), options_(options) {
+  const int frames = static_cast<int>(model_.frames().size());
+  if (tip_frame_ < 0 || tip_frame_ >= frames) {
+    throw Error(fmt::format("IkSolver: tip frame index {} is out of range (model '{}' has frames "
+                            "0 to {})",
+                            tip_frame_, model_.name(), frames - 1));
+  }
+  options_.numeric.all_solutions = false;
+  try {
+    const SerialChain chain(model_, tip_frame_);
+  } catch (const Error& e) {
+    no_numeric_reason_ = e.what();
+  }
+  if (options_.choice != IkSolverChoice::numeric) {
+    if (auto structure = detect_rrp(model_, tip_frame_)) rrp_.emplace(*structure);
+  }
+  if (!rrp_ && no_numeric_reason_.empty()) {
+    AnalyticDetection detection = detect_analytic(model_, tip_frame_);
+    analytic_reason_ = std::move(detection.reason);
+    if (detection.structure && options_.choice != IkSolverChoice::numeric) {
+      analytic_ = std::make_shared<const AnalyticIk>(model_, *detection.structure);
+    }
+  }
+  if (rrp_) {
+    method_ = IkMethod::rrp;
+  } else if (analytic_) {
+    method_ = IkMethod::analytic;
+  } else if (no_numeric_reason_.empty()) {
+    method_ = IkMethod::numeric;
+  }
+  if (options_.choice == IkSolverChoice::analytic && method_ != IkMethod::rrp &&
+      method_ != IkMethod::analytic) {
+    throw Error(fmt::format("--solver analytic: model '{}' (tip frame '{}') has no closed-form "
+                            "IK: {}",
+                            model_.name(), model_.frames()[static_cast<size_t>(tip_frame_)].name,
+                            !no_numeric_reason_.empty() ? no_numeric_reason_
+                            : analytic_reason_.empty()  ? "it is not a spherical RRP arm"
+                                                        : analytic_reason_));
+  }
+  // Worker 0's solver, built now so that bad options throw here.
+  workers_.push_back(std::make_unique<Worker>(model_));
+  if (no_numeric_reason_.empty()) {
+    workers_[0]->numeric = std::make_unique<NumericIk>(model_, tip_frame_, options_.numeric);
+  }
+}
+
+IkSolver::~IkSolver() = default;
+IkSolver::IkSolver(IkSolver&&) noexcept = default;
+IkSolver& IkSolver::operator=(IkSolver&&) noexcept = default;
+
+std::string IkSolver::description() const {
+  switch (method_) {
+    case IkMethod::rrp: return "closed form (spherical RRP arm)";
+    case IkMethod::analytic: return analytic_->description();
+    case IkMethod::numeric: return "numerical (Levenberg-Marquardt with joint limits and restarts)";
+    case IkMethod::none: return "none";
+  }
+  return "none";
+}
+
+IkSolver::Worker& IkSolver::worker(int index) {
+  std::unique_ptr<Worker>& w = workers_[static_cast<std::size_t>(index)];
+  if (!w) w = std::make_unique<Worker>(model_);
+  return *w;
+}
+
+ParallelGrain IkSolver::grain() const {
+  // A closed-form solve takes ~0.2-1 us, a numerical one ~10 us: a worker needs enough of them to
+  // pay for starting its thread (~20 us).
+  return method_ == IkMethod::numeric ? ParallelGrain{8, 1} : ParallelGrain{512, 1};
+}
+
+void IkSolver::check_seeds(std::size_t n, std::span<const double> seeds, const char* what) const {
+  const std::size_t dof = static_cast<std::size_t>(model_.dof());
+  if (!seeds.empty() && seeds.size() != dof && seeds.size() != n * dof) {
+    throw Error(fmt::format("{}: expected no seed, one seed of {} joint values ({}) or {} x {} "
+                            "values (one per target), got {}",
+                            what, dof, fmt::join(model_.dof_names(), ", "), n, dof, seeds.size()));
+  }
+}
+
+const Eigen::VectorXd* IkSolver::seed_of(Worker& w, std::span<const double> seeds,
+                                         std::size_t i) const {
+  if (seeds.empty()) return nullptr;
+  const std::size_t dof = static_cast<std::size_t>(model_.dof());
+  const double* row = seeds.data() + (seeds.size() == dof ? 0 : i * dof);
+  w.seed.resize(static_cast<Eigen::Index>(dof));
+  for (std::size_t j = 0; j < dof; ++j) w.seed[static_cast<Eigen::Index>(j)] = row[j];
+  return &w.seed;
+}
+
+IkResult IkSolver::solve_with(Worker& w, const IkTarget& target, const Eigen::VectorXd* seed,
+                              bool all) {
+  const bool unit_weights = (target.weights.array() == 1.0).all();
+  if (analytic_ && unit_weights && !target.position_only) {
+    IkResult result;
+    analytic_->solve(target.T_root_tip, seed, result);
+    return result;
+  }
+  if (rrp_ && unit_weights) {
+    std::optional<Eigen::Vector3d> seed3;
+    if (seed != nullptr) seed3 = Eigen::Vector3d((*seed)[0], (*seed)[1], (*seed)[2]);
+    if (target.position_only) return rrp_->solve(target.T_root_tip.translation(), seed3);
+    if (!target.T_root_tip.matrix().allFinite()) {
+      IkResult invalid;
+      invalid.status = IkStatus::invalid_input;
+      invalid.message = "IK target: the pose is not finite";
+      return invalid;
+    }
+    return rrp_pose_ik(*rrp_, model_, w.data, tip_frame_, target.T_root_tip, seed3,
+                       options_.numeric.orientation_tolerance);
+  }
+  if (!no_numeric_reason_.empty()) {
+    throw Error(fmt::format(
+        "no IK solver for model '{}' (tip frame '{}'): {}", model_.name(),
+        model_.frames()[static_cast<size_t>(tip_frame_)].name, no_numeric_reason_));
+  }
+  std::unique_ptr<NumericIk>& solver = all ? w.numeric_all : w.numeric;
+  if (!solver) {
+    NumericIkOptions o = options_.numeric;
+    o.all_solutions = all;
+    solver = std::make_unique<NumericIk>(model_, tip_frame_, o);
+  }
+  return solver->solve(target, seed);
+}
+
+const IkResult& IkSolver::solve_into(Worker& w, const IkTarget& target,
+                                     const Eigen::VectorXd* seed) {
+  // The closed forms into the worker's result, reusing its storage (no allocation once warm).
+  if (analytic_ && (target.weights.array() == 1.0).all() && !target.position_only) {
+    analytic_->solve(target.T_root_tip, seed, w.result);
+  } else {
+    w.result = solve_with(w, target, seed, false);
+  }
+  return w.result;
+}
+
+IkResult IkSolver::solve(const IkTarget& target, const std::optional<Eigen::VectorXd>& seed) {
+  const std::span<const double> s = seed ? std::span<const double>(seed->data(), seed->size())
+                                         : std::span<const double>();
+  if (seed && seed->size() != model_.dof()) check_seeds(0, s, "IK seed");
+  return solve_with(worker(0), target, seed ? &*seed : nullptr, false);
+}
+
+IkResult IkSolver::solve_all(const IkTarget& target, const std::optional<Eigen::VectorXd>& seed) {
+  const std::span<const double> s = seed ? std::span<const double>(seed->data(), seed->size())
+                                         : std::span<const double>();
+  if (seed && seed->size() != model_.dof()) check_seeds(0, s, "IK seed");
+  return solve_with(worker(0), target, seed ? &*seed : nullptr, true);
+}
+
+template <class PerTarget>
+void IkSolver::for_each_target(std::size_t n, const BatchOptions& options,
+                               PerTarget&& per_target) {
+  const ParallelPlan plan = plan_parallel(n, options, grain());
+  if (workers_.size() < static_cast<std::size_t>(plan.workers)) {
+    workers_.resize(static_cast<std::size_t>(plan.workers));
+  }
+  parallel_for(plan, [&](std::size_t begin, std::size_t end, int k) {
+    Worker& w = worker(k);
+    for (std::size_t i = begin; i < end; ++i) per_target(w, i);
+  });
+}
+
+void IkSolver::solve(std::span<const IkTarget> targets, std::span<IkResult> results,
+                     const BatchOptions& options, std::span<const double> seeds, bool all) {
+  if (results.size() != targets.size()) {
+    throw Error(fmt::format("IkSolver::solve: expected outputs for {} targets, got {}",
+                            targets.size(), results.size()));
+  }
+  check_seeds(targets.size(), seeds, "IkSolver::solve");
+  for_each_target(targets.size(), options, [&](Worker& w, std::size_t i) {
+    results[i] = solve_with(w, targets[i], seed_of(w, seeds, i), all);
+  });
+}
+
+namespace {
+
+void check_q_size(std::size_t n, std::size_t dof, std::size_t q_size, std::size_t status_size,
+                  const char* what) {
+  if (status_size != n) {
+    throw Error(fmt::format("{}: expected statuses for {} targets, got {}", what, n, status_size));
+  }
+  if (q_size != n * dof) {
+    throw Error(fmt::format("{}: expected {} x {} = {} joint values (row-major) for q, got {}",
+                            what, n, dof, n * dof, q_size));
+  }
+}
+
+void store_front(const IkResult& result, double* row, std::size_t dof) {
+  for (std::size_t j = 0; j < dof; ++j) {
+    row[j] =
+        result.solutions.empty() ? 0.0 : result.solutions.front().q[static_cast<Eigen::Index>(j)];
+  }
+}
+
+}  // namespace
+
+void IkSolver::solve(std::span<const IkTarget> targets, std::span<double> q,
+                     std::span<IkStatus> status, const BatchOptions& options,
+                     std::span<const double> seeds) {
+  const std::size_t n = targets.size();
+  const std::size_t dof = static_cast<std::size_t>(model_.dof());
+  check_q_size(n, dof, q.size(), status.size(), "IkSolver::solve");
+  check_seeds(n, seeds, "IkSolver::solve");
+  for_each_target(n, options, [&](Worker& w, std::size_t i) {
+    const IkResult& result = solve_into(w, targets[i], seed_of(w, seeds, i));
+    status[i] = result.status;
+    store_front(result, q.data() + i * dof, dof);
+  });
+}
+
+void IkSolver::solve_positions(std::span<const double> p_root_tip, std::span<double> q,
+                               std::span<IkStatus> status, const BatchOptions& options,
+                               std::span<const double> seeds) {
+  if (p_root_tip.size() % 3 != 0) {
+    throw Error(fmt::format("IkSolver::solve_positions: expected n x 3 target values, got {}",
+                            p_root_tip.size()));
+  }
+  const std::size_t n = p_root_tip.size() / 3;
+  const std::size_t dof = static_cast<std::size_t>(model_.dof());
+  check_q_size(n, dof, q.size(), status.size(), "IkSolver::solve_positions");
+  check_seeds(n, seeds, "IkSolver::solve_positions");
+  if (rrp_ && seeds.empty() && dof == 3) {
+    // The vectorised kernel works on columns: transpose in blocks of its SIMD-friendly size.
+    constexpr std::size_t kBlock = 256;
+    parallel_for(n, options, ParallelGrain{8192, kBlock},
+                 [&](std::size_t begin, std::size_t end, int) {
+                   double in[3][kBlock], out[3][kBlock];
+                   for (std::size_t b = begin; b < end; b += kBlock) {
+                     const std::size_t m = std::min(kBlock, end - b);
+                     for (std::size_t i = 0; i < m; ++i) {
+                       for (int k = 0; k < 3; ++k) in[k][i] = p_root_tip[3 * (b + i) + k];
+                     }
+                     rrp_ik_batch(*rrp_, {{in[0], m}, {in[1], m}, {in[2], m}},
+                                  {{out[0], m}, {out[1], m}, {out[2], m}}, status.subspan(b, m));
+                     for (std::size_t i = 0; i < m; ++i) {
+                       for (int k = 0; k < 3; ++k) q[3 * (b + i) + k] = out[k][i];
+                     }
+                   }
+                 });
+    return;
+  }
+  for_each_target(n, options, [&](Worker& w, std::size_t i) {
+    const Eigen::Vector3d p(p_root_tip[3 * i], p_root_tip[3 * i + 1], p_root_tip[3 * i + 2]);
+    const IkResult result = solve_with(w, IkTarget::position(p), seed_of(w, seeds, i), false);
+    status[i] = result.status;
+    store_front(result, q.data() + i * dof, dof);
+  });
+}
+
+}  // namespace armkin
