@@ -65,6 +65,9 @@ set(ARMKIN_SOURCES
   src/dynamics/inertia.cpp
   src/dynamics/payload.cpp
   src/dynamics/simulation.cpp
+  src/ik/analytic/detect.cpp
+  src/ik/analytic/solve.cpp
+  src/ik/analytic/subproblems.cpp
   src/ik/numeric.cpp
   src/ik/numeric_chain.cpp
   src/ik/numeric_lm.cpp
@@ -75,6 +78,7 @@ set(ARMKIN_SOURCES
   src/ik/rrp_batch_parallel.cpp
   src/ik/rrp_detect.cpp
   src/ik/rrp_pose.cpp
+  src/ik/solver.cpp
   src/io/csv.cpp
   src/io/dh_file.cpp
   src/io/dh_model.cpp

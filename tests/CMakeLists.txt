@@ -22,8 +22,11 @@ set(ARMKIN_TEST_SOURCES
   test_dynamics_kdl.cpp
   test_fuzz_regressions.cpp
   test_huge_input.cpp
+  test_ik_analytic.cpp
   test_ik_budgets.cpp
+  test_ik_front_doors.cpp
   test_ik_numeric.cpp
+  test_ik_solver.cpp
   test_jacobian.cpp
   test_kdl_oracle.cpp
   test_manipulability.cpp
@@ -48,6 +51,9 @@ target_compile_options(armkin_tests PRIVATE -fopenmp-simd)  # as the library, fo
 target_compile_options(armkin_tests PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/test_paths.hpp)
 set_source_files_properties(test_paths.cpp PROPERTIES COMPILE_DEFINITIONS
   "ARMKIN_TEST_CLI_PATH=\"$<TARGET_FILE:armkin_cli>\";ARMKIN_TEST_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+# test_ik_front_doors.cpp runs the Python module of this build, when there is one.
+set_source_files_properties(test_ik_front_doors.cpp PROPERTIES COMPILE_DEFINITIONS
+  "ARMKIN_PYTHON_BUILD_DIR=\"${CMAKE_BINARY_DIR}/python\"")
 add_dependencies(armkin_tests armkin_cli)
 # The viewer's API handlers and SVG figures (cli/), tested in-process; the served page for the
 # HTTP tests of test_api.cpp and the browser test below.
