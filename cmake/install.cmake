@@ -5,6 +5,9 @@
 # Nothing installed holds a path of the build or source tree: `armkin serve` finds its page
 # relative to its own executable (<prefix>/bin/../share/armkin/viewer).
 include(CMakePackageConfigHelpers)
+# `make install` and cpack install what was built and build nothing themselves (the package test
+# would otherwise build every target of the tree; scripts/test.sh has built them all before).
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 
 set(ARMKIN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/armkin)
 install(TARGETS armkin EXPORT armkinTargets
