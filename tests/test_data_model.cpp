@@ -59,7 +59,7 @@ TEST(DataModel, MismatchIsAnErrorNamingBothModels) {
   EXPECT_NE(message.find("this Data was made for"), std::string::npos) << message;
   message = error_of([&] {
     (void)rrp_pose_ik(RrpIk(RrpParameters{}), rrp, arm_data, rrp.tool_frame(),
-                Eigen::Isometry3d::Identity(), std::nullopt, 1e-6);
+                      Eigen::Isometry3d::Identity(), std::nullopt, 1e-6);
   });
   EXPECT_NE(message.find("rrp_pose_ik: this Data was made for"), std::string::npos) << message;
 }
