@@ -57,7 +57,7 @@ fi
 # test_api.cpp).
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-asan_skip='^(Cli|CliBatch|CliModels|CliRun|RenderCli|ServeHttp)\.|^HugeInput\.(MillionRow|Overlong)'
+asan_skip='^(Cli|CliBatch|CliMessages|CliModels|CliRun|RenderCli|ServeHttp)\.|^HugeInput\.(MillionRow|Overlong)'
 asan_skip+='|^(viewer|example|install|package|readme)\.'
 phase "configure build-asan" configure build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DARMKIN_BUILD_TESTS=ON -DARMKIN_SANITIZE=ON -DARMKIN_BUILD_PYTHON=OFF -DARMKIN_CLONES=OFF
