@@ -51,7 +51,8 @@ enum class Controller {
 
 /// A controller tracking the joint trajectory `reference` (dof columns: q in rad, m) with gains
 /// kp (1/s^2 for computed torque, N m/rad for PD) and kd (1/s, N m s/rad). The reference is
-/// linear between samples: qd_ref is its slope, qdd_ref zero. Not thread-safe (owns a workspace).
+/// linear between samples: qd_ref is its slope, qdd_ref zero. Not thread-safe (owns a workspace);
+/// `model` must outlive the law.
 TorqueLaw tracking_controller(const Model& model, SampledSignal reference, Controller kind,
                               double kp, double kd);
 
