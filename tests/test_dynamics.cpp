@@ -61,7 +61,7 @@ TEST(Dynamics, MassMatrixSymmetricPositiveDefiniteAndConsistentWithRnea) {
       EXPECT_LT((tau - rebuilt).cwiseAbs().maxCoeff(), 1e-10 * scale(tau)) << model.name();
       // Forward dynamics inverts inverse dynamics.
       const Eigen::VectorXd back = forward_dynamics(model, data, q, qd, tau);
-      EXPECT_LT((back - qdd).cwiseAbs().maxCoeff(), 1e-9) << model.name();
+      EXPECT_LT((back - qdd).cwiseAbs().maxCoeff(), 1e-10) << model.name();
       // Kinetic energy is 1/2 qd^T M qd.
       EXPECT_NEAR(kinetic_energy(model, data, q, qd), 0.5 * qd.dot(M * qd), 1e-12 * scale(M));
     }
