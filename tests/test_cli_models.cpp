@@ -62,7 +62,7 @@ TEST_F(CliModels, PoseIkWithQuaternionAndRpyReachesThePose) {
     ASSERT_EQ(r.code, 0) << r.out << r.err;
     const json j = json::parse(r.out);
     EXPECT_EQ(j["status"], "solved");
-    EXPECT_NE(j["solver"].get<std::string>().find("numerical"), std::string::npos);
+    EXPECT_EQ(j["solver"], "analytic (three parallel axes)");  // UR5: a closed form
     const Eigen::Isometry3d reached = ur5_tool_pose(json_q(j["solutions"][0], kDeg));
     EXPECT_LT((reached.translation() - T.translation()).norm(), 1e-8);
     EXPECT_LT(rotation_distance(reached.linear(), T.linear()), 1e-8);

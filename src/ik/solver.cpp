@@ -15,9 +15,12 @@ namespace armkin {
 
 std::string_view to_string(IkSolverChoice choice) {
   switch (choice) {
-    case IkSolverChoice::automatic: return "auto";
-    case IkSolverChoice::analytic: return "analytic";
-    case IkSolverChoice::numeric: return "numeric";
+    case IkSolverChoice::automatic:
+      return "auto";
+    case IkSolverChoice::analytic:
+      return "analytic";
+    case IkSolverChoice::numeric:
+      return "numeric";
   }
   return "auto";
 }
@@ -31,10 +34,14 @@ IkSolverChoice parse_ik_solver_choice(std::string_view text, std::string_view wh
 
 std::string_view to_string(IkMethod method) {
   switch (method) {
-    case IkMethod::rrp: return "rrp";
-    case IkMethod::analytic: return "analytic";
-    case IkMethod::numeric: return "numeric";
-    case IkMethod::none: return "none";
+    case IkMethod::rrp:
+      return "rrp";
+    case IkMethod::analytic:
+      return "analytic";
+    case IkMethod::numeric:
+      return "numeric";
+    case IkMethod::none:
+      return "none";
   }
   return "none";
 }
@@ -53,9 +60,10 @@ IkSolver::IkSolver(const Model& model, int tip_frame, IkSolverOptions options)
     : model_(model), tip_frame_(tip_frame), options_(options) {
   const int frames = static_cast<int>(model_.frames().size());
   if (tip_frame_ < 0 || tip_frame_ >= frames) {
-    throw Error(fmt::format("IkSolver: tip frame index {} is out of range (model '{}' has frames "
-                            "0 to {})",
-                            tip_frame_, model_.name(), frames - 1));
+    throw Error(
+        fmt::format("IkSolver: tip frame index {} is out of range (model '{}' has frames "
+                    "0 to {})",
+                    tip_frame_, model_.name(), frames - 1));
   }
   options_.numeric.all_solutions = false;
   try {
@@ -82,12 +90,13 @@ IkSolver::IkSolver(const Model& model, int tip_frame, IkSolverOptions options)
   }
   if (options_.choice == IkSolverChoice::analytic && method_ != IkMethod::rrp &&
       method_ != IkMethod::analytic) {
-    throw Error(fmt::format("--solver analytic: model '{}' (tip frame '{}') has no closed-form "
-                            "IK: {}",
-                            model_.name(), model_.frames()[static_cast<size_t>(tip_frame_)].name,
-                            !no_numeric_reason_.empty() ? no_numeric_reason_
-                            : analytic_reason_.empty()  ? "it is not a spherical RRP arm"
-                                                        : analytic_reason_));
+    throw Error(
+        fmt::format("--solver analytic: model '{}' (tip frame '{}') has no closed-form "
+                    "IK: {}",
+                    model_.name(), model_.frames()[static_cast<size_t>(tip_frame_)].name,
+                    !no_numeric_reason_.empty() ? no_numeric_reason_
+                    : analytic_reason_.empty()  ? "it is not a spherical RRP arm"
+                                                : analytic_reason_));
   }
   // Worker 0's solver, built now so that bad options throw here.
   workers_.push_back(std::make_unique<Worker>(model_));
@@ -102,10 +111,14 @@ IkSolver& IkSolver::operator=(IkSolver&&) noexcept = default;
 
 std::string IkSolver::description() const {
   switch (method_) {
-    case IkMethod::rrp: return "closed form (spherical RRP arm)";
-    case IkMethod::analytic: return analytic_->description();
-    case IkMethod::numeric: return "numerical (Levenberg-Marquardt with joint limits and restarts)";
-    case IkMethod::none: return "none";
+    case IkMethod::rrp:
+      return "closed form (spherical RRP arm)";
+    case IkMethod::analytic:
+      return analytic_->description();
+    case IkMethod::numeric:
+      return "numerical (Levenberg-Marquardt with joint limits and restarts)";
+    case IkMethod::none:
+      return "none";
   }
   return "none";
 }
@@ -125,9 +138,10 @@ ParallelGrain IkSolver::grain() const {
 void IkSolver::check_seeds(std::size_t n, std::span<const double> seeds, const char* what) const {
   const std::size_t dof = static_cast<std::size_t>(model_.dof());
   if (!seeds.empty() && seeds.size() != dof && seeds.size() != n * dof) {
-    throw Error(fmt::format("{}: expected no seed, one seed of {} joint values ({}) or {} x {} "
-                            "values (one per target), got {}",
-                            what, dof, fmt::join(model_.dof_names(), ", "), n, dof, seeds.size()));
+    throw Error(
+        fmt::format("{}: expected no seed, one seed of {} joint values ({}) or {} x {} "
+                    "values (one per target), got {}",
+                    what, dof, fmt::join(model_.dof_names(), ", "), n, dof, seeds.size()));
   }
 }
 
@@ -163,9 +177,9 @@ IkResult IkSolver::solve_with(Worker& w, const IkTarget& target, const Eigen::Ve
                        options_.numeric.orientation_tolerance);
   }
   if (!no_numeric_reason_.empty()) {
-    throw Error(fmt::format(
-        "no IK solver for model '{}' (tip frame '{}'): {}", model_.name(),
-        model_.frames()[static_cast<size_t>(tip_frame_)].name, no_numeric_reason_));
+    throw Error(fmt::format("no IK solver for model '{}' (tip frame '{}'): {}", model_.name(),
+                            model_.frames()[static_cast<size_t>(tip_frame_)].name,
+                            no_numeric_reason_));
   }
   std::unique_ptr<NumericIk>& solver = all ? w.numeric_all : w.numeric;
   if (!solver) {
@@ -188,22 +202,21 @@ const IkResult& IkSolver::solve_into(Worker& w, const IkTarget& target,
 }
 
 IkResult IkSolver::solve(const IkTarget& target, const std::optional<Eigen::VectorXd>& seed) {
-  const std::span<const double> s = seed ? std::span<const double>(seed->data(), seed->size())
-                                         : std::span<const double>();
+  const std::span<const double> s =
+      seed ? std::span<const double>(seed->data(), seed->size()) : std::span<const double>();
   if (seed && seed->size() != model_.dof()) check_seeds(0, s, "IK seed");
   return solve_with(worker(0), target, seed ? &*seed : nullptr, false);
 }
 
 IkResult IkSolver::solve_all(const IkTarget& target, const std::optional<Eigen::VectorXd>& seed) {
-  const std::span<const double> s = seed ? std::span<const double>(seed->data(), seed->size())
-                                         : std::span<const double>();
+  const std::span<const double> s =
+      seed ? std::span<const double>(seed->data(), seed->size()) : std::span<const double>();
   if (seed && seed->size() != model_.dof()) check_seeds(0, s, "IK seed");
   return solve_with(worker(0), target, seed ? &*seed : nullptr, true);
 }
 
 template <class PerTarget>
-void IkSolver::for_each_target(std::size_t n, const BatchOptions& options,
-                               PerTarget&& per_target) {
+void IkSolver::for_each_target(std::size_t n, const BatchOptions& options, PerTarget&& per_target) {
   const ParallelPlan plan = plan_parallel(n, options, grain());
   if (workers_.size() < static_cast<std::size_t>(plan.workers)) {
     workers_.resize(static_cast<std::size_t>(plan.workers));

@@ -33,9 +33,9 @@ struct AnalyticStructure {
   Eigen::Vector3d h[6];  ///< unit axis of each joint
   Eigen::Vector3d p[6];  ///< a point on each axis (the joint origin), m
   Eigen::Isometry3d M = Eigen::Isometry3d::Identity();  ///< T_root_tip at q = 0
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< wrist centre, or axes 5 and 6's meeting
-  int q_index[6] = {0, 0, 0, 0, 0, 0};               ///< model q index of each joint
-  double lower[6] = {}, upper[6] = {};               ///< limits, rad (+-inf: continuous)
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();     ///< wrist centre, or axes 5 and 6's meeting
+  int q_index[6] = {0, 0, 0, 0, 0, 0};                  ///< model q index of each joint
+  double lower[6] = {}, upper[6] = {};                  ///< limits, rad (+-inf: continuous)
 };
 
 /// What detection found: the structure, or why no family applies (which axes failed which test,

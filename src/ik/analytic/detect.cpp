@@ -15,8 +15,10 @@ namespace armkin {
 
 std::string_view to_string(AnalyticFamily family) {
   switch (family) {
-    case AnalyticFamily::spherical_wrist: return "spherical wrist";
-    case AnalyticFamily::three_parallel: return "three parallel axes";
+    case AnalyticFamily::spherical_wrist:
+      return "spherical wrist";
+    case AnalyticFamily::three_parallel:
+      return "three parallel axes";
   }
   return "spherical wrist";
 }
@@ -24,7 +26,9 @@ std::string_view to_string(AnalyticFamily family) {
 namespace {
 
 /// Sine of the angle between two unit axes (0: parallel or antiparallel).
-double off_parallel(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.cross(b).norm(); }
+double off_parallel(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return a.cross(b).norm();
+}
 
 /// Distance between the lines (pa, ha) and (pb, hb), m.
 double line_distance(const Eigen::Vector3d& pa, const Eigen::Vector3d& ha,
@@ -51,8 +55,7 @@ Eigen::Vector3d meeting_point(const AnalyticStructure& s, std::initializer_list<
   return c;
 }
 
-std::string check_parallel(const AnalyticStructure& s, int a, int b, double tolerance,
-                           bool want) {
+std::string check_parallel(const AnalyticStructure& s, int a, int b, double tolerance, bool want) {
   const double d = off_parallel(s.h[a], s.h[b]);
   if (want && d > tolerance) {
     return fmt::format("axes {} and {} are not parallel (sine of their angle {:.3g} > {:.0e})",
@@ -77,8 +80,8 @@ AnalyticDetection detect_analytic(const Model& model, int tip_frame, double tole
   }
   const auto& links = chain->links();
   if (links.size() != 6 || chain->variables() != 6) {
-    out.reason = fmt::format("not a six-joint chain ({} moving joints, {} variables)",
-                             links.size(), chain->variables());
+    out.reason = fmt::format("not a six-joint chain ({} moving joints, {} variables)", links.size(),
+                             chain->variables());
     return out;
   }
   AnalyticStructure s;
@@ -88,9 +91,10 @@ AnalyticDetection detect_analytic(const Model& model, int tip_frame, double tole
     const SerialChain::Link& link = links[static_cast<size_t>(i)];
     const Joint& joint = model.joints()[static_cast<size_t>(link.joint)];
     if (link.prismatic || link.variable != i || link.gain != 1.0 || link.offset != 0.0) {
-      out.reason = fmt::format("joint {} ('{}') is {}: only six independent revolute joints have "
-                               "a closed form here",
-                               i + 1, joint.name, link.prismatic ? "prismatic" : "a mimic joint");
+      out.reason = fmt::format(
+          "joint {} ('{}') is {}: only six independent revolute joints have "
+          "a closed form here",
+          i + 1, joint.name, link.prismatic ? "prismatic" : "a mimic joint");
       return out;
     }
     const Eigen::Isometry3d& T = data.T_root_frame[static_cast<size_t>(joint.child_frame)];

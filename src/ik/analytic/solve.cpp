@@ -7,6 +7,8 @@
 #include <limits>
 #include <numbers>
 #include <span>
+#include <utility>
+#include <vector>
 
 #include "armkin/ik/analytic.hpp"
 #include "subproblems.hpp"
@@ -323,6 +325,7 @@ void AnalyticIk::solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorX
 
   // Polish, keep the true solutions, drop repeats.
   Branch kept[kMaxBranches];
+  double kept_pos[kMaxBranches], kept_ori[kMaxBranches];
   int n_kept = 0;
   double best_miss = std::numeric_limits<double>::infinity();
   for (int b = 0; b < br.count; ++b) {
@@ -339,6 +342,8 @@ void AnalyticIk::solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorX
       repeat = d < kSame;
     }
     if (repeat) continue;
+    kept_pos[n_kept] = pos;
+    kept_ori[n_kept] = ori;
     kept[n_kept++] = br.b[b];
   }
 
@@ -351,9 +356,9 @@ void AnalyticIk::solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorX
           "the target lies outside the workspace: the wrist position misses by {:.6g} m",
           br.position_gap);
     } else if (std::isfinite(br.orientation_gap)) {
-      result.message = fmt::format(
-          "the arm reaches the position but not the orientation (off by {:.3g})",
-          br.orientation_gap);
+      result.message =
+          fmt::format("the arm reaches the position but not the orientation (off by {:.3g})",
+                      br.orientation_gap);
     } else {
       result.distance_outside = std::isfinite(best_miss) ? best_miss : 0.0;
       result.message = "no closed-form branch reaches the target";
@@ -398,19 +403,14 @@ void AnalyticIk::solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorX
     int index[6] = {0, 0, 0, 0, 0, 0};
     while (true) {
       IkSolution& sol = next_solution();
-      double x[6];
-      for (int i = 0; i < 6; ++i) {
-        x[i] = copies[i][index[i]];
-        sol.q[s_.q_index[i]] = x[i];
-      }
+      for (int i = 0; i < 6; ++i) sol.q[s_.q_index[i]] = copies[i][index[i]];
       sol.valid = worst_joint < 0;
       sol.limit_joint = worst_joint < 0 ? -1 : s_.q_index[worst_joint];
       sol.limit_excess = worst_excess;
       sol.singular = kept[k].singular;
-      Eigen::Matrix<double, 6, 1> e;
-      residual(s_, x, T_root_tip, e, nullptr);
-      sol.position_error = e.head<3>().norm();
-      sol.orientation_error = e.tail<3>().norm();
+      // A 2 pi copy reaches the same pose: the polished branch's residuals.
+      sol.position_error = kept_pos[k];
+      sol.orientation_error = kept_ori[k];
       int j = 0;
       while (j < 6 && ++index[j] == counts[j]) index[j++] = 0;
       if (j == 6) break;
@@ -419,22 +419,47 @@ void AnalyticIk::solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorX
   result.solutions.resize(n);
 
   // Valid first, then nearest the reference, then lexicographic: a total, deterministic order.
-  auto distance = [&](const IkSolution& s) {
-    double d = 0.0;
-    for (int i = 0; i < 6; ++i) d += (s.q[s_.q_index[i]] - ref[i]) * (s.q[s_.q_index[i]] - ref[i]);
-    return d;
+  // Keys computed once; the order applied by swaps (no copy of a solution's storage). The key
+  // scratch is per thread and grows to the largest solve seen (no allocation once warm).
+  struct Key {
+    bool invalid;
+    double distance;
+    int index;
   };
-  std::sort(result.solutions.begin(), result.solutions.end(),
-            [&](const IkSolution& a, const IkSolution& b) {
-              if (a.valid != b.valid) return a.valid;
-              const double da = distance(a), db = distance(b);
-              if (da != db) return da < db;
-              for (int i = 0; i < 6; ++i) {
-                const double va = a.q[s_.q_index[i]], vb = b.q[s_.q_index[i]];
-                if (va != vb) return va < vb;
-              }
-              return false;
-            });
+  thread_local std::vector<Key> keys;
+  keys.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const IkSolution& sol = result.solutions[i];
+    double d = 0.0;
+    for (int j = 0; j < 6; ++j) {
+      const double dj = sol.q[s_.q_index[j]] - ref[j];
+      d += dj * dj;
+    }
+    keys[i] = {!sol.valid, d, static_cast<int>(i)};
+  }
+  std::sort(keys.begin(), keys.end(), [&](const Key& a, const Key& b) {
+    if (a.invalid != b.invalid) return b.invalid;
+    if (a.distance != b.distance) return a.distance < b.distance;
+    const IkSolution& sa = result.solutions[static_cast<std::size_t>(a.index)];
+    const IkSolution& sb = result.solutions[static_cast<std::size_t>(b.index)];
+    for (int j = 0; j < 6; ++j) {
+      const double va = sa.q[s_.q_index[j]], vb = sb.q[s_.q_index[j]];
+      if (va != vb) return va < vb;
+    }
+    return a.index < b.index;
+  });
+  // Position i takes solution keys[i].index: follow each cycle of the permutation.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (keys[i].index < 0) continue;
+    std::size_t j = i;
+    while (true) {
+      const std::size_t from = static_cast<std::size_t>(keys[j].index);
+      keys[j].index = -1;
+      if (from == i) break;
+      std::swap(result.solutions[j], result.solutions[from]);
+      j = from;
+    }
+  }
   const IkSolution& best = result.solutions.front();
   if (!best.valid) {
     result.status = IkStatus::outside_limits;

@@ -10,9 +10,9 @@ namespace armkin::detail {
 /// Up to two angles (rad) and how exact they are.
 struct Angles {
   double theta[2] = {0.0, 0.0};
-  int count = 0;           ///< 0: none (singular for subproblem 1), 1 or 2
-  bool exact = true;       ///< false: least-squares answer (count 1), `gap` from exact
-  double gap = 0.0;        ///< how far the equation is from solvable: m for positions, 1 for units
+  int count = 0;      ///< 0: none (singular for subproblem 1), 1 or 2
+  bool exact = true;  ///< false: least-squares answer (count 1), `gap` from exact
+  double gap = 0.0;   ///< how far the equation is from solvable: m for positions, 1 for units
 };
 
 /// Subproblem 1: theta with R(k, theta) p = q. Exact when p and q have the same component along k
