@@ -8,6 +8,7 @@
 
 #include "armkin/error.hpp"
 #include "commands.hpp"
+#include "motion_commands.hpp"
 #include "common.hpp"
 #include "robot_options.hpp"
 
@@ -31,6 +32,8 @@ int main(int argc, char** argv) {
   commands.push_back(add_jacobian_command(app));
   commands.push_back(add_serve_command(app));
   commands.push_back(add_render_command(app));
+  commands.push_back(add_trajectory_command(app));
+  commands.push_back(add_plot_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

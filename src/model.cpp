@@ -79,12 +79,6 @@ Eigen::VectorXd Model::upper_limits() const {
   return v;
 }
 
-Eigen::VectorXd Model::velocity_limits() const {
-  Eigen::VectorXd v(dof());
-  for (int i = 0; i < dof(); ++i) v[i] = joints_[static_cast<size_t>(dof_joints_[i])].max_velocity;
-  return v;
-}
-
 ModelBuilder::ModelBuilder(std::string model_name, std::string root_frame) {
   if (root_frame.empty()) throw Error("model root frame: expected a non-empty name");
   model_.name_ = std::move(model_name);
@@ -143,17 +137,6 @@ ModelBuilder& ModelBuilder::add_joint(std::string name, JointType type,
   model_.frames_.push_back(Frame{std::move(child_frame), static_cast<int>(model_.joints_.size()),
                                  joint.parent_frame});
   model_.joints_.push_back(std::move(joint));
-  return *this;
-}
-
-ModelBuilder& ModelBuilder::set_velocity_limit(std::string_view joint, double max_velocity) {
-  auto& j = model_.joints_[static_cast<size_t>(model_.joint_index(joint))];
-  if (!j.moves() || std::isnan(max_velocity) || max_velocity <= 0.0) {
-    throw Error(fmt::format("velocity limit of joint '{}' of model '{}': expected a moving joint "
-                            "and a value > 0, got {} ({} joint)",
-                            joint, model_.name_, max_velocity, to_string(j.type)));
-  }
-  j.max_velocity = max_velocity;
   return *this;
 }
 

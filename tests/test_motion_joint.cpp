@@ -10,6 +10,7 @@
 #include "alloc_counter.hpp"
 #include "armkin/error.hpp"
 #include "armkin/io/urdf.hpp"
+#include "armkin/io/urdf_limits.hpp"
 #include "armkin/motion/joint_trajectory.hpp"
 #include "armkin/robots/registry.hpp"
 #include "armkin/robots/rrp.hpp"
@@ -178,7 +179,7 @@ TEST(JointTrajectory, BadInputIsOneClearError) {
 
 TEST(JointTrajectory, QuinticTakesTheGivenDurations) {
   const auto w = points({{0.0}, {1.0}, {1.0}, {3.0}});
-  const JointMotionLimits lim = JointMotionLimits::uniform(1, 2.0, 4.0, kInf);
+  const JointMotionLimits lim = JointMotionLimits::uniform(1, 2.0, 100.0, kInf);
   JointTrajectoryOptions o;
   o.profile = TrajectoryProfile::quintic;
   o.duration = 6.0;
@@ -186,11 +187,14 @@ TEST(JointTrajectory, QuinticTakesTheGivenDurations) {
   EXPECT_DOUBLE_EQ(traj.duration(), 6.0);
   // Shared in proportion to the shortest times (speed-bound here: 1.875 d / v).
   EXPECT_NEAR(traj.waypoint_times()[1], 2.0, 1e-12);
-  o.segment_durations = {1.0, 0.5, 2.0};
+  o.segment_durations = {1.5, 0.5, 2.5};
   traj = JointTrajectory::plan(w, lim, o);
-  EXPECT_EQ(traj.waypoint_times(), (std::vector<double>{0.0, 1.0, 1.5, 3.5}));
-  EXPECT_EQ(traj.position(1.25), w[1]);            // a zero-length segment with a time: holds still
-  EXPECT_NEAR(traj.position(0.5)[0], 0.5, 1e-15);  // the quintic's midpoint
+  EXPECT_EQ(traj.waypoint_times(), (std::vector<double>{0.0, 1.5, 2.0, 4.5}));
+  EXPECT_EQ(traj.position(1.75), w[1]);  // a zero-length segment with a time: holds still
+  EXPECT_NEAR(traj.position(0.75)[0], 0.5, 1e-15);  // the quintic's midpoint
+  o.segment_durations = {1.5, 0.0, 0.0};            // 0: the shortest
+  traj = JointTrajectory::plan(w, lim, o);
+  EXPECT_EQ(traj.waypoint_times(), (std::vector<double>{0.0, 1.5, 1.5, 1.5 + 1.875}));
 }
 
 TEST(JointTrajectory, JointsArriveTogether) {
@@ -209,18 +213,26 @@ TEST(JointTrajectory, JointsArriveTogether) {
 }
 
 TEST(JointTrajectory, VelocityLimitsComeFromTheUrdf) {
-  const Model ur5 = load_urdf_file(testing::robot_file("ur5.urdf"), {"base_link", "tool0"});
-  EXPECT_EQ(ur5.velocity_limits()[0], 3.15);
-  EXPECT_EQ(ur5.velocity_limits()[5], 3.2);
-  const JointMotionLimits lim = default_motion_limits(ur5);
+  const std::string file = testing::robot_file("ur5.urdf");
+  const Model ur5 = load_urdf_file(file, {"base_link", "tool0"});
+  const Eigen::VectorXd v = urdf_velocity_limits_file(file, ur5);
+  EXPECT_EQ(v[0], 3.15);
+  EXPECT_EQ(v[5], 3.2);
+  const JointMotionLimits lim = default_motion_limits(ur5, v);
   EXPECT_EQ(lim.velocity[3], 3.2);
   EXPECT_EQ(lim.acceleration[3], kDefaultAccelerationPerSpeed * 3.2);
   // velocity="0" (urdfdom's reading of a missing value) is no limit; the defaults step in.
-  const Model dh = load_urdf_file(testing::robot_file("ur5_dh.urdf"), {"base_link", "flange"});
-  EXPECT_TRUE(std::isinf(dh.velocity_limits()[0]));
-  EXPECT_EQ(default_motion_limits(dh).velocity[0], kDefaultAngularSpeed);
+  const std::string dh_file = testing::robot_file("ur5_dh.urdf");
+  const Model dh = load_urdf_file(dh_file, {"base_link", "flange"});
+  EXPECT_TRUE(std::isinf(urdf_velocity_limits_file(dh_file, dh)[0]));
+  EXPECT_EQ(default_motion_limits(dh, urdf_velocity_limits_file(dh_file, dh)).velocity[0],
+            kDefaultAngularSpeed);
   const Model rrp = make_rrp_model();
   EXPECT_EQ(default_motion_limits(rrp).velocity[2], kDefaultLinearSpeed);
+  EXPECT_CONTAINS(error_of([&] { (void)urdf_velocity_limits_file(dh_file, ur5); }),
+                  "no joint 'shoulder_pan_joint'");
+  EXPECT_CONTAINS(error_of([&] { (void)default_motion_limits(rrp, v); }),
+                  "6 speed limits given, expected 3");
   // A long UR5 move is bound by the URDF's 3.15 rad/s.
   Eigen::VectorXd a = Eigen::VectorXd::Zero(6), b = a;
   b[0] = 6.0;
@@ -246,7 +258,9 @@ TEST(JointTrajectory, EvaluationDoesNotAllocate) {
     traj.evaluate(traj.duration() * k / 1000.0, q, qd, qdd, qddd);
     sum += q.sum() + qd.sum() + qdd.sum() + qddd.sum();
   }
-  if (testing::counts_allocations()) EXPECT_EQ(testing::thread_allocations(), before);
+  if (testing::counts_allocations()) {
+    EXPECT_EQ(testing::thread_allocations(), before);
+  }
   EXPECT_TRUE(std::isfinite(sum));
 }
 

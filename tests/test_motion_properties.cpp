@@ -127,7 +127,9 @@ TEST(JointTrajectoryProperties, RandomProblemsKeepEveryInvariant) {
         ++failures;
       }
     }
-    if (stretched) EXPECT_NEAR(traj.duration(), p.options.duration, 1e-9 * traj.duration());
+    if (stretched) {
+      EXPECT_NEAR(traj.duration(), p.options.duration, 1e-9 * traj.duration());
+    }
     Eigen::VectorXd q(dof), qd(dof), qdd(dof), qj(dof);
     // Waypoints exactly, at rest.
     for (size_t k = 0; k < p.waypoints.size(); ++k) {

@@ -1,7 +1,6 @@
 #pragma once
 // Model: the immutable description of a robot as a tree of frames joined by joints.
 #include <Eigen/Geometry>
-#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -34,8 +33,6 @@ struct Joint {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit vector in the joint frame
   double lower = 0.0;             ///< rad or m; -inf for continuous joints
   double upper = 0.0;             ///< rad or m; +inf for continuous joints
-  /// Speed limit, rad/s or m/s (URDF <limit velocity>); +inf when the model gives none.
-  double max_velocity = std::numeric_limits<double>::infinity();
   std::optional<Mimic> mimic;
   int q_index = -1;               ///< index into the configuration q; -1 for fixed and mimic joints
   int axis_index = -1;            ///< 0, 1 or 2 when axis is exactly +-x, +-y or +-z, else -1
@@ -90,8 +87,6 @@ class Model {
   /// Lower and upper limits of q (rad or m; +-inf for continuous joints).
   Eigen::VectorXd lower_limits() const;
   Eigen::VectorXd upper_limits() const;
-  /// Speed limits of q (rad/s or m/s; +inf where the model gives none).
-  Eigen::VectorXd velocity_limits() const;
 
   /// Internal: the joints flattened for the kinematics algorithms (built with the model).
   const detail::KinematicPlan& plan() const;
@@ -120,8 +115,6 @@ class ModelBuilder {
   /// Makes joint `follower` mimic joint `source` (both added already).
   ModelBuilder& set_mimic(std::string_view follower, std::string_view source, double multiplier,
                           double offset);
-  /// Sets the speed limit of a moving joint (rad/s or m/s, > 0; +inf for none).
-  ModelBuilder& set_velocity_limit(std::string_view joint, double max_velocity);
   ModelBuilder& add_parameter(std::string name, double value, std::string unit);
 
   /// Checks mimic chains and assigns configuration indices.

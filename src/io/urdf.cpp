@@ -127,10 +127,6 @@ Model build_chain(const urdf::ModelInterface& urdf, const UrdfTree& tree,
     with_source(source, [&] {
       builder.add_joint(joint->name, type, joint->parent_link_name, joint->child_link_name,
                         to_isometry(joint->parent_to_joint_origin_transform), axis, lower, upper);
-      // urdfdom reads a missing velocity as 0: no limit.
-      if (type != JointType::fixed && joint->limits && joint->limits->velocity > 0.0) {
-        builder.set_velocity_limit(joint->name, joint->limits->velocity);
-      }
     });
   }
   apply_mimics(urdf, path, source, builder, notes);

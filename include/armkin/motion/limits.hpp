@@ -23,8 +23,9 @@ inline constexpr double kDefaultLinearSpeed = 0.5;
 inline constexpr double kDefaultAccelerationPerSpeed = 5.0;  // 1/s
 inline constexpr double kDefaultJerkPerSpeed = 50.0;         // 1/s^2
 
-/// The model's speed limits (URDF <limit velocity>; kDefault*Speed where it gives none) with
-/// acceleration = kDefaultAccelerationPerSpeed * speed and jerk = kDefaultJerkPerSpeed * speed.
-JointMotionLimits default_motion_limits(const Model& model);
+/// Speed limits `velocity` (one per dof, rad/s or m/s, e.g. urdf_velocity_limits_file; empty or
+/// +inf entries: kDefault*Speed by joint type) with acceleration = kDefaultAccelerationPerSpeed *
+/// speed and jerk = kDefaultJerkPerSpeed * speed. Throws Error when velocity has another size.
+JointMotionLimits default_motion_limits(const Model& model, const Eigen::VectorXd& velocity = {});
 
 }  // namespace armkin

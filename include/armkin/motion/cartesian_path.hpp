@@ -1,0 +1,72 @@
+#pragma once
+// Cartesian trajectories: the tool along straight lines between poses (orientation by slerp),
+// time-scaled under tool speed and acceleration limits, with IK at every sample seeded from the
+// previous one, slowed down where a joint would exceed its speed limit.
+#include <Eigen/Geometry>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "armkin/model.hpp"
+#include "armkin/motion/limits.hpp"
+
+namespace armkin {
+
+/// How a Cartesian trajectory ended.
+enum class CartesianStatus {
+  ok,              ///< every waypoint reached
+  unreachable,     ///< IK found no configuration for a sample: the path leaves the workspace
+  outside_limits,  ///< a sample is reachable only with a joint outside its limits
+  singular,        ///< the path crosses (or passes too near) a singularity
+  branch_change,   ///< the joint path would jump to another IK branch
+};
+
+/// "ok", "unreachable", "outside_limits", "singular" or "branch_change".
+std::string_view to_string(CartesianStatus status);
+
+/// Options of plan_cartesian_path.
+struct CartesianOptions {
+  double max_speed = 0.25;                ///< tool translation, m/s (> 0)
+  double max_acceleration = 1.0;          ///< tool translation, m/s^2 (> 0)
+  double max_angular_speed = 1.0;         ///< tool rotation, rad/s (> 0)
+  double max_angular_acceleration = 4.0;  ///< tool rotation, rad/s^2 (> 0)
+  double rate_hz = 100.0;                 ///< samples per second (> 0)
+  /// Follow the position only (the orientation is free): for arms of fewer than 6 joints.
+  bool position_only = false;
+  /// A segment that joint speed limits would slow by more than this factor counts as singular.
+  double max_slowdown = 100.0;
+};
+
+/// A sampled Cartesian trajectory: samples 0 .. size()-1 all reached. When status is not ok, it
+/// stopped before sample `stop_sample` at time `stop_time` (the samples end there) and `message`
+/// says why.
+struct CartesianTrajectory {
+  std::vector<double> t;  ///< s, increasing
+  Eigen::MatrixXd q;      ///< dof x size(): rad, m
+  Eigen::MatrixXd qd;     ///< joint speeds (finite differences; 0 at waypoints)
+  Eigen::MatrixXd qdd;    ///< joint accelerations (finite differences)
+  std::vector<Eigen::Isometry3d> T_root_tool;  ///< the path's pose at each sample (m)
+  std::vector<double> waypoint_times;          ///< s; front() = 0
+  CartesianStatus status = CartesianStatus::ok;
+  int stop_sample = -1;    ///< index of the sample that failed; -1 when ok
+  double stop_time = 0.0;  ///< s, time of that sample
+  std::string message;     ///< "" when ok; else names the time, the sample and the reason
+
+  int size() const { return static_cast<int>(t.size()); }
+};
+
+/// The tool frame `tool_frame` from FK(q_start) through each pose of `T_root_tool_waypoints` (root
+/// frame, m) along straight lines, the orientation by slerp (ignored with position_only), each
+/// segment rest to rest under the tool limits (trapezoid in path length and angle), slowed down
+/// uniformly until no joint exceeds `limits.velocity` between samples. IK seeded from the previous
+/// sample (the RRP closed form or the numerical solver, as BatchIk picks). Throws Error for a
+/// q_start of the wrong size or outside the limits, a non-finite pose or bad options; stops (see
+/// CartesianTrajectory) where the path cannot be followed. Never returns a NaN.
+CartesianTrajectory plan_cartesian_path(const Model& model, int tool_frame,
+                                        const Eigen::VectorXd& q_start,
+                                        std::span<const Eigen::Isometry3d> T_root_tool_waypoints,
+                                        const JointMotionLimits& limits,
+                                        const CartesianOptions& options = {});
+
+}  // namespace armkin

@@ -1,0 +1,351 @@
+// Cartesian paths: straight segments time-scaled under tool limits, IK per sample seeded from the
+// previous one, uniform slow-down for joint speed limits, and the checks that stop a path.
+#include "armkin/motion/cartesian_path.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "armkin/data.hpp"
+#include "armkin/error.hpp"
+#include "armkin/kinematics.hpp"
+#include "armkin/manipulability.hpp"
+#include "armkin/motion/joint_trajectory.hpp"
+#include "cartesian_ik.hpp"
+
+namespace armkin {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Sub-steps of a step that moves a joint too fast, to tell a fast but continuous motion from a
+/// jump to another branch.
+constexpr int kContinuitySubsteps = 8;
+/// A sub-step that carries more than this share of the step's largest joint motion is a jump.
+constexpr double kJumpShare = 0.5;
+/// Condition number above which a jump counts as crossing a singularity.
+constexpr double kSingularCondition = 1e4;
+/// Samplings of a segment, each slower than the last, before it counts as singular.
+constexpr int kMaxPasses = 12;
+
+void check_options(const CartesianOptions& o) {
+  const auto positive = [](double v, const char* what, const char* unit) {
+    if (!(v > 0.0)) {
+      throw Error(fmt::format("cartesian path: {} is {}, expected a value > 0 {}", what, v, unit));
+    }
+  };
+  positive(o.max_speed, "max_speed", "m/s");
+  positive(o.max_acceleration, "max_acceleration", "m/s^2");
+  positive(o.max_angular_speed, "max_angular_speed", "rad/s");
+  positive(o.max_angular_acceleration, "max_angular_acceleration", "rad/s^2");
+  positive(o.rate_hz, "rate_hz", "Hz");
+  if (!(o.max_slowdown >= 1.0)) {
+    throw Error(
+        fmt::format("cartesian path: max_slowdown is {}, expected a value >= 1", o.max_slowdown));
+  }
+}
+
+/// A pose on the segment A -> B at path parameter s in [0, 1].
+Eigen::Isometry3d interpolate(const Eigen::Isometry3d& A, const Eigen::Isometry3d& B,
+                              const Eigen::Quaterniond& qA, const Eigen::Quaterniond& qB,
+                              double s) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = A.translation() + s * (B.translation() - A.translation());
+  T.linear() = qA.slerp(s, qB).toRotationMatrix();
+  return T;
+}
+
+/// Why a sample failed, and where.
+struct Stop {
+  CartesianStatus status = CartesianStatus::ok;
+  std::string reason;
+  double t = 0.0;  ///< s from the segment's start
+};
+
+/// Plans and checks one segment; the planner's state between segments.
+class Planner {
+ public:
+  Planner(const Model& model, int tool_frame, const JointMotionLimits& limits,
+          const CartesianOptions& options)
+      : model_(model),
+        tool_(tool_frame),
+        limits_(limits),
+        o_(options),
+        ik_(model, tool_frame),
+        data_(model) {}
+
+  /// Samples of one segment from q_from (at pose A) to pose B: times (from 0), q per sample, the
+  /// path's poses. Stops at the first failing sample (stop set); samples up to it are kept.
+  void segment(const Eigen::Isometry3d& A, const Eigen::Isometry3d& B,
+               const Eigen::VectorXd& q_from, std::vector<double>& t, Eigen::MatrixXd& q,
+               std::vector<Eigen::Isometry3d>& poses, Stop& stop, int& stop_index) {
+    const Eigen::Quaterniond qA(A.linear()), qB(B.linear());
+    const double L = (B.translation() - A.translation()).norm();
+    const double angle = o_.position_only ? 0.0 : qA.angularDistance(qB);
+    // Limits on the path parameter s in [0, 1].
+    const double v_s =
+        std::min(L > 0 ? o_.max_speed / L : kInf, angle > 0 ? o_.max_angular_speed / angle : kInf);
+    const double a_s = std::min(L > 0 ? o_.max_acceleration / L : kInf,
+                                angle > 0 ? o_.max_angular_acceleration / angle : kInf);
+    if (!(L > 0.0) && !(angle > 0.0)) {  // the same pose again: no motion, one sample
+      t.assign(1, 0.0);
+      q = q_from;
+      poses.assign(1, A);
+      stop = {};
+      stop_index = -1;
+      return;
+    }
+    double slowdown = 1.0;
+    Eigen::VectorXd s(1), sd(1), sdd(1);
+    for (int pass = 0; pass < kMaxPasses; ++pass) {
+      const std::vector<Eigen::VectorXd> s_points = {Eigen::VectorXd::Zero(1),
+                                                     Eigen::VectorXd::Ones(1)};
+      JointTrajectoryOptions to;
+      to.profile = TrajectoryProfile::trapezoid;
+      const JointTrajectory s_of_t = JointTrajectory::plan(
+          s_points,
+          JointMotionLimits::uniform(1, v_s / slowdown, a_s / (slowdown * slowdown), kInf), to);
+      t = s_of_t.sample_times(o_.rate_hz);
+      const int n = static_cast<int>(t.size());
+      q.resize(model_.dof(), n);
+      poses.resize(static_cast<size_t>(n));
+      q.col(0) = q_from;
+      poses[0] = A;
+      stop = {};
+      stop_index = -1;
+      double needed = 1.0;  // slow-down the joint speeds ask for
+      int first_fast = -1;  // the first step too fast for a joint
+      for (int k = 1; k < n; ++k) {
+        s_of_t.evaluate(t[k], s, sd, sdd);
+        poses[k] = interpolate(A, B, qA, qB, s[0]);
+        prev_ = q.col(k - 1);
+        const Eigen::VectorXd& prev = prev_;
+        Eigen::VectorXd& next = next_;
+        if (!solve(poses[k], prev, next, stop)) {
+          stop_index = k;
+          stop.t = t[k];
+          return;
+        }
+        const double ratio = speed_ratio(prev, next, t[k] - t[k - 1]);
+        if (ratio > 1.0) {
+          const Eigen::Isometry3d& from_pose = poses[k - 1];
+          if (!continuous(from_pose, poses[k], prev, next, stop)) {
+            stop_index = k;
+            stop.t = t[k];
+            return;
+          }
+          needed = std::max(needed, ratio);
+          if (first_fast < 0) first_fast = k;
+        }
+        q.col(k) = next;
+      }
+      if (needed <= 1.0) return;
+      slowdown *= needed * (1.0 + 1e-3);
+      if (slowdown > o_.max_slowdown || pass + 1 == kMaxPasses) {
+        stop.status = CartesianStatus::singular;
+        stop.reason = fmt::format(
+            "the joint speed limits would slow the segment by more than "
+            "{:g} times (near a singularity)",
+            o_.max_slowdown);
+        // Keep the samples before the first step that is too fast.
+        stop_index = first_fast;
+        stop.t = t[static_cast<size_t>(first_fast)];
+        return;
+      }
+    }
+  }
+
+ private:
+  /// IK of pose T seeded from `seed` into q; false (stop set) when it fails.
+  bool solve(const Eigen::Isometry3d& T, const Eigen::VectorXd& seed, Eigen::VectorXd& q,
+             Stop& stop) {
+    const IkTarget target =
+        o_.position_only ? IkTarget::position(T.translation()) : IkTarget::pose(T);
+    const IkResult r = ik_.solve(target, seed);
+    if (r.ok()) {
+      q = r.solutions.front().q;
+      return true;
+    }
+    stop.status = r.status == IkStatus::outside_limits ? CartesianStatus::outside_limits
+                                                       : CartesianStatus::unreachable;
+    stop.reason =
+        fmt::format("IK {}{}{}", to_string(r.status), r.message.empty() ? "" : ": ", r.message);
+    return false;
+  }
+
+  /// Largest |dq_i| / (v_i dt) over the joints.
+  double speed_ratio(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double dt) const {
+    double ratio = 0.0;
+    for (int i = 0; i < a.size(); ++i) {
+      ratio = std::max(ratio, std::abs(b[i] - a[i]) / (limits_.velocity[i] * dt));
+    }
+    return ratio;
+  }
+
+  /// True when the joints move from qa to qb continuously along the path from Ta to Tb (no
+  /// sub-step carries most of the motion); else stop says why.
+  bool continuous(const Eigen::Isometry3d& Ta, const Eigen::Isometry3d& Tb,
+                  const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, Stop& stop) {
+    const double total = (qb - qa).cwiseAbs().maxCoeff();
+    const Eigen::Quaterniond ra(Ta.linear()), rb(Tb.linear());
+    Eigen::VectorXd prev = qa, next;
+    for (int m = 1; m <= kContinuitySubsteps; ++m) {
+      const double s = static_cast<double>(m) / kContinuitySubsteps;
+      if (!solve(interpolate(Ta, Tb, ra, rb, s), prev, next, stop)) return false;
+      if ((next - prev).cwiseAbs().maxCoeff() > kJumpShare * total) {
+        forward_kinematics(model_, data_, prev);
+        const Manipulability m_prev = manipulability(model_, data_, tool_);
+        const double condition = o_.position_only ? m_prev.position_condition : m_prev.condition;
+        if (condition > kSingularCondition) {
+          stop.status = CartesianStatus::singular;
+          stop.reason = fmt::format(
+              "the joints jump by {:.3g} (rad or m) next to a "
+              "singularity (condition number {:.3g})",
+              total, condition);
+        } else {
+          stop.status = CartesianStatus::branch_change;
+          stop.reason = fmt::format(
+              "the joints would jump by {:.3g} (rad or m) to another IK "
+              "branch",
+              total);
+        }
+        return false;
+      }
+      prev = next;
+    }
+    return true;
+  }
+
+  const Model& model_;
+  int tool_;
+  const JointMotionLimits& limits_;
+  const CartesianOptions& o_;
+  detail::CartesianIk ik_;
+  Data data_;
+  Eigen::VectorXd prev_, next_;  ///< joints of the previous and the current sample
+};
+
+/// Joint speeds and accelerations by finite differences on the (non-uniform) sample times; at
+/// rest (0 speed) at the waypoints, whose sample indices are `rest`.
+void differentiate(CartesianTrajectory& c, const std::vector<int>& rest) {
+  const int n = c.size();
+  c.qd.setZero(c.q.rows(), n);
+  c.qdd.setZero(c.q.rows(), n);
+  std::vector<char> at_rest(static_cast<size_t>(n), 0);
+  for (int k : rest) {
+    if (k < n) at_rest[static_cast<size_t>(k)] = 1;
+  }
+  for (int k = 0; k < n; ++k) {
+    const bool has_prev = k > 0, has_next = k + 1 < n;
+    if (has_prev && has_next) {
+      const double h1 = c.t[k] - c.t[k - 1], h2 = c.t[k + 1] - c.t[k];
+      const auto qm = c.q.col(k - 1), q0 = c.q.col(k), qp = c.q.col(k + 1);
+      if (!at_rest[k]) {
+        c.qd.col(k) =
+            (h1 * h1 * qp - h2 * h2 * qm + (h2 * h2 - h1 * h1) * q0) / (h1 * h2 * (h1 + h2));
+      }
+      c.qdd.col(k) = 2.0 * (h1 * qp - (h1 + h2) * q0 + h2 * qm) / (h1 * h2 * (h1 + h2));
+    } else if (has_next) {  // the start, at rest: q1 = q0 + a h^2 / 2
+      const double h = c.t[k + 1] - c.t[k];
+      c.qdd.col(k) = 2.0 * (c.q.col(k + 1) - c.q.col(k)) / (h * h);
+    } else if (has_prev && at_rest[k]) {
+      const double h = c.t[k] - c.t[k - 1];
+      c.qdd.col(k) = 2.0 * (c.q.col(k - 1) - c.q.col(k)) / (h * h);
+    } else if (has_prev) {  // a stop while moving: the last step's speed
+      c.qd.col(k) = (c.q.col(k) - c.q.col(k - 1)) / (c.t[k] - c.t[k - 1]);
+    }
+  }
+}
+
+}  // namespace
+
+std::string_view to_string(CartesianStatus status) {
+  switch (status) {
+    case CartesianStatus::ok:
+      return "ok";
+    case CartesianStatus::unreachable:
+      return "unreachable";
+    case CartesianStatus::outside_limits:
+      return "outside_limits";
+    case CartesianStatus::singular:
+      return "singular";
+    case CartesianStatus::branch_change:
+      return "branch_change";
+  }
+  return "?";
+}
+
+CartesianTrajectory plan_cartesian_path(const Model& model, int tool_frame,
+                                        const Eigen::VectorXd& q_start,
+                                        std::span<const Eigen::Isometry3d> waypoints,
+                                        const JointMotionLimits& limits,
+                                        const CartesianOptions& options) {
+  check_options(options);
+  if (tool_frame < 0 || tool_frame >= static_cast<int>(model.frames().size())) {
+    throw Error(fmt::format("cartesian path: tool frame {} is out of range [0, {})", tool_frame,
+                            model.frames().size()));
+  }
+  if (q_start.size() != model.dof() || !q_start.allFinite()) {
+    throw Error(
+        fmt::format("cartesian path: start configuration has {} values{}, expected {} "
+                    "finite values",
+                    q_start.size(), q_start.allFinite() ? "" : " (not finite)", model.dof()));
+  }
+  if (!within_limits(model, q_start)) {
+    throw Error("cartesian path: the start configuration is outside the joint limits");
+  }
+  if (limits.velocity.size() != model.dof() || !(limits.velocity.array() > 0.0).all()) {
+    throw Error(fmt::format("cartesian path: expected {} joint speed limits > 0, got {}",
+                            model.dof(), limits.velocity.size()));
+  }
+  for (size_t k = 0; k < waypoints.size(); ++k) {
+    if (!waypoints[k].matrix().allFinite()) {
+      throw Error(fmt::format("cartesian path: pose {} is not finite", k));
+    }
+  }
+  Data data(model);
+  forward_kinematics(model, data, q_start);
+  CartesianTrajectory out;
+  out.t = {0.0};
+  out.q = q_start;
+  out.T_root_tool = {data.T_root_frame[static_cast<size_t>(tool_frame)]};
+  out.waypoint_times = {0.0};
+  std::vector<int> rest = {0};
+  Planner planner(model, tool_frame, limits, options);
+  std::vector<double> t;
+  Eigen::MatrixXd q;
+  std::vector<Eigen::Isometry3d> poses;
+  for (size_t w = 0; w < waypoints.size(); ++w) {
+    const Eigen::Isometry3d A = out.T_root_tool.back();
+    Stop stop;
+    int stop_index = -1;
+    planner.segment(A, waypoints[w], out.q.col(out.size() - 1), t, q, poses, stop, stop_index);
+    // Append the samples after the first (the previous segment's last).
+    const int keep = stop_index < 0 ? static_cast<int>(t.size()) : stop_index;
+    const double t0 = out.t.back();
+    const int n0 = out.size();
+    out.q.conservativeResize(Eigen::NoChange, n0 + std::max(0, keep - 1));
+    for (int k = 1; k < keep; ++k) {
+      out.t.push_back(t0 + t[k]);
+      out.q.col(n0 + k - 1) = q.col(k);
+      out.T_root_tool.push_back(poses[k]);
+    }
+    if (stop.status != CartesianStatus::ok) {
+      out.status = stop.status;
+      out.stop_sample = out.size();
+      out.stop_time = t0 + stop.t;
+      out.message =
+          fmt::format("stopped at t = {:.6g} s, sample {} (on the way to pose {}): {}: {}",
+                      out.stop_time, out.stop_sample, w, to_string(stop.status), stop.reason);
+      break;
+    }
+    out.waypoint_times.push_back(out.t.back());
+    rest.push_back(out.size() - 1);
+  }
+  differentiate(out, rest);
+  return out;
+}
+
+}  // namespace armkin

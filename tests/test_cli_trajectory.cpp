@@ -1,0 +1,219 @@
+// armkin trajectory and armkin plot end to end: the CSV log (header, units, FK columns, limits,
+// waypoints) on the RRP built-in, a DH model and the UR5 URDF; Cartesian lines and their stops;
+// the SVG plots.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include "cli_fixture.hpp"
+#include "robot_catalog.hpp"
+
+namespace armkin {
+namespace {
+
+using namespace testing_cli;
+using CliTrajectory = CliTest;
+
+const std::string kUr5 = quoted(std::string(ARMKIN_SOURCE_DIR) + "/data/robots/ur5.urdf");
+const std::string kUr5Dh = quoted(std::string(ARMKIN_SOURCE_DIR) + "/data/robots/ur5.dh");
+
+/// The CSV as a header and rows of cells.
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  double at(size_t row, const std::string& column) const {
+    const auto it = std::find(header.begin(), header.end(), column);
+    EXPECT_NE(it, header.end()) << column;
+    return std::stod(rows[row][static_cast<size_t>(it - header.begin())]);
+  }
+};
+
+Table table_of(const std::string& out) {
+  Table t;
+  const auto lines = lines_of(out);
+  if (lines.empty()) return t;
+  t.header = split(lines[0], ',');
+  for (size_t k = 1; k < lines.size(); ++k) t.rows.push_back(split(lines[k], ','));
+  return t;
+}
+
+std::string header_of(const std::vector<std::string>& joints) {
+  std::string h = "t";
+  for (const char* suffix : {"", "_vel", "_acc"}) {
+    for (const auto& j : joints) h += "," + j + suffix;
+  }
+  return h + ",x,y,z,qx,qy,qz,qw,status";
+}
+
+TEST_F(CliTrajectory, RrpThroughWaypointsWithTheExactHeader) {
+  const Outcome r = armkin("trajectory --to 0,0,0 --to 40,20,50 --to -10,5,0 --rate 50");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Table t = table_of(r.out);
+  EXPECT_EQ(lines_of(r.out)[0], header_of({"theta1", "theta2", "d"}));
+  ASSERT_GT(t.rows.size(), 10u);
+  // Starts and ends at the waypoints, at rest; every row ok, within 1 rad/s = 57.2958 deg/s.
+  EXPECT_EQ(t.at(0, "t"), 0.0);
+  const size_t last = t.rows.size() - 1;
+  EXPECT_DOUBLE_EQ(t.at(last, "theta1"), -10.0);
+  EXPECT_DOUBLE_EQ(t.at(last, "theta2"), 5.0);
+  EXPECT_DOUBLE_EQ(t.at(last, "d"), 0.0);
+  for (size_t k = 0; k < t.rows.size(); ++k) {
+    EXPECT_EQ(t.rows[k].back(), "ok");
+    EXPECT_LE(std::abs(t.at(k, "theta1_vel")), 180.0 / std::numbers::pi * (1 + 1e-9));
+    EXPECT_LE(std::abs(t.at(k, "d_vel")), 500.0 * (1 + 1e-9));  // 0.5 m/s in mm/s
+    if (k > 0 && k < last) {
+      EXPECT_NEAR(t.at(k, "t") - t.at(k - 1, "t"), 0.02, 1e-9);
+    }
+  }
+  EXPECT_EQ(t.at(last, "theta1_vel"), 0.0);
+  // The tool pose columns are FK of the joint columns, as fk --csv writes them.
+  const size_t mid = last / 2;
+  std::string csv =
+      "theta1,theta2,d\n" + t.rows[mid][1] + "," + t.rows[mid][2] + "," + t.rows[mid][3] + "\n";
+  const Outcome fk = armkin("fk --csv -", csv);
+  ASSERT_EQ(fk.code, 0) << fk.err;
+  const auto fk_cells = split(lines_of(fk.out)[1], ',');
+  for (size_t c = 0; c < 7; ++c) EXPECT_EQ(fk_cells[c], t.rows[mid][10 + c]) << c;
+}
+
+TEST_F(CliTrajectory, DhModelInSiUnitsWithATrapezoid) {
+  const Outcome r = armkin("trajectory --dh " + kUr5Dh +
+                           " --length m --angle rad --profile trapezoid --vel 0.5 --acc 2 "
+                           "--start 0,-1.5,1.5,-1.5,-1.5,0 --to 0.5,-1.2,1.0,-1.5,-1.2,0.3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Table t = table_of(r.out);
+  const std::string j = t.header[1];
+  const size_t last = t.rows.size() - 1;
+  EXPECT_DOUBLE_EQ(t.at(last, t.header[1]), 0.5);
+  // The slowest joint moves 0.5 rad at 0.5 rad/s and 2 rad/s^2: 1 + 0.25 s.
+  EXPECT_NEAR(t.at(last, "t"), 1.25, 1e-12);
+  double peak = 0.0, peak_acc = 0.0;
+  for (size_t k = 0; k <= last; ++k) {
+    peak = std::max(peak, std::abs(t.at(k, j + "_vel")));
+    peak_acc = std::max(peak_acc, std::abs(t.at(k, j + "_acc")));
+  }
+  EXPECT_NEAR(peak, 0.5, 1e-9);
+  EXPECT_LE(peak_acc, 2.0 * (1 + 1e-9));
+  EXPECT_GT(std::abs(t.at(last, "z")), 0.0);
+  EXPECT_LT(std::abs(t.at(last, "z")), 2.0);  // metres
+}
+
+TEST_F(CliTrajectory, Ur5QuinticFromACsvWithTheUrdfSpeedLimits) {
+  const std::string names =
+      "shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,wrist_2_joint,"
+      "wrist_3_joint";
+  const std::string csv = write("w.csv", names + "\n0,-90,90,-90,-90,0\n60,-60,45,-90,-60,30\n" +
+                                             "60,-60,45,-90,-60,30\n-30,-80,100,-70,-90,0\n");
+  Outcome r = armkin("trajectory --urdf " + kUr5 + " --tip tool0 --csv " + quoted(csv) +
+                     " --profile quintic --duration 4 --rate 10");
+  ASSERT_EQ(r.code, 0) << r.err;
+  Table t = table_of(r.out);
+  EXPECT_EQ(lines_of(r.out)[0].substr(0, 21), "t,shoulder_pan_joint,");
+  EXPECT_EQ(t.at(t.rows.size() - 1, "t"), 4.0);
+  EXPECT_DOUBLE_EQ(t.at(t.rows.size() - 1, "shoulder_pan_joint"), -30.0);
+  // The time-optimal profile is bound by the URDF's 3.15 rad/s (180.48 deg/s).
+  r = armkin("trajectory --urdf " + kUr5 + " --tip tool0 --to 0,-90,90,-90,-90,0 " +
+             "--to 300,-90,90,-90,-90,0 --rate 200");
+  ASSERT_EQ(r.code, 0) << r.err;
+  t = table_of(r.out);
+  double peak = 0.0;
+  for (size_t k = 0; k < t.rows.size(); ++k) {
+    peak = std::max(peak, std::abs(t.at(k, "shoulder_pan_joint_vel")));
+  }
+  EXPECT_NEAR(peak, 3.15 * 180.0 / std::numbers::pi, 1e-9);
+}
+
+TEST_F(CliTrajectory, BadInputIsOneClearError) {
+  Outcome r = armkin("trajectory --to 0,0,0 --to 0,120,0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(
+      r.err,
+      "waypoint 1: joint 'theta2' = 120.0000 deg is outside its limits [-90.0000, 90.0000] deg");
+  r = armkin("trajectory --to 0,0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "--to 0,0: expected 3 values (theta1, theta2, d), got 2");
+  r = armkin("trajectory --to 0,0,0 --profile cubic");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "expected quintic, trapezoid or jerk");
+  r = armkin("trajectory");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "no waypoints");
+  r = armkin("trajectory --to 0,0,0 --to 10,0,0 --vel 0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "--vel of joint 'theta1' is 0, expected a value > 0");
+  r = armkin("trajectory --cartesian --to 100,200,300");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "expected --start");
+  // Start = goal: one sample.
+  r = armkin("trajectory --to 10,0,0 --to 10,0,0");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(lines_of(r.out).size(), 2u);
+}
+
+TEST_F(CliTrajectory, CartesianLinesOnTheUr5AndTheirStopsOnTheRrp) {
+  // UR5 from a regular configuration 100 mm down and 80 mm sideways, orientation kept.
+  const std::string start = "--start 10,-80,100,-110,-90,20";
+  Outcome fk = armkin("fk --urdf " + kUr5 + " --tip tool0 --csv -", "10,-80,100,-110,-90,20\n");
+  ASSERT_EQ(fk.code, 0) << fk.err;
+  const auto p = split(lines_of(fk.out)[1], ',');
+  const double x0 = std::stod(p[0]), y0 = std::stod(p[1]), z0 = std::stod(p[2]);
+  const std::string goal = num(x0 + 80) + "," + num(y0) + "," + num(z0 - 100) + "," + p[3] + "," +
+                           p[4] + "," + p[5] + "," + p[6];
+  Outcome r = armkin("trajectory --urdf " + kUr5 + " --tip tool0 --cartesian " + start + " --to " +
+                     goal + " --speed 100");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Table t = table_of(r.out);
+  ASSERT_GT(t.rows.size(), 100u);  // 128 mm at 100 mm/s, 100 Hz
+  for (size_t k = 0; k < t.rows.size(); ++k) {
+    const double dx = t.at(k, "x") - x0, dy = t.at(k, "y") - y0, dz = t.at(k, "z") - z0;
+    // On the line (x0, y0, z0) + s (80, 0, -100): 1e-9 m = 1e-6 mm.
+    EXPECT_NEAR(dy, 0.0, 1e-6) << k;
+    EXPECT_NEAR(dx * -100.0 - dz * 80.0, 0.0, 1e-6 * 128) << k;
+    EXPECT_EQ(t.rows[k].back(), "ok");
+  }
+  // RRP, position only, straight through the base axis: stops with the reason, exit 1.
+  r = armkin("trajectory --cartesian --start 0,53.13010235415598,200 --to 0,-300,710");
+  EXPECT_EQ(r.code, 1) << r.err;
+  const auto lines = lines_of(r.out);
+  const std::string status = split(lines.back(), ',').back();
+  EXPECT_TRUE(status == "singular" || status == "branch_change") << lines.back();
+  EXPECT_CONTAINS(r.err, "stopped at t = ");
+  EXPECT_CONTAINS(r.err, "sample ");
+  // Out of reach along the boom.
+  r = armkin("trajectory --cartesian --start 0,0,0 --to 0,3000,310");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(split(lines_of(r.out).back(), ',').back(), "unreachable");
+}
+
+TEST_F(CliTrajectory, PlotWritesTheThreePanelsWithLimits) {
+  Outcome r = armkin("trajectory --to 0,0,0 --to 90,30,100 --to -45,-20,20");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = write("traj.csv", r.out);
+  r = armkin("plot " + quoted(csv) + " -o " + quoted(path("joints.svg")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string svg = slurp(path("joints.svg"));
+  EXPECT_CONTAINS(svg, "<svg");
+  EXPECT_CONTAINS(svg, "joint positions");
+  EXPECT_CONTAINS(svg, "joint speeds");
+  EXPECT_CONTAINS(svg, "joint accelerations");
+  EXPECT_CONTAINS(svg, "theta1 (deg)");
+  EXPECT_CONTAINS(svg, "d (mm)");
+  EXPECT_CONTAINS(svg, "stroke-dasharray");
+  EXPECT_EQ(svg.find("nan"), std::string::npos);
+  // Three panels, one polyline per joint each.
+  size_t polylines = 0;
+  for (size_t at = svg.find("<polyline"); at != std::string::npos;
+       at = svg.find("<polyline", at + 1)) {
+    ++polylines;
+  }
+  EXPECT_EQ(polylines, 9u);
+  r = armkin("plot " + quoted(csv) + " --urdf " + kUr5 + " --tip tool0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "shoulder_pan_joint");
+}
+
+}  // namespace
+}  // namespace armkin
