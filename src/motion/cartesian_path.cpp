@@ -123,7 +123,11 @@ class Planner {
         prev_ = q.col(k - 1);
         const Eigen::VectorXd& prev = prev_;
         Eigen::VectorXd& next = next_;
-        if (!solve(poses[k], prev, next, stop)) {
+        // The seed: the previous sample, moved on by the last step (time steps are nearly equal;
+        // the solver then needs fewer iterations and stays on the previous sample's branch).
+        seed_ = prev;
+        if (k >= 2) seed_ += (t[k] - t[k - 1]) / (t[k - 1] - t[k - 2]) * (prev - q.col(k - 2));
+        if (!solve(poses[k], seed_, next, stop)) {
           stop_index = k;
           stop.t = t[k];
           return;
@@ -224,7 +228,7 @@ class Planner {
   const CartesianOptions& o_;
   detail::CartesianIk ik_;
   Data data_;
-  Eigen::VectorXd prev_, next_;  ///< joints of the previous and the current sample
+  Eigen::VectorXd prev_, next_, seed_;  ///< joints of the previous and current sample, IK seed
 };
 
 /// Joint speeds and accelerations by finite differences on the (non-uniform) sample times; at
