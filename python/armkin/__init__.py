@@ -66,6 +66,13 @@ from ._armkin import (
     urdf_leaf_links,
     within_limits,
 )
+from ._armkin import (  # motion over time (docs/motion.md)
+    CartesianTrajectory,
+    JointTrajectory,
+    default_motion_limits,
+    plan_cartesian_path,
+)
+from ._armkin import urdf_velocity_limits as _urdf_velocity_limits
 from . import robots
 from .units import deg, rad
 
@@ -77,6 +84,12 @@ def load_urdf(path, base=None, tip=None, ik_options=None, notes=None):
     chain = ChainSelection(base or "", tip or "")
     model = load_urdf_file(_os.fspath(path), chain, notes)
     return Robot(model, ik_options=ik_options)
+
+
+def urdf_velocity_limits(path, model):
+    """The <limit velocity> of each joint of model from the URDF file at path (rad/s, m/s; inf
+    where the URDF gives none)."""
+    return _urdf_velocity_limits(_os.fspath(path), model)
 
 
 def load_dh(path, ik_options=None):

@@ -2,6 +2,7 @@
 #include <pybind11/pybind11.h>
 
 #include "armkin/error.hpp"
+#include "bind_motion.hpp"
 #include "bindings.hpp"
 
 PYBIND11_MODULE(_armkin, m) {
@@ -17,4 +18,5 @@ PYBIND11_MODULE(_armkin, m) {
   armkin::python::bind_io(m);
   armkin::python::bind_ik(m);
   armkin::python::bind_robot(m);
+  armkin::python::bind_motion(m);
 }

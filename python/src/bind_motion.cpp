@@ -1,0 +1,181 @@
+// armkin.JointTrajectory, armkin.plan_cartesian_path and the motion limits (motion/*.hpp).
+#include "bind_motion.hpp"
+
+#include <fmt/format.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <vector>
+
+#include "armkin/error.hpp"
+#include "armkin/io/urdf_limits.hpp"
+#include "armkin/motion/cartesian_path.hpp"
+#include "armkin/motion/joint_trajectory.hpp"
+#include "arrays.hpp"
+#include "bindings.hpp"
+
+namespace armkin::python {
+
+namespace {
+
+/// A per-joint limit: one number for every joint or a sequence of dof numbers.
+Eigen::VectorXd limit_arg(py::handle obj, int dof, std::string_view what) {
+  if (py::isinstance<py::float_>(obj) || py::isinstance<py::int_>(obj)) {
+    return Eigen::VectorXd::Constant(dof, obj.cast<double>());
+  }
+  return vector_arg(obj, dof, what);
+}
+
+/// Rows of an (N, dof) array as waypoints.
+std::vector<Eigen::VectorXd> waypoints_arg(py::handle obj) {
+  const RealArray a = real_array(obj, "waypoints");
+  require_shape(a, {-1, -1}, "(N, dof)", "waypoints");
+  const auto view = a.unchecked<2>();
+  std::vector<Eigen::VectorXd> out(static_cast<size_t>(a.shape(0)), Eigen::VectorXd(a.shape(1)));
+  for (py::ssize_t k = 0; k < a.shape(0); ++k) {
+    for (py::ssize_t i = 0; i < a.shape(1); ++i) out[static_cast<size_t>(k)][i] = view(k, i);
+  }
+  return out;
+}
+
+/// (q, qd, qdd) at each time of `times` as three (len(times), dof) arrays.
+py::tuple sample_many(const JointTrajectory& traj, py::handle times) {
+  const RealArray t = real_array(times, "t");
+  require_shape(t, {-1}, "(N,)", "t");
+  const auto view = t.unchecked<1>();
+  const py::ssize_t n = t.shape(0), dof = traj.dof();
+  py::array_t<double> q = new_array({n, dof}), qd = new_array({n, dof}), qdd = new_array({n, dof});
+  double* pq = q.mutable_data();
+  double* pv = qd.mutable_data();
+  double* pa = qdd.mutable_data();
+  for (py::ssize_t k = 0; k < n; ++k) {
+    traj.evaluate(view(k), Eigen::Map<Eigen::VectorXd>(pq + k * dof, dof),
+                  Eigen::Map<Eigen::VectorXd>(pv + k * dof, dof),
+                  Eigen::Map<Eigen::VectorXd>(pa + k * dof, dof));
+  }
+  return py::make_tuple(q, qd, qdd);
+}
+
+}  // namespace
+
+void bind_motion(py::module_& m) {
+  m.def(
+      "default_motion_limits",
+      [](const Model& model, py::object velocity) {
+        const Eigen::VectorXd v =
+            velocity.is_none() ? Eigen::VectorXd() : limit_arg(velocity, model.dof(), "velocity");
+        const JointMotionLimits l = default_motion_limits(model, v);
+        return py::make_tuple(to_numpy_vector(l.velocity), to_numpy_vector(l.acceleration),
+                              to_numpy_vector(l.jerk));
+      },
+      py::arg("model"), py::arg("velocity") = py::none(),
+      "(velocity, acceleration, jerk) limits per joint: the given speeds (default 1 rad/s, "
+      "0.5 m/s), acceleration 5x and jerk 50x the speed (units/s^2, units/s^3)");
+  m.def(
+      "urdf_velocity_limits",
+      [](const std::string& path, const Model& model) {
+        return to_numpy_vector(urdf_velocity_limits_file(path, model));
+      },
+      py::arg("path"), py::arg("model"),
+      "The URDF's <limit velocity> of each joint of model (rad/s, m/s; inf where none)");
+
+  py::class_<JointTrajectory>(m, "JointTrajectory",
+                              "Joint motion through waypoints, at rest at each, evaluated at any "
+                              "time (SI: rad, m, s)")
+      .def(py::init([](py::handle waypoints, py::handle velocity, py::handle acceleration,
+                       py::handle jerk, const std::string& profile, double duration,
+                       const Model* model) {
+             const std::vector<Eigen::VectorXd> w = waypoints_arg(waypoints);
+             const int dof = w.empty() ? 0 : static_cast<int>(w[0].size());
+             JointMotionLimits limits{limit_arg(velocity, dof, "velocity"),
+                                      limit_arg(acceleration, dof, "acceleration"),
+                                      limit_arg(jerk, dof, "jerk")};
+             JointTrajectoryOptions options;
+             options.profile = parse_trajectory_profile(profile);
+             options.duration = duration;
+             return JointTrajectory::plan(w, limits, options, model);
+           }),
+           py::arg("waypoints"), py::arg("velocity"), py::arg("acceleration"),
+           py::arg("jerk") = std::numeric_limits<double>::infinity(), py::arg("profile") = "jerk",
+           py::arg("duration") = 0.0, py::arg("model") = nullptr,
+           "Plans through waypoints ((N, dof) array) under per-joint limits (a number or dof "
+           "numbers); profile 'jerk', 'trapezoid' or 'quintic' (duration: its total time, 0 for "
+           "the shortest). With a model, waypoints must be within its joint limits.")
+      .def_property_readonly("dof", &JointTrajectory::dof)
+      .def_property_readonly("duration", &JointTrajectory::duration, "total time, s")
+      .def_property_readonly(
+          "waypoint_times",
+          [](const JointTrajectory& t) {
+            return to_numpy_vector(Eigen::Map<const Eigen::VectorXd>(
+                t.waypoint_times().data(), static_cast<Eigen::Index>(t.waypoint_times().size())));
+          },
+          "time each waypoint is reached, s")
+      .def(
+          "sample",
+          [](const JointTrajectory& t, double time) {
+            Eigen::VectorXd q(t.dof()), qd(t.dof()), qdd(t.dof()), qddd(t.dof());
+            t.evaluate(time, q, qd, qdd, qddd);
+            return py::make_tuple(to_numpy_vector(q), to_numpy_vector(qd), to_numpy_vector(qdd),
+                                  to_numpy_vector(qddd));
+          },
+          py::arg("t"), "(q, qd, qdd, jerk) at time t (s, clamped to [0, duration])")
+      .def("sample_many", &sample_many, py::arg("t"),
+           "(q, qd, qdd) as (len(t), dof) arrays at each time of t")
+      .def(
+          "sample_times",
+          [](const JointTrajectory& t, double rate) {
+            const std::vector<double> times = t.sample_times(rate);
+            return to_numpy_vector(Eigen::Map<const Eigen::VectorXd>(
+                times.data(), static_cast<Eigen::Index>(times.size())));
+          },
+          py::arg("rate_hz"), "0, 1/rate, ... and the duration last");
+
+  py::class_<CartesianTrajectory>(m, "CartesianTrajectory",
+                                  "Samples of a tool path: t (s), q, qd, qdd ((N, dof) arrays)")
+      .def_property_readonly("t",
+                             [](const CartesianTrajectory& c) {
+                               return to_numpy_vector(Eigen::Map<const Eigen::VectorXd>(
+                                   c.t.data(), static_cast<Eigen::Index>(c.t.size())));
+                             })
+      .def_property_readonly("q",
+                             [](const CartesianTrajectory& c) { return to_numpy(c.q.transpose()); })
+      .def_property_readonly(
+          "qd", [](const CartesianTrajectory& c) { return to_numpy(c.qd.transpose()); })
+      .def_property_readonly(
+          "qdd", [](const CartesianTrajectory& c) { return to_numpy(c.qdd.transpose()); })
+      .def_property_readonly(
+          "status", [](const CartesianTrajectory& c) { return std::string(to_string(c.status)); },
+          "ok, unreachable, outside_limits, singular or branch_change")
+      .def_readonly("stop_sample", &CartesianTrajectory::stop_sample)
+      .def_readonly("stop_time", &CartesianTrajectory::stop_time)
+      .def_readonly("message", &CartesianTrajectory::message);
+
+  m.def(
+      "plan_cartesian_path",
+      [](const Model& model, int tool_frame, py::handle q_start, const py::list& poses,
+         py::handle velocity, double max_speed, double max_acceleration, double rate_hz,
+         bool position_only) {
+        std::vector<Eigen::Isometry3d> T;
+        for (size_t k = 0; k < poses.size(); ++k) {
+          T.push_back(pose_arg(poses[k], fmt::format("poses[{}]", k)));
+        }
+        const JointMotionLimits limits = default_motion_limits(
+            model,
+            velocity.is_none() ? Eigen::VectorXd() : limit_arg(velocity, model.dof(), "velocity"));
+        CartesianOptions o;
+        o.max_speed = max_speed;
+        o.max_acceleration = max_acceleration;
+        o.rate_hz = rate_hz;
+        o.position_only = position_only;
+        return plan_cartesian_path(model, tool_frame, vector_arg(q_start, model.dof(), "q_start"),
+                                   T, limits, o);
+      },
+      py::arg("model"), py::arg("tool_frame"), py::arg("q_start"), py::arg("poses"),
+      py::arg("velocity") = py::none(), py::arg("max_speed") = 0.25,
+      py::arg("max_acceleration") = 1.0, py::arg("rate_hz") = 100.0,
+      py::arg("position_only") = false,
+      "The tool from FK(q_start) along straight lines through poses (Pose or (4, 4) arrays, m), "
+      "IK at every sample; joint speed limits velocity (default: 1 rad/s, 0.5 m/s)");
+}
+
+}  // namespace armkin::python
