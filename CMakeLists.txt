@@ -84,12 +84,17 @@ set(ARMKIN_SOURCES
   src/io/dh_model.cpp
   src/io/text_file.cpp
   src/io/urdf.cpp
+  src/io/urdf_limits.cpp
   src/io/urdf_parse.cpp
   src/io/urdf_tree.cpp
   src/jacobian.cpp
   src/kinematics.cpp
   src/manipulability.cpp
   src/model.cpp
+  src/motion/cartesian_path.cpp
+  src/motion/joint_trajectory.cpp
+  src/motion/limits.cpp
+  src/motion/profile.cpp
   src/parallel.cpp
   src/pose.cpp
   src/robots/dh_arms.cpp
@@ -143,15 +148,18 @@ set(ARMKIN_CLI_SOURCES
   cli/cmd_ik.cpp
   cli/cmd_info.cpp
   cli/cmd_jacobian.cpp
+  cli/cmd_plot.cpp
   cli/cmd_render.cpp
   cli/cmd_robots.cpp
   cli/cmd_serve.cpp
   cli/cmd_simulate.cpp
   cli/cmd_table.cpp
+  cli/cmd_trajectory.cpp
   cli/common.cpp
   cli/dynamics_options.cpp
   cli/json_request.cpp
   cli/output.cpp
+  cli/plot_svg.cpp
   cli/robot_options.cpp
   cli/suggest.cpp
   cli/svg.cpp

@@ -10,6 +10,7 @@
 #include "armkin/error.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "motion_commands.hpp"
 #include "robot_options.hpp"
 #include "suggest.hpp"
 
@@ -35,6 +36,8 @@ int main(int argc, char** argv) {
   commands.push_back(add_render_command(app));
   commands.push_back(add_dynamics_command(app));
   commands.push_back(add_simulate_command(app));
+  commands.push_back(add_trajectory_command(app));
+  commands.push_back(add_plot_command(app));
   // Options before the subcommand are its own (`armkin --length m fk ...`); unknown commands and
   // options get the nearest name (suggest.hpp).
   const std::vector<std::string> args = subcommand_first({argv + 1, argv + argc}, commands);

@@ -29,6 +29,7 @@ set(ARMKIN_PYTHON_SOURCES
   src/bind_ik.cpp
   src/bind_io.cpp
   src/bind_model.cpp
+  src/bind_motion.cpp
   src/bind_pose.cpp
   src/bind_robot.cpp
   src/module.cpp

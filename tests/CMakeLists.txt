@@ -15,6 +15,7 @@ set(ARMKIN_TEST_SOURCES
   test_cli_messages.cpp
   test_cli_models.cpp
   test_cli_run.cpp
+  test_cli_trajectory.cpp
   test_csv.cpp
   test_data_model.cpp
   test_dh.cpp
@@ -31,6 +32,9 @@ set(ARMKIN_TEST_SOURCES
   test_kdl_oracle.cpp
   test_manipulability.cpp
   test_model.cpp
+  test_motion_cartesian.cpp
+  test_motion_joint.cpp
+  test_motion_properties.cpp
   test_paths.cpp
   test_render.cpp
   test_rrp.cpp

@@ -2,6 +2,7 @@
 #include <pybind11/pybind11.h>
 
 #include "armkin/error.hpp"
+#include "bind_motion.hpp"
 #include "bindings.hpp"
 
 PYBIND11_MODULE(_armkin, m) {
@@ -19,4 +20,5 @@ PYBIND11_MODULE(_armkin, m) {
   armkin::python::bind_ik(m);
   armkin::python::bind_robot(m);
   armkin::python::bind_dynamics(m);
+  armkin::python::bind_motion(m);
 }
