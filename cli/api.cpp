@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <exception>
 #include <numbers>
+#include <optional>
+#include <regex>
 #include <utility>
 #include <vector>
 
@@ -16,7 +18,9 @@
 #include "armkin/error.hpp"
 #include "armkin/ik/random.hpp"
 #include "armkin/kinematics.hpp"
+#include "armkin/pose.hpp"
 #include "json_request.hpp"
+#include "skeleton.hpp"
 
 namespace armkin::cli {
 
@@ -121,6 +125,30 @@ std::string ik_summary(const IkResult& result, const Units& units) {
   return std::string(to_string(result.status));
 }
 
+/// A solver message with every length ("0.5 m", "350 mm") and angle ("0.1 rad", "5 deg") in the
+/// display units, so that a millimetre page never shows metres.
+std::string message_in_units(const std::string& message, const Units& units) {
+  static const std::regex quantity(R"((-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?) (mm|m|rad|deg)\b)");
+  std::string out;
+  auto begin = std::sregex_iterator(message.begin(), message.end(), quantity);
+  size_t at = 0;
+  for (auto it = begin; it != std::sregex_iterator(); ++it) {
+    const std::smatch& m = *it;
+    out += message.substr(at, static_cast<size_t>(m.position(0)) - at);
+    at = static_cast<size_t>(m.position(0) + m.length(0));
+    const double value = std::strtod(m.str(1).c_str(), nullptr);
+    const std::string unit = m.str(2);
+    if (unit == "mm" || unit == "m") {
+      const double si = unit == "mm" ? value * 1e-3 : value;
+      out += fmt::format("{:.6g} {}", units.length_from_si(si), units.length_name());
+    } else {
+      const double si = unit == "deg" ? value * std::numbers::pi / 180.0 : value;
+      out += fmt::format("{:.6g} {}", units.angle_from_si(si), units.angle_name());
+    }
+  }
+  return out + message.substr(at);
+}
+
 }  // namespace
 
 ApiResponse api_error(int status, std::string_view message) {
@@ -164,7 +192,8 @@ ApiResponse ViewerApi::workspace(const ApiQuery& query) const {
   return guarded([&] { return workspace_json(query); });
 }
 
-ViewerApi::ViewerApi(RobotSetup setup, Units units) : setup_(std::move(setup)), units_(units) {
+ViewerApi::ViewerApi(RobotSetup setup, Units units, ViewerVisuals visuals)
+    : setup_(std::move(setup)), units_(units), visuals_(std::move(visuals)) {
   const Model& model = setup_.model;
   Data data(model);
   Xoshiro256 random(0);
@@ -226,6 +255,37 @@ Json ViewerApi::model_json() const {
                           {"unit", std::string(units_.parameter_unit(p))}});
   }
   out["parameters"] = std::move(parameters);
+  out["visuals"] = visuals_json();
+  out["visual_warnings"] = visuals_.warnings;
+  return out;
+}
+
+Json ViewerApi::visuals_json() const {
+  Json out = Json::array();
+  for (size_t k = 0; k < visuals_.visuals.size(); ++k) {
+    const UrdfVisual& v = visuals_.visuals[k];
+    const Eigen::Quaterniond q(v.T_frame_visual.linear());
+    Json entry = Json::object();
+    entry["frame"] = v.frame;
+    entry["link"] = v.link;
+    entry["shape"] = std::string(to_string(v.shape));
+    entry["position"] = length_vector_json(v.T_frame_visual.translation(), units_);
+    entry["quaternion"] = Json::array({json_number(q.x()), json_number(q.y()), json_number(q.z()),
+                                       json_number(q.w())});
+    if (v.shape == VisualShape::mesh) {
+      entry["mesh"] = v.mesh;
+      entry["url"] = visuals_.urls[k].empty() ? Json(nullptr) : Json(visuals_.urls[k].substr(1));
+      entry["format"] = mesh_format(visuals_.urls[k]);
+      entry["scale"] = vector_json(v.mesh_scale);
+    } else {
+      entry["size"] = length_vector_json(v.size, units_);
+    }
+    entry["color"] = v.rgba ? Json::array({json_number(v.rgba->x()), json_number(v.rgba->y()),
+                                           json_number(v.rgba->z()), json_number(v.rgba->w())})
+                            : Json(nullptr);
+    entry["material"] = v.material;
+    out.push_back(std::move(entry));
+  }
   return out;
 }
 
@@ -266,22 +326,30 @@ Json ViewerApi::fk_json(std::string_view body) const {
     frames.push_back(std::move(entry));
   }
   out["frames"] = std::move(frames);
-  // Where each moving joint sits: its anchor is fixed on the parent (the child's origin at
-  // q = 0), its axis is expressed in the root frame.
+  // What the page draws: the skeleton that `armkin render` draws (skeleton.hpp). Each moving
+  // joint's anchor is fixed on its parent (the child's origin at q = 0), its axis in the root frame.
+  const Skeleton skeleton = skeleton_at(model, data);
+  Json segments = Json::array();
+  for (const SkeletonSegment& s : skeleton.segments) {
+    segments.push_back({{"joint", model.joints()[static_cast<size_t>(s.joint)].name},
+                        {"kind", s.rod ? "rod" : "link"},
+                        {"parent", frame_name(model, s.parent_frame)},
+                        {"child", frame_name(model, s.child_frame)},
+                        {"from", length_vector_json(s.from, units_)},
+                        {"to", length_vector_json(s.to, units_)}});
+  }
+  out["skeleton"] = {{"segments", std::move(segments)}};
   Json axes = Json::array();
-  for (const Joint& joint : model.joints()) {
-    if (!joint.moves()) continue;
-    const Eigen::Isometry3d T_root_joint =
-        data.T_root_frame[static_cast<size_t>(joint.parent_frame)] * joint.origin;
+  for (const SkeletonJoint& m : skeleton.joints) {
+    const Joint& joint = model.joints()[static_cast<size_t>(m.joint)];
     Json entry = Json::object();
     entry["name"] = joint.name;
     entry["type"] = std::string(to_string(joint.type));
     entry["parent"] = frame_name(model, joint.parent_frame);
     entry["child"] = frame_name(model, joint.child_frame);
-    entry["anchor"] = length_vector_json(T_root_joint.translation(), units_);
-    entry["axis"] = vector_json(T_root_joint.linear() * joint.axis);
-    const size_t index = static_cast<size_t>(&joint - model.joints().data());
-    entry["value"] = json_number(units_.joint_from_si(joint, data.joint_values[static_cast<long>(index)]));
+    entry["anchor"] = length_vector_json(m.anchor, units_);
+    entry["axis"] = vector_json(m.axis);
+    entry["value"] = json_number(units_.joint_from_si(joint, data.joint_values[m.joint]));
     axes.push_back(std::move(entry));
   }
   out["joint_axes"] = std::move(axes);
@@ -291,8 +359,10 @@ Json ViewerApi::fk_json(std::string_view body) const {
 
 Json ViewerApi::ik_json(std::string_view body) const {
   const Model& model = setup_.model;
-  const json request = parse_json_object(body, "ik", {"seed", "target"}, kApiMaxBodyBytes, kApiMaxDepth);
+  const json request = parse_json_object(body, "ik", {"seed", "target", "quaternion", "rpy"},
+                                         kApiMaxBodyBytes, kApiMaxDepth);
   const std::string L(units_.length_name());
+  const std::string A(units_.angle_name());
   if (!request.contains("target")) {
     throw Error(fmt::format("ik: missing key 'target': expected {{\"target\": [x, y, z]}} in {}", L));
   }
@@ -303,29 +373,77 @@ Json ViewerApi::ik_json(std::string_view body) const {
     seed = q_from_display(model, json_number_array(request, "seed", joint_labels(model, units_), "ik"),
                           units_);
   }
+  // The orientation, when given: a quaternion [x, y, z, w] or roll, pitch, yaw (angle units).
+  const bool has_quaternion = request.contains("quaternion") && !request.at("quaternion").is_null();
+  const bool has_rpy = request.contains("rpy") && !request.at("rpy").is_null();
+  if (has_quaternion && has_rpy) {
+    throw Error("ik: give the orientation as 'quaternion' or as 'rpy', not both");
+  }
+  std::optional<Eigen::Matrix3d> R_root_tool;
+  if (has_quaternion) {
+    const std::vector<double> v = json_number_array(request, "quaternion", {"qx", "qy", "qz", "qw"}, "ik");
+    const Eigen::Quaterniond quaternion(v[3], v[0], v[1], v[2]);
+    if (!(quaternion.norm() > 1e-9)) {
+      throw Error(fmt::format("ik: 'quaternion' must be a non-zero [qx, qy, qz, qw], got [{}]",
+                              fmt::join(v, ", ")));
+    }
+    R_root_tool = quaternion.normalized().toRotationMatrix();
+  } else if (has_rpy) {
+    const std::vector<double> v = json_number_array(
+        request, "rpy", {"roll [" + A + "]", "pitch [" + A + "]", "yaw [" + A + "]"}, "ik");
+    R_root_tool = rotation_from_rpy(Eigen::Vector3d(units_.angle_to_si(v[0]), units_.angle_to_si(v[1]),
+                                                    units_.angle_to_si(v[2])));
+  }
   if (!setup_.has_ik()) {
     throw NoSolver(fmt::format("ik: no IK solver is available for model '{}' (tool frame '{}')",
                                model.name(), frame_name(model, setup_.tool_frame)));
   }
   const Eigen::Vector3d p(units_.length_to_si(target[0]), units_.length_to_si(target[1]),
                           units_.length_to_si(target[2]));
-  const IkResult result = setup_.solve_ik(p, seed);
+  IkResult result;
+  if (R_root_tool) {
+    Eigen::Isometry3d T_root_tool = Eigen::Isometry3d::Identity();
+    T_root_tool.linear() = *R_root_tool;
+    T_root_tool.translation() = p;
+    result = setup_.solve_ik_pose(T_root_tool, seed);
+  } else {
+    result = setup_.solve_ik(p, seed);
+  }
 
   Json out = Json::object();
   out["status"] = std::string(to_string(result.status));
   out["ok"] = result.ok();
   out["summary"] = ik_summary(result, units_);
-  out["message"] = result.message;
+  out["message"] = message_in_units(result.message, units_);
   out["target"] = length_vector_json(p, units_);
-  out["preferred"] = result.ok() && !result.solutions.empty() ? Json(0) : Json(nullptr);
-  Json solutions = Json::array();
-  for (const IkSolution& s : result.solutions) {
-    solutions.push_back({{"joints", joints_json(model, s.q, units_)},
-                         {"q", q_json(model, s.q, units_)},
-                         {"valid", s.valid},
-                         {"position_error", json_number(units_.length_from_si(s.position_error))}});
+  out["orientation"] = R_root_tool ? "pose" : "position only";
+  if (R_root_tool) {
+    const Eigen::Quaterniond q = quaternion_from_rotation(*R_root_tool);
+    const Eigen::Vector3d rpy = rpy_from_rotation(*R_root_tool);
+    out["target_quaternion"] = Json::array({json_number(q.x()), json_number(q.y()),
+                                            json_number(q.z()), json_number(q.w())});
+    out["target_rpy"] = Json::array({json_number(units_.angle_from_si(rpy.x())),
+                                     json_number(units_.angle_from_si(rpy.y())),
+                                     json_number(units_.angle_from_si(rpy.z()))});
   }
+  const auto solution_json = [&](const IkSolution& s) {
+    return Json{{"joints", joints_json(model, s.q, units_)},
+                {"q", q_json(model, s.q, units_)},
+                {"valid", s.valid},
+                {"position_error", json_number(units_.length_from_si(s.position_error))},
+                {"orientation_error", json_number(units_.angle_from_si(s.orientation_error))}};
+  };
+  // An unreachable or unconverged target has no solution: what the solver returns then is the
+  // closest approach it found, apart from the solutions (it does not reach the target).
+  const bool failed = result.status == IkStatus::unreachable || result.status == IkStatus::not_converged;
+  Json solutions = Json::array();
+  if (!failed) {
+    for (const IkSolution& s : result.solutions) solutions.push_back(solution_json(s));
+  }
+  out["preferred"] = result.ok() && !result.solutions.empty() ? Json(0) : Json(nullptr);
   out["solutions"] = std::move(solutions);
+  out["closest_approach"] =
+      failed && !result.solutions.empty() ? solution_json(result.solutions.front()) : Json(nullptr);
   out["distance_outside"] = json_number(units_.length_from_si(result.distance_outside));
   out["frame"] = frame_name(model, setup_.tool_frame);
   out["relative_to"] = frame_name(model, 0);

@@ -10,6 +10,7 @@
 #include "output.hpp"
 #include "robot_options.hpp"
 #include "units.hpp"
+#include "viewer_meshes.hpp"
 
 namespace armkin::cli {
 
@@ -35,17 +36,21 @@ using ApiQuery = std::map<std::string, std::string>;
 /// not meant to run concurrently (the IK solver may keep scratch), so the server serialises them.
 class ViewerApi {
  public:
-  /// Serves `setup` (model, tool frame, IK solver), reading and writing values in `units`.
-  ViewerApi(RobotSetup setup, Units units);
+  /// Serves `setup` (model, tool frame, IK solver), reading and writing values in `units`, with
+  /// the robot's URDF visuals (none for built-in and DH models).
+  ViewerApi(RobotSetup setup, Units units, ViewerVisuals visuals = {});
 
   /// GET /api/model: name, units, joints (limits, slider ranges, home value), frames, IK solver,
-  /// reach (largest distance of a frame origin from the root, length units).
+  /// reach (largest distance of a frame origin from the root, length units), the URDF visuals
+  /// (shape, frame, origin, size, colour, mesh URL) and a warning per mesh not found.
   ApiResponse model() const;
   /// POST /api/fk, body {"q": [one value per joint]}: the tool pose (as `armkin fk --json`), every
   /// frame's pose in the root frame, and every moving joint's anchor point and axis.
   ApiResponse fk(std::string_view body) const;
-  /// POST /api/ik, body {"target": [x, y, z], "seed": [q...] (optional)}: status, a sentence
-  /// saying what happened, every solution (valid ones first) and the preferred one's index.
+  /// POST /api/ik, body {"target": [x, y, z], "quaternion": [qx, qy, qz, qw] or "rpy": [r, p, y]
+  /// (optional: without them the target is a position only), "seed": [q...] (optional)}: status,
+  /// a sentence saying what happened, every solution (valid ones first), the preferred one's
+  /// index, and for an unreachable or unconverged target the closest approach instead.
   ApiResponse ik(std::string_view body) const;
   /// GET /api/workspace?samples=N&seed=S: tool positions at N configurations drawn uniformly
   /// within the joint limits (seeded; the same query gives the same points).
@@ -60,6 +65,8 @@ class ViewerApi {
   const RobotSetup& setup() const { return setup_; }
   /// The units of every value in requests and responses.
   const Units& units() const { return units_; }
+  /// The robot's visuals and the mesh files served.
+  const ViewerVisuals& visuals() const { return visuals_; }
 
  private:
   // The handlers proper: they throw Error for a bad request; the public ones turn that into 400.
@@ -67,9 +74,11 @@ class ViewerApi {
   Json fk_json(std::string_view body) const;
   Json ik_json(std::string_view body) const;
   Json workspace_json(const ApiQuery& query) const;
+  Json visuals_json() const;
 
   RobotSetup setup_;
   Units units_;
+  ViewerVisuals visuals_;
   double reach_m_ = 0.0;  ///< largest distance of a frame origin from the root over samples, m
 };
 

@@ -8,9 +8,13 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <sstream>
 #include <thread>
 
 #include "api.hpp"
@@ -39,6 +43,7 @@ struct ServeOptions {
   std::string host = "127.0.0.1";
   int port = 8080;
   std::string assets;
+  std::vector<std::string> package_path;  ///< --package-path folders, searched before ROS_PACKAGE_PATH
   bool log = false;
 };
 
@@ -88,6 +93,25 @@ class BlockedStopSignals {
   sigset_t old_{};
 };
 
+/// The URDF visuals of the served robot and their meshes; none for a built-in or DH model.
+ViewerVisuals load_visuals(const ServeOptions& o, const Model& model) {
+  if (o.robot.urdf.empty()) return {};
+  const char* ros = std::getenv("ROS_PACKAGE_PATH");
+  ViewerVisuals visuals = load_viewer_visuals(
+      o.robot.urdf, model, mesh_search_path(o.package_path, ros ? ros : "", o.robot.urdf));
+  for (const std::string& w : visuals.warnings) warn(w);
+  return visuals;
+}
+
+/// The content of a mesh file, read when asked for (it may be large); empty if it is gone.
+std::optional<std::string> read_mesh(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
 httplib::Server::Handler make_handler(const ViewerApi& api, std::mutex& api_mutex,
                                       const ViewerAssets& assets) {
   return [&api, &api_mutex, &assets](const httplib::Request& req, httplib::Response& res) {
@@ -111,6 +135,18 @@ httplib::Server::Handler make_handler(const ViewerApi& api, std::mutex& api_mute
                       "text/plain; charset=utf-8");
       return;
     }
+    if (req.path.rfind("/mesh/", 0) == 0) {  // only the URLs of the mesh table, matched whole
+      const fs::path* file = api.visuals().find(req.path);
+      const std::optional<std::string> content = file ? read_mesh(*file) : std::nullopt;
+      if (!content) {
+        res.status = 404;
+        res.set_content("not found: no such mesh of this robot\n", "text/plain; charset=utf-8");
+        return;
+      }
+      res.set_header("Cache-Control", "no-cache");
+      res.set_content(*content, "application/octet-stream");
+      return;
+    }
     const Asset* asset = assets.find(req.path);
     if (asset == nullptr) {
       res.status = 404;
@@ -127,7 +163,8 @@ int run_serve(const ServeOptions& o) {
   const Units units = o.units.resolve();
   RobotSetup setup = make_robot_setup(o.robot, units);
   const ViewerAssets assets = ViewerAssets::load(find_assets(o));
-  const ViewerApi api(std::move(setup), units);
+  ViewerVisuals visuals = load_visuals(o, setup.model);
+  const ViewerApi api(std::move(setup), units, std::move(visuals));
   std::mutex api_mutex;
   if (!is_loopback(o.host)) {
     warn(fmt::format("serving on {}: anyone who can reach this machine on that address can use "
@@ -230,6 +267,10 @@ Subcommand add_serve_command(CLI::App& parent) {
       ->type_name("PORT");
   app->add_option("--assets", o->assets,
                   "folder of the built viewer page (default: viewer/ next to the armkin binary)")
+      ->type_name("DIR");
+  app->add_option("--package-path", o->package_path,
+                  "folder to look up package://NAME/... meshes in (NAME/... below it); repeatable, "
+                  "searched before ROS_PACKAGE_PATH and the URDF's meshes/ folder")
       ->type_name("DIR");
   app->add_flag("--log", o->log, "print one line per request on stderr");
   add_unit_options(*app, o->units);

@@ -12,6 +12,7 @@
 #include "armkin/kinematics.hpp"
 #include "armkin/pose.hpp"
 #include "output.hpp"
+#include "skeleton.hpp"
 
 namespace armkin::cli {
 
@@ -162,13 +163,6 @@ const char* axis_color(int axis) {
   return colors[axis];
 }
 
-/// One straight piece of the robot between two points (m, root frame).
-struct Segment {
-  Vector3d from, to;
-  bool rod = false;  ///< the moving part of a prismatic joint
-  std::string name;
-};
-
 }  // namespace
 
 std::string_view to_string(SvgView view) {
@@ -202,27 +196,12 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
   forward_kinematics(model, data, q);
   const auto origin = [&](int f) { return Vector3d(data.T_root_frame[static_cast<size_t>(f)].translation()); };
 
-  // The robot as segments and joint anchors, in the root frame.
-  std::vector<Segment> segments;
-  struct JointMark {
-    Vector3d anchor, axis;
-    const Joint* joint;
-  };
-  std::vector<JointMark> marks;
+  // The robot as segments and joint anchors, in the root frame (the viewer draws the same).
+  const Skeleton skeleton = skeleton_at(model, data);
   std::vector<Vector3d> points;
   for (const Joint& joint : model.joints()) {
-    const Eigen::Isometry3d T_root_joint =
-        data.T_root_frame[static_cast<size_t>(joint.parent_frame)] * joint.origin;
-    const Vector3d anchor = T_root_joint.translation();
-    const Vector3d from = origin(joint.parent_frame);
-    const Vector3d child = origin(joint.child_frame);
-    if ((anchor - from).norm() > 1e-9) segments.push_back({from, anchor, false, joint.name});
-    if (joint.type == JointType::prismatic && (child - anchor).norm() > 1e-9) {
-      segments.push_back({anchor, child, true, joint.name});
-    }
-    if (joint.moves()) marks.push_back({anchor, T_root_joint.linear() * joint.axis, &joint});
-    points.push_back(anchor);
-    points.push_back(child);
+    points.push_back((data.T_root_frame[static_cast<size_t>(joint.parent_frame)] * joint.origin).translation());
+    points.push_back(origin(joint.child_frame));
   }
   points.push_back(origin(0));
   double extent = 0.0;
@@ -291,10 +270,12 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
   out += "</g>\n";
 
   std::vector<Item> items;
-  for (const Segment& s : segments) {
+  for (const SkeletonSegment& s : skeleton.segments) {
+    if ((s.to - s.from).norm() <= kSkeletonMinLinkLength) continue;  // a rod drawn in
     const Vector2d a = proj.px(s.from), b = proj.px(s.to);
     const double depth = (proj.depth(s.from) + proj.depth(s.to)) / 2;
-    std::string svg = fmt::format("<g class=\"link\" data-joint=\"{}\">", escape(s.name));
+    std::string svg = fmt::format("<g class=\"link\" data-joint=\"{}\">",
+                                  escape(model.joints()[static_cast<size_t>(s.joint)].name));
     if (s.rod) {
       svg += line(a, b, "stroke=\"#7a5a1e\" stroke-width=\"8\" stroke-linecap=\"round\"");
       svg += line(a, b, "stroke=\"#e0a43a\" stroke-width=\"5\" stroke-linecap=\"round\"");
@@ -304,18 +285,19 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
     }
     items.push_back({depth, svg + "</g>"});
   }
-  for (const JointMark& m : marks) {
+  for (const SkeletonJoint& m : skeleton.joints) {
+    const Joint* joint = &model.joints()[static_cast<size_t>(m.joint)];
     const Vector2d c = proj.px(m.anchor);
     Vector2d dir = proj.raw(m.axis);
     const double shown = dir.norm();  // how much of the axis lies in the picture plane
     dir = shown > 1e-6 ? Vector2d(dir / shown) : Vector2d(1, 0);
-    std::string svg = fmt::format("<g class=\"joint\" data-joint=\"{}\">", escape(m.joint->name));
+    std::string svg = fmt::format("<g class=\"joint\" data-joint=\"{}\">", escape(joint->name));
     if (shown > 0.05) {
       const double half = 0.09 * extent * proj.px_per_m * shown;
       svg += line(c - half * dir, c + half * dir,
                   "stroke=\"#555555\" stroke-width=\"1.2\" stroke-dasharray=\"5 3\"");
     }
-    if (m.joint->type == JointType::prismatic) {
+    if (joint->type == JointType::prismatic) {
       const double angle = std::atan2(dir.y(), dir.x()) * 180.0 / std::numbers::pi;
       svg += fmt::format(
           "<rect x=\"-14\" y=\"-9\" width=\"28\" height=\"18\" rx=\"2\" fill=\"#f4efe4\" "
@@ -379,7 +361,7 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
     // The tool first, then joints, then frames; things drawn at the same spot share a label.
     LabelPlacer placer(W, H);
     placer.reserve(tool_px, 9);
-    for (const JointMark& m : marks) placer.reserve(proj.px(m.anchor), 9);
+    for (const SkeletonJoint& m : skeleton.joints) placer.reserve(proj.px(m.anchor), 9);
     const std::string tool_text =
         fmt::format("{} ({}, {}, {}) {}", model.frames()[static_cast<size_t>(tool_frame)].name,
                     fixed(units.length_from_si(p_tool.x()), ld), fixed(units.length_from_si(p_tool.y()), ld),
@@ -390,7 +372,9 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
     for (int f : shown_frames) {
       if (f != tool_frame) frame_spots.push_back({proj.px(origin(f)), model.frames()[static_cast<size_t>(f)].name});
     }
-    for (const JointMark& m : marks) joint_spots.push_back({proj.px(m.anchor), m.joint->name});
+    for (const SkeletonJoint& m : skeleton.joints) {
+      joint_spots.push_back({proj.px(m.anchor), model.joints()[static_cast<size_t>(m.joint)].name});
+    }
     for (const auto& [at, names] : group_spots(joint_spots)) {
       out += placer.place(at, names, {0, 2}, "class=\"joint-label\" font-weight=\"bold\"") + "\n";
     }

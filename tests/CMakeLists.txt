@@ -32,7 +32,13 @@ if(ARMKIN_NODE)
   add_test(NAME viewer.browser
            COMMAND ${ARMKIN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer.test.mjs
                    $<TARGET_FILE:armkin_cli> ${CMAKE_BINARY_DIR}/viewer-screenshot.png)
+  # Every built-in, DH files and URDFs (visuals, meshes), full-pose IK: tests/browser/models.test.mjs.
+  add_test(NAME viewer.browser.models
+           COMMAND ${ARMKIN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/models.test.mjs
+                   $<TARGET_FILE:armkin_cli>)
 else()
   add_test(NAME viewer.browser COMMAND sh -c "echo 'SKIP: node not found (Debian: nodejs)'; exit 77")
+  add_test(NAME viewer.browser.models COMMAND sh -c "echo 'SKIP: node not found (Debian: nodejs)'; exit 77")
 endif()
 set_tests_properties(viewer.browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
+set_tests_properties(viewer.browser.models PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

@@ -12,7 +12,9 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <numbers>
+#include <regex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -23,6 +25,7 @@
 #include "armkin/ik/random.hpp"
 #include "armkin/robots/rrp.hpp"
 #include "robot_options.hpp"
+#include "robot_catalog.hpp"
 
 // Last: httplib.h pulls in <resolv.h>, whose macro _res breaks Eigen headers parsed after it.
 #include <httplib.h>
@@ -219,6 +222,102 @@ TEST(ViewerApi, IkWithoutASolverIs501) {
   }
   // A malformed request is a 400 whether or not a solver exists.
   expect_error(api.ik("{"), 400);
+}
+
+/// The API over a URDF chain of data/robots.
+ViewerApi make_urdf_api(const std::string& file, const std::string& tip, Units units = {}) {
+  RobotOptions options;
+  options.urdf = std::string(ARMKIN_SOURCE_DIR) + "/data/robots/" + file;
+  options.tip = tip;
+  return ViewerApi(make_robot_setup(options, units), units);
+}
+
+TEST(ViewerApi, IkSolvesAFullPoseGivenAsAQuaternionOrRpy) {
+  for (const Units units : {Units{}, Units{LengthUnit::m, AngleUnit::rad}}) {
+    const ViewerApi api = make_urdf_api("ur5.urdf", "tool0", units);
+    const double deg = units.angle == AngleUnit::deg ? 1.0 : kDeg;
+    const json q = {10 * deg, -40 * deg, 60 * deg, -30 * deg, 90 * deg, 20 * deg};
+    const json goal = body_of(api.fk(json{{"q", q}}.dump()));
+    for (const char* key : {"quaternion", "rpy"}) {
+      const json request = {{"target", goal["position"]}, {key, goal[key]}};
+      const json ik = body_of(api.ik(request.dump()));
+      ASSERT_EQ(ik["status"], "solved") << key << ": " << ik.dump();
+      EXPECT_EQ(ik["orientation"], "pose");
+      const json reached = body_of(api.fk(json{{"q", ik["solutions"][0]["q"]}}.dump()));
+      const double tol = units.length == LengthUnit::mm ? 1e-4 : 1e-7;
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_NEAR(reached["position"][i].get<double>(), goal["position"][i].get<double>(), tol) << key;
+        for (int j = 0; j < 3; ++j) {
+          EXPECT_NEAR(reached["rotation"][i][j].get<double>(), goal["rotation"][i][j].get<double>(), 1e-6) << key;
+        }
+      }
+      for (int i = 0; i < 4; ++i) {
+        EXPECT_NEAR(ik["target_quaternion"][i].get<double>(), goal["quaternion"][i].get<double>(), 1e-9) << key;
+      }
+      EXPECT_NEAR(ik["target_rpy"][2].get<double>(), goal["rpy"][2].get<double>(), 1e-9) << key;
+    }
+    // Without an orientation the target is a position only, and the answer says so.
+    const json position = body_of(api.ik(json{{"target", goal["position"]}}.dump()));
+    EXPECT_EQ(position["orientation"], "position only");
+    EXPECT_FALSE(position.contains("target_quaternion"));
+  }
+  const ViewerApi api = make_urdf_api("ur5.urdf", "tool0");
+  EXPECT_CONTAINS(expect_error(api.ik(R"({"target": [400, 0, 300], "quaternion": [0, 0, 0, 0]})"), 400), "non-zero");
+  EXPECT_CONTAINS(expect_error(api.ik(R"({"target": [400, 0, 300], "quaternion": [0, 0, 1]})"), 400), "quaternion");
+  EXPECT_CONTAINS(expect_error(api.ik(R"({"target": [400, 0, 300], "quaternion": [0, 0, 0, 1], "rpy": [0, 0, 0]})"), 400),
+                  "not both");
+  EXPECT_CONTAINS(expect_error(api.ik(R"({"target": [400, 0, 300], "rpy": [0, "a", 0]})"), 400), "pitch [deg]");
+  // The RRP arm takes a pose too: its reachable orientations are solved.
+  const ViewerApi rrp = make_api();
+  const json pose = body_of(rrp.fk(R"({"q": [130, 10, 20]})"));
+  const json solved = body_of(rrp.ik(json{{"target", pose["position"]}, {"quaternion", pose["quaternion"]}}.dump()));
+  EXPECT_EQ(solved["status"], "solved") << solved.dump();
+}
+
+TEST(ViewerApi, AFailedSolveGivesItsClosestApproachApartInThePageUnits) {
+  const ViewerApi api = make_urdf_api("ur5.urdf", "tool0");
+  const json far = body_of(api.ik(R"({"target": [3000, 0, 0]})"));
+  EXPECT_EQ(far["status"], "unreachable");
+  EXPECT_TRUE(far["solutions"].empty());
+  EXPECT_TRUE(far["preferred"].is_null());
+  ASSERT_TRUE(far["closest_approach"].is_object()) << far.dump();
+  EXPECT_GT(far["closest_approach"]["position_error"].get<double>(), 1000.0);
+  const std::string message = far["message"];
+  EXPECT_CONTAINS(message, " mm");
+  EXPECT_FALSE(std::regex_search(message, std::regex(R"(\d m\b)"))) << message;
+  EXPECT_CONTAINS(far["summary"].get<std::string>(), "mm outside");
+  // In metres, the RRP arm's message (in mm from the solver) is in metres too.
+  const ViewerApi si(make_robot_setup({}, Units{LengthUnit::m, AngleUnit::rad}), Units{LengthUnit::m, AngleUnit::rad});
+  const std::string rrp_message = body_of(si.ik(R"({"target": [2, 0, 0]})"))["message"];
+  EXPECT_FALSE(std::regex_search(rrp_message, std::regex(R"(\d mm\b)"))) << rrp_message;
+  EXPECT_CONTAINS(rrp_message, " m");
+  // A solved target has no closest approach.
+  EXPECT_TRUE(body_of(make_api().ik(R"({"target": [68.4, 12.0, 703.9]})"))["closest_approach"].is_null());
+}
+
+TEST(ViewerApi, FkDescribesTheSkeletonRenderDraws) {
+  // puma560.dh: the DH offsets ride on fixed joints; each is a link of the skeleton.
+  RobotOptions options;
+  options.dh = std::string(ARMKIN_SOURCE_DIR) + "/data/robots/puma560.dh";
+  const ViewerApi api(make_robot_setup(options, Units{}), Units{});
+  const json fk = body_of(api.fk(R"({"q": [0, 0, 0, 0, 0, 0]})"));
+  const json& segments = fk["skeleton"]["segments"];
+  ASSERT_FALSE(segments.empty());
+  // More links than moving joints: the fixed joints' offsets are drawn too.
+  EXPECT_GT(segments.size(), fk["joint_axes"].size());
+  for (const json& s : segments) {
+    EXPECT_EQ(s["from"].size(), 3u);
+    EXPECT_TRUE(s["kind"] == "link" || s["kind"] == "rod");
+  }
+  // Every segment starts at its parent frame's origin or where the previous piece ended.
+  std::map<std::string, std::vector<double>> origin;
+  for (const json& f : fk["frames"]) origin[f["name"]] = f["position"].get<std::vector<double>>();
+  for (const json& s : segments) {
+    if (s["kind"] != "link") continue;
+    const auto from = s["from"].get<std::vector<double>>();
+    const auto& parent = origin[s["parent"]];
+    EXPECT_NEAR(std::hypot(from[0] - parent[0], from[1] - parent[1], from[2] - parent[2]), 0.0, 1e-9);
+  }
 }
 
 TEST(ViewerApi, WorkspacePointsLieInTheWorkspaceAndRepeatWithTheSeed) {
@@ -447,6 +546,56 @@ TEST(ServeHttp, ModelOptionsApplyAndBadOnesExit2) {
   EXPECT_EQ(WEXITSTATUS(status), 2);
   const std::string no_assets = std::string("'") + ARMKIN_CLI + "' serve --port 0 --assets /nonexistent >/dev/null 2>&1";
   EXPECT_EQ(WEXITSTATUS(std::system(no_assets.c_str())), 2);
+}
+
+TEST(ServeHttp, ServesTheMeshesOfTheUrdfAndNoOtherFile) {
+  const std::string ur5 = std::string(ARMKIN_SOURCE_DIR) + "/data/robots/ur5.urdf";
+  ServeProcess server({"--urdf", ur5, "--tip", "tool0"});
+  ASSERT_GT(server.port(), 0) << server.stderr_text();
+  httplib::Client client("127.0.0.1", server.port());
+  client.set_read_timeout(10, 0);
+  auto model = client.Get("/api/model");
+  ASSERT_TRUE(model);
+  const json visuals = json::parse(model->body)["visuals"];
+  ASSERT_EQ(visuals.size(), 7u);
+  EXPECT_TRUE(json::parse(model->body)["visual_warnings"].empty());
+  const std::string meshes = std::string(ARMKIN_SOURCE_DIR) + "/data/robots/meshes/";
+  for (const json& v : visuals) {
+    ASSERT_TRUE(v["url"].is_string()) << v.dump();
+    auto mesh = client.Get("/" + v["url"].get<std::string>());
+    ASSERT_TRUE(mesh);
+    EXPECT_EQ(mesh->status, 200) << v["url"];
+    std::string file = v["mesh"].get<std::string>();
+    file = meshes + file.substr(std::string("package://").size());
+    std::ifstream in(file, std::ios::binary);
+    EXPECT_EQ(mesh->body, std::string(std::istreambuf_iterator<char>(in), {})) << file;
+  }
+  // Only the URLs of the mesh table, matched whole: no path reaches any other file.
+  const std::string first = "/" + visuals[0]["url"].get<std::string>();
+  for (const std::string path :
+       {std::string("/mesh/0/../../../CMakeLists.txt"), std::string("/mesh/%2e%2e/%2e%2e/CMakeLists.txt"),
+        std::string("/mesh/0/..%2f..%2fur5.urdf"), std::string("/mesh/99/base.dae"), std::string("/mesh/0/"),
+        std::string("/mesh/"), first + "/../../api/model", first + "x", std::string("/mesh/0/ur5.urdf"),
+        std::string("/mesh//etc/passwd"), std::string("/mesh/-1/base.dae")}) {
+    httplib::Client raw("127.0.0.1", server.port());
+    auto r = raw.Get(path);
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, 404) << path;
+    EXPECT_EQ(r->body.find("<robot"), std::string::npos) << path;
+  }
+  auto post = client.Post(first, "x", "text/plain");
+  ASSERT_TRUE(post);
+  EXPECT_EQ(post->status, 405);
+  EXPECT_EQ(server.stop(SIGTERM), 0) << server.stderr_text();
+
+  // A mesh that is not found: one warning naming it; the server runs.
+  ServeProcess scara({"--urdf", std::string(ARMKIN_SOURCE_DIR) + "/data/robots/scara_dtu.urdf"});
+  ASSERT_GT(scara.port(), 0) << scara.stderr_text();
+  EXPECT_EQ(scara.stop(SIGTERM), 0);
+  const std::string err = scara.stderr_text();
+  size_t count = 0;
+  for (size_t at = err.find("meshs/base.dae' of link"); at != std::string::npos; at = err.find("meshs/base.dae' of link", at + 1)) ++count;
+  EXPECT_EQ(count, 1u) << err;
 }
 
 }  // namespace

@@ -15,7 +15,8 @@ foreach(relative IN LISTS page_files)
   file(COPY_FILE "${SRC}/web/${relative}" "${OUT}/${relative}" ONLY_IF_DIFFERENT)
 endforeach()
 
-# three.js: the module build and the addons the page imports (see the import map in index.html).
+# three.js: the module build and the addons the page imports (see the import map in index.html):
+# controls, labels, and the STL, OBJ and COLLADA loaders for URDF meshes.
 set(three "${SRC}/node_modules/three")
 set(vendor
   "build/three.module.js=three.module.js"
@@ -23,6 +24,12 @@ set(vendor
   "examples/jsm/controls/OrbitControls.js=addons/controls/OrbitControls.js"
   "examples/jsm/controls/TransformControls.js=addons/controls/TransformControls.js"
   "examples/jsm/renderers/CSS2DRenderer.js=addons/renderers/CSS2DRenderer.js"
+  "examples/jsm/loaders/STLLoader.js=addons/loaders/STLLoader.js"
+  "examples/jsm/loaders/OBJLoader.js=addons/loaders/OBJLoader.js"
+  "examples/jsm/loaders/ColladaLoader.js=addons/loaders/ColladaLoader.js"
+  "examples/jsm/loaders/collada/ColladaParser.js=addons/loaders/collada/ColladaParser.js"
+  "examples/jsm/loaders/collada/ColladaComposer.js=addons/loaders/collada/ColladaComposer.js"
+  "examples/jsm/loaders/TGALoader.js=addons/loaders/TGALoader.js"
   "LICENSE=LICENSE")
 if(NOT EXISTS "${three}/package.json")
   message(WARNING "viewer: three.js is not installed (no ${three}); run viewer/setup.sh "

@@ -13,14 +13,6 @@ namespace armkin {
 
 namespace {
 
-Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  const Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
-  T.linear() = q.normalized().toRotationMatrix();
-  T.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  return T;
-}
-
 JointType to_joint_type(const urdf::Joint& joint, const std::string& source,
                         const ChainSelection& chain) {
   switch (joint.type) {
@@ -126,7 +118,7 @@ Model build_chain(const urdf::ModelInterface& urdf, const UrdfTree& tree,
     const Eigen::Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
     with_source(source, [&] {
       builder.add_joint(joint->name, type, joint->parent_link_name, joint->child_link_name,
-                        to_isometry(joint->parent_to_joint_origin_transform), axis, lower, upper);
+                        detail::to_isometry(joint->parent_to_joint_origin_transform), axis, lower, upper);
     });
   }
   apply_mimics(urdf, path, source, builder, notes);

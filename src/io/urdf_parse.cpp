@@ -36,6 +36,14 @@ std::mutex& console_mutex() {
 
 }  // namespace
 
+Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
+  T.linear() = q.normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  return T;
+}
+
 std::string urdf_joint_type_name(int type) {
   switch (type) {
     case urdf::Joint::REVOLUTE:

@@ -4,6 +4,7 @@
 #include <urdf_model/model.h>
 #include <urdf_world/types.h>
 
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,9 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::stri
 
 /// The link tree of a parsed model, depth-first from its root.
 UrdfTree make_urdf_tree(const urdf::ModelInterface& model, const std::string& source);
+
+/// A urdfdom pose (m, quaternion) as an isometry.
+Eigen::Isometry3d to_isometry(const urdf::Pose& pose);
 
 /// The URDF name of a joint type ("revolute", "planar", ...).
 std::string urdf_joint_type_name(int type);

@@ -4,36 +4,25 @@
 //   node tests/browser/viewer.test.mjs path/to/armkin [screenshot.png]
 // Exit 0 pass, 1 fail, 77 skip (no Chromium: Debian's chromium package, or $ARMKIN_CHROMIUM).
 // Needs playwright-core from viewer/node_modules (viewer/setup.sh runs npm ci there).
-import { execFileSync, spawn } from 'node:child_process';
+import { execFileSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
-import { fileURLToPath, pathToFileURL } from 'node:url';
 import { inflateSync } from 'node:zlib';
+import { check, chromiumOrExit, failureCount, launch, startServer } from './common.mjs';
 
-const SKIP = 77;
-const here = path.dirname(fileURLToPath(import.meta.url));
-const repo = path.resolve(here, '..', '..');
 const armkin = process.argv[2];
 const work = mkdtempSync(path.join(tmpdir(), 'armkin-browser-'));
 const screenshotPath = process.argv[3] || path.join(work, 'viewer.png');
-const chromiumPath = process.env.ARMKIN_CHROMIUM || '/usr/bin/chromium';
 
 let server = null;
 let browser = null;
-let failures = 0;
 
 async function finish(code) {
   if (browser) await browser.close().catch(() => {});
   if (server && server.exitCode === null) server.kill('SIGKILL');
   rmSync(work, { recursive: true, force: true });
   process.exit(code);
-}
-
-function check(ok, what, detail = '') {
-  console.log(`${ok ? 'ok' : 'not ok'} - ${what}${ok || !detail ? '' : `\n    ${detail}`}`);
-  if (!ok) failures += 1;
-  return ok;
 }
 
 async function fail(what) {
@@ -44,16 +33,7 @@ async function fail(what) {
 const watchdog = setTimeout(() => { fail('the test took longer than 150 s'); }, 150_000);
 
 if (!armkin || !existsSync(armkin)) await fail(`usage: viewer.test.mjs ARMKIN_BINARY (got '${armkin}')`);
-if (!existsSync(chromiumPath)) {
-  console.log(`SKIP: no Chromium at ${chromiumPath} (install Debian's chromium, or set ARMKIN_CHROMIUM)`);
-  process.exit(SKIP);
-}
-let chromium;
-try {
-  ({ chromium } = await import(pathToFileURL(path.join(repo, 'viewer', 'node_modules', 'playwright-core', 'index.mjs'))));
-} catch (e) {
-  await fail(`playwright-core is missing: run viewer/setup.sh (npm ci in viewer/) first (${e.message})`);
-}
+const chromium = await chromiumOrExit();
 
 /** `armkin ARGS --json` parsed (ik exits 1 for no solution: its JSON still counts). */
 function armkinJson(...args) {
@@ -106,25 +86,20 @@ function decodePng(buffer) {
 }
 
 // --- the server -----------------------------------------------------------------------------
-server = spawn(armkin, ['serve', '--port', '0'], { stdio: ['ignore', 'pipe', 'pipe'] });
-let serverErr = '';
-server.stderr.on('data', (d) => { serverErr += d; });
-const url = await new Promise((resolve) => {
-  let out = '';
-  server.stdout.on('data', (d) => {
-    out += d;
-    if (out.includes('\n')) resolve(out.split('\n')[0].trim());
-  });
-  server.on('exit', () => resolve(''));
-});
-if (!/^http:\/\/127\.0\.0\.1:\d+\/$/.test(url)) await fail(`armkin serve printed '${url}' first; stderr: ${serverErr}`);
+let started;
+try {
+  started = await startServer(armkin, []);
+} catch (e) {
+  await fail(e.message);
+}
+server = started.proc;
+const url = started.url;
+const serverErr = () => started.stderr();
+if (!/^http:\/\/127\.0\.0\.1:\d+\/$/.test(url)) await fail(`armkin serve printed '${url}' first; stderr: ${serverErr()}`);
 check(true, `armkin serve listens at ${url}`);
 
 // --- the page -------------------------------------------------------------------------------
-browser = await chromium.launch({
-  executablePath: chromiumPath,
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking'],
-});
+browser = await launch(chromium);
 const context = await browser.newContext({ viewport: { width: 1400, height: 860 }, acceptDownloads: true });
 const page = await context.newPage();
 const pageErrors = [];
@@ -261,9 +236,10 @@ async function solve(x, y, z) {
 check(pageErrors.length === 0, 'no errors in the page', pageErrors.join('; '));
 await browser.close();
 browser = null;
-server.kill('SIGTERM');
-const code = await new Promise((resolve) => server.on('exit', (c) => resolve(c)));
-check(code === 0 && /stopped \(SIGTERM\)/.test(serverErr), 'armkin serve stops cleanly on SIGTERM', serverErr);
+server.removeAllListeners('exit');
+const code = await new Promise((resolve) => { server.on('exit', (c) => resolve(c)); server.kill('SIGTERM'); });
+check(code === 0 && /stopped \(SIGTERM\)/.test(serverErr()), 'armkin serve stops cleanly on SIGTERM', serverErr());
 clearTimeout(watchdog);
+const failures = failureCount();
 console.log(failures === 0 ? 'viewer browser test: all checks passed' : `viewer browser test: ${failures} check(s) failed`);
 await finish(failures === 0 ? 0 : 1);

@@ -37,8 +37,9 @@ export const getModel = () => call('GET', 'api/model');
 /** POST /api/fk: poses of every frame for joint values q (display units). */
 export const postFk = (q) => call('POST', 'api/fk', { q });
 
-/** POST /api/ik: every solution for a tool position; seed (optional) orders them. */
-export const postIk = (target, seed) => call('POST', 'api/ik', seed ? { target, seed } : { target });
+/** POST /api/ik: every solution for a target {target: [x, y, z], quaternion: [x, y, z, w] or
+ *  rpy: [r, p, y] (both optional: position only)}; seed (optional) orders them. */
+export const postIk = (request, seed) => call('POST', 'api/ik', seed ? { ...request, seed } : request);
 
 /** GET /api/workspace: tool positions at `samples` random configurations within limits. */
 export const getWorkspace = (samples) => call('GET', `api/workspace?samples=${samples}`);

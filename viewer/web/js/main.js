@@ -31,6 +31,7 @@ async function start() {
   $('model-description').textContent = model.description;
   $('model-units').textContent = `lengths in ${model.units.length}, angles in ${model.units.angle}`;
   $('ik-unit').textContent = model.units.length;
+  $('ik-angle-unit').textContent = model.units.angle;
   $('ik-solver').textContent = model.ik.available ? model.ik.solver : 'no solver for this model';
 
   let q = model.joints.map((j) => j.home);
@@ -69,15 +70,49 @@ async function start() {
   });
   const readout = new PoseReadout(model);
   const records = new RecordTable(model);
-  const ikPanel = new IkPanel(model, (k) => {
-    q = [...ik.solutions[k].q];
+  const ikPanel = new IkPanel(model, (solution) => {
+    q = [...solution.q];
     joints.set(q);
-    ikPanel.mark(k);
+    ikPanel.mark(ik ? ik.solutions.indexOf(solution) : -1);
     refresh();
   });
 
-  // IK: from the typed target, or from dragging the target in the view.
+  // IK: from the typed target, or from dragging the target in the view. Arms of 6 joints or
+  // more get full-pose targets unless "position only" is ticked.
   const targetInputs = ['ik-x', 'ik-y', 'ik-z'].map($);
+  const angleInputs = ['ik-roll', 'ik-pitch', 'ik-yaw'].map($);
+  // Boxes wide enough for the longest value: sign, the digits of twice the reach (lengths) or of
+  // 180 (angles), the point, the decimals, and room for the caret.
+  const digits = (x) => String(Math.floor(Math.abs(x))).length;
+  const lengthChars = 1 + digits(model.reach * 2) + 1 + model.decimals.length + 0.5;
+  const angleChars = 1 + digits(model.units.angle === 'deg' ? 180 : 3.2) + 1 + model.decimals.angle + 0.5;
+  targetInputs.forEach((input) => { input.style.width = `${lengthChars}ch`; });
+  angleInputs.forEach((input) => { input.style.width = `${angleChars}ch`; });
+  const positionOnly = $('ik-position-only');
+  positionOnly.checked = model.dof < 6;
+  const orientationShown = () => {
+    angleInputs.forEach((input) => { input.disabled = positionOnly.checked; });
+    scene?.setTargetOrientationShown(!positionOnly.checked);
+  };
+  positionOnly.addEventListener('change', orientationShown);
+  /** The request for the typed target, or null (with a message) when a box is not a number. */
+  function typedTarget() {
+    const target = targetInputs.map((input) => Number(input.value));
+    if (targetInputs.some((input) => input.value.trim() === '') || !target.every(Number.isFinite)) {
+      ikPanel.say('error', 'Type the target as three numbers x, y, z.');
+      return null;
+    }
+    if (positionOnly.checked) return { target };
+    const rpy = angleInputs.map((input) => Number(input.value || 0));
+    if (!rpy.every(Number.isFinite)) {
+      ikPanel.say('error', 'Type the orientation as three numbers roll, pitch, yaw (or tick "position only").');
+      return null;
+    }
+    return { target, rpy };
+  }
+  /** The request for a target dragged in the view. */
+  const draggedTarget = (pose) => (positionOnly.checked ? { target: pose.position }
+    : { target: pose.position, quaternion: pose.quaternion });
   let ikBusy = false;
   let ikAgain = null;
   async function solve(target) {
@@ -92,7 +127,10 @@ async function start() {
         const answer = await postIk(t, $('ik-seed').checked ? q : undefined);
         ik = answer;
         ikPanel.show(answer);
-        scene?.setTarget(answer.target, answer.status);
+        scene?.setTarget(answer.target, answer.target_quaternion || null, answer.status);
+        if (answer.target_rpy) {
+          angleInputs.forEach((input, i) => { input.value = fmt(answer.target_rpy[i], model.decimals.angle); });
+        }
         if (answer.preferred !== null) {
           q = [...answer.solutions[answer.preferred].q];
           joints.set(q);
@@ -110,30 +148,38 @@ async function start() {
   }
 
   scene = await createScene(model, {
-    onTargetMoved(p) {
-      targetInputs.forEach((input, i) => { input.value = fmt(p[i], model.decimals.length); });
-      solve(p);
+    onTargetMoved(pose) {
+      targetInputs.forEach((input, i) => { input.value = fmt(pose.position[i], model.decimals.length); });
+      solve(draggedTarget(pose));
     },
-    onTargetReleased(p) { solve(p); },
+    onTargetReleased(pose) { solve(draggedTarget(pose)); },
   });
+  orientationShown();
 
   $('ik-form').addEventListener('submit', (event) => {
     event.preventDefault();
-    const target = targetInputs.map((input) => Number(input.value));
-    if (targetInputs.some((input) => input.value.trim() === '') || !target.every(Number.isFinite)) {
-      ikPanel.say('error', 'Type the target as three numbers x, y, z.');
-      return;
-    }
-    solve(target);
+    const request = typedTarget();
+    if (request) solve(request);
   });
-  $('ik-from-tool').addEventListener('click', () => {
-    if (!lastFk) return;
+  // The target at the tool: position and orientation; the last answer no longer applies.
+  function targetAtTool() {
     targetInputs.forEach((input, i) => { input.value = fmt(lastFk.position[i], model.decimals.length); });
-    scene?.setTarget(lastFk.position, null);
-  });
+    angleInputs.forEach((input, i) => { input.value = fmt(lastFk.rpy[i], model.decimals.angle); });
+    scene?.setTarget(lastFk.position, lastFk.quaternion, null);
+    ik = null;
+    ikPanel.clear();
+  }
+  $('ik-from-tool').addEventListener('click', () => { if (lastFk) targetAtTool(); });
   $('ik-drag').addEventListener('change', (e) => {
-    if (e.target.checked && lastFk && !ik) scene?.setTarget(lastFk.position, null);
-    scene?.setDragEnabled(e.target.checked);
+    if (e.target.checked && lastFk && !ik) targetAtTool();
+    scene?.setDragEnabled(e.target.checked, $('ik-gizmo').value);
+  });
+  $('ik-gizmo').addEventListener('change', (e) => {
+    if (e.target.value === 'rotate' && positionOnly.checked) {
+      positionOnly.checked = false;  // rotating the target asks for its orientation
+      orientationShown();
+    }
+    scene?.setDragEnabled($('ik-drag').checked, e.target.value);
   });
   $('home').addEventListener('click', () => {
     q = model.joints.map((j) => j.home);
@@ -170,6 +216,7 @@ async function start() {
   scene?.setLabels($('show-labels').value);
   $('show-labels').addEventListener('change', (e) => scene?.setLabels(e.target.value));
   $('reset-camera').addEventListener('click', () => scene?.resetCamera());
+  scene?.visualsReady.then(() => scene.resetCamera());  // frame the meshes too, once loaded
   $('show-workspace').addEventListener('change', async (e) => {
     if (!e.target.checked) { scene?.showWorkspace(null); return; }
     try {
@@ -182,13 +229,30 @@ async function start() {
   });
   if (scene) {
     const L = model.units.length;
+    const cell = scene.cell / scene.toMetres;  // 1, 2 or 5 times a power of ten
     $('view-legend').innerHTML = `axes <span class="x">x</span> <span class="y">y</span> ` +
-      `<span class="z">z</span> · grid ${fmt(scene.cell / scene.toMetres, 0)} ${L} · drag to turn, ` +
-      'wheel to zoom, right-drag to pan';
+      `<span class="z">z</span> · grid ${fmt(cell, Math.max(0, -Math.floor(Math.log10(cell) + 1e-9)))} ${L} · ` +
+      'drag to turn, wheel to zoom, right-drag to pan';
   }
+  // What is drawn: the URDF's visuals (when it has any), the skeleton, or both.
+  const robotSelect = $('show-robot');
+  robotSelect.value = scene?.hasVisuals ? 'visuals' : 'skeleton';
+  robotSelect.disabled = !scene?.hasVisuals;
+  robotSelect.title = scene?.hasVisuals ? robotSelect.title : 'This model has no URDF visuals: the skeleton is drawn';
+  robotSelect.addEventListener('change', (e) => scene?.setMode(e.target.value));
+  scene?.visualsReady.then((problems) => {
+    if (problems.length === 0) return;
+    const box = $('view-warning');
+    box.hidden = false;
+    box.replaceChildren(...problems.map((p) => Object.assign(document.createElement('div'), { textContent: p })));
+  });
 
   joints.set(q);
   await refresh();
+  if (lastFk) {  // the IK boxes start at the tool pose
+    targetInputs.forEach((input, i) => { input.value = fmt(lastFk.position[i], model.decimals.length); });
+    angleInputs.forEach((input, i) => { input.value = fmt(lastFk.rpy[i], model.decimals.angle); });
+  }
   document.body.dataset.ready = 'true';
 }
 

@@ -99,13 +99,15 @@ export class PoseReadout {
   }
 }
 
-/** The IK answer: its status in words and every solution as a button. */
+/** The IK answer: its status in words, every solution as a button, and apart from them the
+ *  closest approach of a failed solve (which does not reach the target). */
 export class IkPanel {
   constructor(model, onPick) {
     this.model = model;
     this.onPick = onPick;
     this.message = document.getElementById('ik-message');
     this.list = document.getElementById('ik-solutions');
+    this.closest = document.getElementById('ik-closest');
   }
 
   /** Says `text` (and `detail`) with the look of `status`. */
@@ -116,19 +118,50 @@ export class IkPanel {
     this.message.classList.add('shown');
   }
 
+  /** Removes the message, the solutions and the closest approach (a new target is being set). */
+  clear() {
+    this.message.textContent = '';
+    delete this.message.dataset.status;
+    this.message.classList.remove('shown');
+    this.list.replaceChildren();
+    this.closest.replaceChildren();
+    this.closest.hidden = true;
+    this.buttons = [];
+  }
+
+  /** The joint values of a solution, each with its joint's decimals. */
+  jointsText(q) {
+    return this.model.joints.map((j, i) => `${j.name} ${fmt(q[i], j.decimals)}`).join(', ');
+  }
+
   show(answer) {
     const detail = answer.message && !answer.summary.includes(answer.message) ? answer.message : '';
     this.say(answer.status, answer.summary, detail);
     this.list.replaceChildren();
+    const pose = answer.orientation === 'pose';
+    const A = this.model.units.angle;
     this.buttons = answer.solutions.map((s, k) => {
-      const joints = this.model.joints.map((j, i) => `${j.name} ${fmt(s.q[i], 3)}`).join(', ');
+      const tags = [s.valid ? 'within limits' : 'outside limits'];
+      if (pose && s.orientation_error > 1e-9) tags.push(`${fmt(s.orientation_error, 3)} ${A} off`);
       const button = el('button', { type: 'button', class: s.valid ? 'valid' : 'invalid', 'data-solution': k },
-        el('span', { text: `#${k + 1}` }), el('span', { text: joints }),
-        el('span', { class: 'tag', text: s.valid ? 'within limits' : 'outside limits' }));
-      button.addEventListener('click', () => this.onPick(k));
+        el('span', { text: `#${k + 1}` }), el('span', { text: this.jointsText(s.q) }),
+        el('span', { class: 'tag', text: tags.join(', ') }));
+      button.addEventListener('click', () => this.onPick(answer.solutions[k]));
       this.list.append(el('li', {}, button));
       return button;
     });
+    this.closest.replaceChildren();
+    this.closest.hidden = !answer.closest_approach;
+    if (answer.closest_approach) {
+      const c = answer.closest_approach;
+      const L = this.model.units.length;
+      const button = el('button', { type: 'button', id: 'ik-closest-show' }, el('span', { text: this.jointsText(c.q) }));
+      button.addEventListener('click', () => this.onPick(c));
+      this.closest.append(
+        el('span', { text: `Closest approach (not a solution): the tool stops ${fmt(c.position_error, this.model.decimals.length)} ${L} from the target` +
+          (pose ? `, ${fmt(c.orientation_error, 3)} ${A} off its orientation` : '') + '. Show it:' }),
+        button);
+    }
   }
 
   /** Highlights the solution shown on the arm (or none for -1). */

@@ -1,9 +1,13 @@
-// The 3D view: draws what POST /api/fk returns (frame poses, joint anchors and axes) with
-// three.js primitives. Z is up, the scene is in metres; API lengths are converted on the way in.
+// The 3D view: draws what POST /api/fk returns (the skeleton of `armkin render`: links, rods,
+// joint anchors and axes, frame poses) with three.js primitives, and the URDF visuals of
+// GET /api/model on their frames. Z is up, the scene is in metres; API lengths are converted on
+// the way in. window.__armkinScene reads the drawn scene back (for tests).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { TransformControls } from 'three/addons/controls/TransformControls.js';
 import { CSS2DRenderer, CSS2DObject } from 'three/addons/renderers/CSS2DRenderer.js';
+import { placeLabels } from './labels.js';
+import { buildVisuals } from './visuals.js';
 
 const AXIS_COLORS = [0xd62728, 0x2ca02c, 0x1f77b4];
 const Y_UP = new THREE.Vector3(0, 1, 0);
@@ -23,6 +27,7 @@ function label(text, kind, center = [0.5, 0.5]) {
   div.textContent = text;
   const object = new CSS2DObject(div);
   object.center.set(center[0], center[1]);
+  object.userData = { kind, text };
   return object;
 }
 
@@ -76,6 +81,7 @@ function makeTriad(size, withLetters) {
 export class RobotScene {
   constructor(host, model, { onTargetMoved, onTargetReleased } = {}) {
     this.host = host;
+    this.model = model;
     this.toMetres = model.units.length === 'mm' ? 1e-3 : 1;
     this.reach = Math.max(model.reach * this.toMetres, 1e-3);
     this.onTargetMoved = onTargetMoved;
@@ -103,17 +109,35 @@ export class RobotScene {
     this.scene.add(sun);
 
     this.addGround();
-    this.robot = new THREE.Group();
-    this.scene.add(this.robot);
+    this.skeleton = new THREE.Group();  // links, rods, joint marks: what `armkin render` draws
+    this.visuals = new THREE.Group();   // the URDF's own geometry, one group per frame
+    this.robot = new THREE.Group();     // frame triads, the tool point
+    this.scene.add(this.skeleton, this.visuals, this.robot);
     this.frameLabels = [];
     this.allLabels = [];
+    this.mode = 'skeleton';
+    this.warnings = [];
     this.addTarget();
     this.workspace = null;
     this.built = false;
+    this.hasVisuals = (model.visuals || []).length > 0;
+    this.visualGroups = new Map(model.frames.map((f) => {
+      const g = new THREE.Group();
+      this.visuals.add(g);
+      return [f.name, g];
+    }));
+    this.visualsReady = this.hasVisuals
+      ? buildVisuals(model, this.visualGroups, this.toMetres).then((problems) => {
+        this.warnings = problems;
+        this.setMode(this.mode);
+        return problems;
+      })
+      : Promise.resolve([]);
+    if (this.hasVisuals) this.setMode('visuals');
 
     new ResizeObserver(() => this.resize()).observe(host);
     this.resize();
-    this.resetCamera();
+    window.__armkinScene = new SceneProbe(this);
   }
 
   addGround() {
@@ -136,13 +160,18 @@ export class RobotScene {
 
   addTarget() {
     const R = this.reach;
-    this.target = new THREE.Mesh(
+    // The target: a sphere for its position, a small triad for its orientation.
+    this.target = new THREE.Group();
+    this.targetBall = new THREE.Mesh(
       new THREE.SphereGeometry(R * 0.028, 24, 16),
       new THREE.MeshStandardMaterial({ color: 0x22a06b, transparent: true, opacity: 0.55 }));
+    this.targetTriad = makeTriad(R * 0.07, false);
+    this.target.add(this.targetBall, this.targetTriad);
     this.target.visible = false;
     this.scene.add(this.target);
     this.drag = new TransformControls(this.camera, this.renderer.domElement);
     this.drag.setSize(0.8);
+    this.drag.setSpace('local');
     this.drag.attach(this.target);
     this.dragHelper = this.drag.getHelper();
     this.dragHelper.visible = false;
@@ -150,34 +179,55 @@ export class RobotScene {
     this.scene.add(this.dragHelper);
     this.drag.addEventListener('dragging-changed', (e) => {
       this.orbit.enabled = !e.value;
-      if (!e.value && this.onTargetReleased) this.onTargetReleased(this.targetPosition());
+      if (!e.value && this.onTargetReleased) this.onTargetReleased(this.targetPose());
     });
     this.drag.addEventListener('objectChange', () => {
-      if (this.onTargetMoved) this.onTargetMoved(this.targetPosition());
+      if (this.onTargetMoved) this.onTargetMoved(this.targetPose());
     });
     this.drag.addEventListener('change', () => this.render());
   }
 
-  /** The target's position in API length units. */
-  targetPosition() {
+  /** The target: position in API length units, orientation as a quaternion [x, y, z, w]. */
+  targetPose() {
     const p = this.target.position;
-    return [p.x / this.toMetres, p.y / this.toMetres, p.z / this.toMetres];
+    const q = this.target.quaternion;
+    return { position: [p.x / this.toMetres, p.y / this.toMetres, p.z / this.toMetres],
+      quaternion: [q.x, q.y, q.z, q.w] };
   }
 
-  /** Shows the target at p (API length units), coloured by the IK status. */
-  setTarget(p, status) {
+  /** Shows the target at p (API length units) with orientation `quaternion` ([x, y, z, w], or
+   *  null to keep it), coloured by the IK status. */
+  setTarget(p, quaternion, status) {
     this.target.position.set(p[0] * this.toMetres, p[1] * this.toMetres, p[2] * this.toMetres);
+    if (quaternion) this.target.quaternion.set(...quaternion);
     this.target.visible = true;
     const colour = status === 'solved' ? 0x22a06b : status === 'singular' ? 0xe0a100 : 0xd03a2b;
-    this.target.material.color.setHex(status ? colour : 0x22a06b);
+    this.targetBall.material.color.setHex(status ? colour : 0x22a06b);
     this.render();
   }
 
-  /** Turns dragging of the target on or off. */
-  setDragEnabled(on) {
+  /** Whether the target's triad (its orientation) is shown: off for position-only targets. */
+  setTargetOrientationShown(on) {
+    this.targetTriad.visible = on;
+    this.render();
+  }
+
+  /** Turns dragging of the target on or off; `mode` is 'translate' or 'rotate'. */
+  setDragEnabled(on, mode = this.drag.mode) {
     this.drag.enabled = on;
+    this.drag.setMode(mode);
     this.dragHelper.visible = on;
     this.target.visible = this.target.visible || on;
+    this.render();
+  }
+
+  /** What is drawn of the robot: 'visuals', 'skeleton' or 'both'. The skeleton is drawn with
+   *  the visuals whenever a visual could not be shown, so that no link goes missing. */
+  setMode(mode) {
+    this.mode = mode;
+    const fallback = this.warnings.length > 0;
+    this.skeleton.visible = mode !== 'visuals' || !this.hasVisuals || fallback;
+    this.visuals.visible = mode !== 'skeleton';
     this.render();
   }
 
@@ -189,19 +239,26 @@ export class RobotScene {
     const jointMaterial = new THREE.MeshStandardMaterial({ color: 0x2f3b4a, roughness: 0.5 });
     const sleeveMaterial = new THREE.MeshStandardMaterial({ color: 0xb9c3cf, roughness: 0.5 });
     const unitCylinder = (r) => new THREE.CylinderGeometry(r, r, 1, 24);
-    this.links = fk.joint_axes.map(() => new THREE.Mesh(unitCylinder(R * 0.02), linkMaterial));
-    this.rods = fk.joint_axes.map(() => new THREE.Mesh(unitCylinder(R * 0.012), rodMaterial));
-    this.fixedLinks = [];
+    const linkGeometry = unitCylinder(R * 0.02);
+    const rodGeometry = unitCylinder(R * 0.012);
+    // One mesh per skeleton segment: the links (fixed offsets included) and prismatic rods.
+    this.segments = fk.skeleton.segments.map((s) => {
+      const mesh = new THREE.Mesh(s.kind === 'rod' ? rodGeometry : linkGeometry,
+        s.kind === 'rod' ? rodMaterial : linkMaterial);
+      mesh.userData.segment = { joint: s.joint, kind: s.kind, parent: s.parent, child: s.child };
+      return mesh;
+    });
     this.joints = fk.joint_axes.map((j) => {
       const mesh = j.type === 'prismatic'
         ? new THREE.Mesh(new THREE.BoxGeometry(R * 0.055, R * 0.1, R * 0.055), sleeveMaterial)
         : new THREE.Mesh(new THREE.CylinderGeometry(R * 0.032, R * 0.032, R * 0.075, 32), jointMaterial);
-      const name = label(j.name, 'joint', [-0.25, 1.15]);
+      const name = label(j.name, 'joint');
       mesh.add(name);
       this.allLabels.push(name);
       return mesh;
     });
-    this.robot.add(...this.links, ...this.rods, ...this.joints);
+    if (this.segments.length) this.skeleton.add(...this.segments);
+    if (this.joints.length) this.skeleton.add(...this.joints);
     // Axes for the root, the tool and every link a joint moves; the helper frames of fixed
     // joints (DH intermediate frames, flanges) stay undrawn, as in `armkin render`.
     const moved = new Set(fk.joint_axes.map((j) => j.child));
@@ -209,16 +266,16 @@ export class RobotScene {
       const triad = makeTriad(R * 0.09, false);
       triad.userData.shown = i === 0 || f.name === fk.frame || moved.has(f.name);
       triad.visible = triad.userData.shown;
-      const name = label(f.name, 'frame', [1.2, -0.25]);
+      const name = label(f.name, 'frame');
       triad.add(name);
       this.allLabels.push(name);
       this.frameLabels.push(name);
       this.robot.add(triad);
-      return { triad, label: name, index: i };
+      return { triad, label: name, index: i, name: f.name };
     });
     this.tool = new THREE.Mesh(new THREE.SphereGeometry(R * 0.022, 24, 16),
       new THREE.MeshStandardMaterial({ color: 0xe4572e, roughness: 0.4 }));
-    this.toolLabel = label('tool', 'tool', [-0.12, 1.6]);
+    this.toolLabel = label('tool', 'tool');
     this.tool.add(this.toolLabel);
     this.allLabels.push(this.toolLabel);
     this.robot.add(this.tool);
@@ -228,41 +285,32 @@ export class RobotScene {
 
   /** Moves everything to the poses of an FK answer. */
   update(fk) {
-    if (!this.built) this.build(fk);
+    const first = !this.built;
+    if (first) this.build(fk);
+    this.lastFk = fk;
     const s = this.toMetres;
     const v = (p) => new THREE.Vector3(p[0] * s, p[1] * s, p[2] * s);
-    const framePos = new Map(fk.frames.map((f) => [f.name, v(f.position)]));
+    fk.skeleton.segments.forEach((seg, i) => stretchBetween(this.segments[i], v(seg.from), v(seg.to)));
     fk.joint_axes.forEach((j, i) => {
-      const anchor = v(j.anchor);
-      stretchBetween(this.links[i], framePos.get(j.parent), anchor);
-      if (j.type === 'prismatic') stretchBetween(this.rods[i], anchor, framePos.get(j.child));
-      else this.rods[i].visible = false;
       const joint = this.joints[i];
-      joint.position.copy(anchor);
+      joint.position.copy(v(j.anchor));
       joint.quaternion.setFromUnitVectors(Y_UP, new THREE.Vector3(...j.axis).normalize());
     });
-    // Frames at the same point share one label ("base, turret").
-    const shared = new Map();
     fk.frames.forEach((f, i) => {
-      const { triad, label: name } = this.frames[i];
+      const { triad } = this.frames[i];
       triad.position.copy(v(f.position));
       triad.quaternion.copy(rotationQuaternion(f.rotation));
-      if (!triad.userData.shown) return;
-      const key = f.position.map((x) => Math.round(x / (s === 1 ? 1e-6 : 1e-3))).join(',');
-      const first = shared.get(key);
-      if (first) {
-        first.element.textContent += `, ${f.name}`;
-        name.element.hidden = true;
-      } else {
-        shared.set(key, name);
-        name.element.textContent = f.name;
-        name.element.hidden = false;
+      const group = this.visualGroups.get(f.name);
+      if (group) {
+        group.position.copy(triad.position);
+        group.quaternion.copy(triad.quaternion);
       }
     });
     this.tool.position.copy(v(fk.position));
     const d = fk.units.length === 'mm' ? 1 : 4;
-    this.toolLabel.element.textContent =
+    this.toolLabel.userData.text =
       `${fk.frame} (${fk.position.map((x) => x.toFixed(d)).join(', ')}) ${fk.units.length}`;
+    if (first) this.resetCamera();
     this.render();
   }
 
@@ -299,11 +347,37 @@ export class RobotScene {
     this.render();
   }
 
+  /** The points the camera must show: every frame origin, the tool, the target when shown, and
+   *  the visuals' bounding box (metres). */
+  framedPoints() {
+    const points = [new THREE.Vector3()];
+    this.frames?.forEach((f) => points.push(f.triad.position.clone()));
+    if (this.target.visible) points.push(this.target.position.clone());
+    if (this.visuals.visible && this.hasVisuals) {
+      this.visuals.updateMatrixWorld(true);
+      const box = new THREE.Box3().setFromObject(this.visuals);
+      if (!box.isEmpty()) points.push(box.min.clone(), box.max.clone());
+    }
+    return points;
+  }
+
+  /** Aims the camera at the arm and the target from the usual direction, near enough that all
+   *  of framedPoints() is in view with a margin. */
   resetCamera() {
-    const R = this.reach;
-    this.orbit.target.set(0, 0, R * 0.3);
-    const from = new THREE.Vector3(1.25, -1.0, 0.8).normalize().multiplyScalar(R * 2.3);
-    this.camera.position.copy(from).add(this.orbit.target);
+    const points = this.framedPoints();
+    const box = new THREE.Box3().setFromPoints(points);
+    const centre = box.getCenter(new THREE.Vector3());
+    // At least half the reach, so that the arm stays in view as it moves.
+    const radius = Math.max(box.getSize(new THREE.Vector3()).length() / 2, this.reach * 0.5);
+    const vertical = THREE.MathUtils.degToRad(this.camera.fov) / 2;
+    const horizontal = Math.atan(Math.tan(vertical) * this.camera.aspect);
+    const distance = (radius * 1.15) / Math.sin(Math.min(vertical, horizontal));
+    this.orbit.target.copy(centre);
+    const from = new THREE.Vector3(1.25, -1.0, 0.8).normalize().multiplyScalar(distance);
+    this.camera.position.copy(from).add(centre);
+    this.camera.near = distance * 0.01;
+    this.camera.far = distance * 100;
+    this.camera.updateProjectionMatrix();
     this.orbit.update();
     this.render();
   }
@@ -324,12 +398,94 @@ export class RobotScene {
     this.pending = true;
     requestAnimationFrame(() => {
       this.pending = false;
-      if (this.tool) {  // the tool's label goes to the left of it near the right edge
-        const x = this.tool.getWorldPosition(new THREE.Vector3()).project(this.camera).x;
-        this.toolLabel.center.set(x > 0.3 ? 1.12 : -0.12, 1.6);
-      }
       this.renderer.render(this.scene, this.camera);
-      this.labels.render(this.scene, this.camera);
+      this.labels.render(this.scene, this.camera);  // shows or hides each label's element
+      if (this.built) {
+        this.scene.updateMatrixWorld();
+        const marks = [this.tool.position, ...this.joints.filter((j) => j.parent.visible).map((j) => j.position)];
+        const w = Math.max(this.host.clientWidth, 1);
+        const h = Math.max(this.host.clientHeight, 1);
+        this.labelBoxes = placeLabels(this.allLabels, marks, this.camera, w, h);
+        this.labels.render(this.scene, this.camera);  // again, with the places found
+      }
+      this.frameCount = (this.frameCount || 0) + 1;
     });
+  }
+}
+
+/** window.__armkinScene: what the scene draws, read back from the three.js objects (metres,
+ *  root frame), for the browser test. */
+class SceneProbe {
+  constructor(scene) { this.s = scene; }
+
+  /** Every skeleton segment: its joint, kind, frames, whether it is drawn, and its end points
+   *  as the mesh places them. */
+  segments() {
+    const s = this.s;
+    s.scene.updateMatrixWorld(true);
+    return (s.segments || []).map((mesh) => {
+      const a = new THREE.Vector3(0, -0.5, 0).applyMatrix4(mesh.matrixWorld);
+      const b = new THREE.Vector3(0, 0.5, 0).applyMatrix4(mesh.matrixWorld);
+      let drawn = true;
+      for (let o = mesh; o; o = o.parent) drawn = drawn && o.visible;
+      return { ...mesh.userData.segment, drawn, from: a.toArray(), to: b.toArray() };
+    });
+  }
+
+  /** Every frame: name and origin. */
+  frames() {
+    return (this.s.frames || []).map((f) => ({ name: f.name, position: f.triad.position.toArray() }));
+  }
+
+  /** The visuals drawn: frame, link, shape, mesh file, triangle count, world bounding box. */
+  visuals() {
+    const out = [];
+    this.s.scene.updateMatrixWorld(true);
+    this.s.visualGroups.forEach((group, frame) => group.children.forEach((placed) => {
+      let triangles = 0;
+      placed.traverse((o) => {
+        if (o.isMesh) {
+          const g = o.geometry;
+          triangles += (g.index ? g.index.count : g.attributes.position.count) / 3;
+        }
+      });
+      const box = new THREE.Box3().setFromObject(placed);
+      const v = placed.userData.visual;
+      out.push({ frame, link: v.link, shape: v.shape, mesh: v.mesh || null, triangles,
+        min: box.min.toArray(), max: box.max.toArray() });
+    }));
+    return out;
+  }
+
+  /** The drawing mode, whether the skeleton and the visuals are visible, the warnings. */
+  state() {
+    const s = this.s;
+    return { mode: s.mode, skeleton: s.skeleton.visible, visuals: s.visuals.visible,
+      warnings: s.warnings, frames: s.frameCount || 0 };
+  }
+
+  /** Resolves once every visual has loaded or failed. */
+  async visualsLoaded() { await this.s.visualsReady; return this.state(); }
+
+  /** Normalised device coordinates of framedPoints() (all within [-1, 1] when in view). */
+  framing() {
+    const s = this.s;
+    s.camera.updateMatrixWorld(true);
+    return s.framedPoints().map((p) => p.project(s.camera).toArray());
+  }
+
+  /** The label boxes of the last frame drawn (px), with their text. */
+  labels() { return this.s.labelBoxes || []; }
+
+  /** The target's pose (API units) and the gizmo's mode. */
+  target() { return { ...this.s.targetPose(), visible: this.s.target.visible, mode: this.s.drag.mode }; }
+
+  /** Sets the target's orientation (quaternion [x, y, z, w]) as a rotation drag would, and tells
+   *  the page, which solves for it. */
+  rotateTarget(quaternion) {
+    const s = this.s;
+    s.target.quaternion.set(...quaternion);
+    s.onTargetMoved?.(s.targetPose());
+    s.onTargetReleased?.(s.targetPose());
   }
 }
