@@ -7,6 +7,7 @@
 // overlap; the visuals load (or fall back to the skeleton with a warning naming the file). Then
 // full-pose IK, the closest approach of a failed solve, stale messages, field widths, SI units.
 //   node tests/browser/models.test.mjs path/to/armkin [screenshot-folder]
+//   (ARMKIN_VIEWER_MODELS=REGEX: only the models whose name matches)
 // Exit 0 pass, 1 fail, 77 skip (no Chromium). A few seconds per model.
 import { execFileSync } from 'node:child_process';
 import { copyFileSync, mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
@@ -21,7 +22,7 @@ const data = path.join(repo, 'data', 'robots');
 const meshes = path.join(data, 'meshes', 'example-robot-data', 'robots');
 const chromium = await chromiumOrExit();
 const browser = await launch(chromium);
-const watchdog = setTimeout(() => { console.log('not ok - the test took longer than 400 s'); process.exit(1); }, 900_000);
+const watchdog = setTimeout(() => { console.log('not ok - the test took longer than 1200 s'); process.exit(1); }, 1_200_000);
 
 /** `armkin ARGS --json` parsed. */
 const armkinJson = (...args) => {
@@ -81,24 +82,35 @@ function components(tol) {
 }
 
 /** The checks every model gets; `expect` says what its visuals should be. */
-async function checkModel(name, args, expect = {}) {
-  const t0 = Date.now();
-  try { return await checkModelTimed(name, args, expect); } finally { console.log(`# ${name}: ${((Date.now() - t0) / 1000).toFixed(1)} s`); }
-}
+// ARMKIN_VIEWER_MODELS=REGEX runs only the models whose name matches (for debugging).
+const only = process.env.ARMKIN_VIEWER_MODELS ? new RegExp(process.env.ARMKIN_VIEWER_MODELS) : null;
 
-async function checkModelTimed(name, args, expect) {
+async function checkModel(name, args, expect = {}) {
+  if (only && !only.test(name)) return null;
+  const t0 = Date.now();
   const server = await startServer(armkin, args);
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  try {
+    return await checkOnPage(name, expect, server, page);
+  } catch (e) {
+    check(false, `${name}: ${e.message.split('\n')[0]}`);
+    return null;
+  } finally {
+    await page.close();
+    const code = await stopServer(server);
+    check(code === 0, `${name}: the server stops cleanly`, server.stderr());
+    console.log(`# ${name}: ${((Date.now() - t0) / 1000).toFixed(1)} s`);
+  }
+}
+
+async function checkOnPage(name, expect, server, page) {
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
   await page.goto(server.url);
-  await page.waitForFunction(() => document.body.dataset.ready, null, { timeout: 60_000 });
+  // Generous: on a loaded machine a page with 10 MB of COLLADA takes long to parse.
+  await page.waitForFunction(() => document.body.dataset.ready, null, { timeout: 150_000 });
   const ready = await page.evaluate(() => document.body.dataset.ready);
-  if (!check(ready === 'true', `${name}: the page loads`, await page.textContent('#status'))) {
-    await page.close();
-    await stopServer(server);
-    return null;
-  }
+  if (!check(ready === 'true', `${name}: the page loads`, await page.textContent('#status'))) return null;
   const state = await page.evaluate(() => window.__armkinScene.visualsLoaded());
   const model = await (await fetch(`${server.url}api/model`)).json();
   const home = model.joints.map((j) => j.home);
@@ -185,9 +197,6 @@ async function checkModelTimed(name, args, expect) {
     await page.screenshot({ path: path.join(shots, `${name.replace(/[^a-z0-9_.-]+/gi, '_')}.png`) });
   }
   check(errors.length === 0, `${name}: no errors in the page`, errors.join('; '));
-  await page.close();
-  const code = await stopServer(server);
-  check(code === 0, `${name}: the server stops cleanly`, server.stderr());
   return model;
 }
 

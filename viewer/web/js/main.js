@@ -242,11 +242,17 @@ async function start() {
   robotSelect.addEventListener('change', (e) => scene?.setMode(e.target.value));
   scene?.visualsReady.then((problems) => {
     if (problems.length === 0) return;
+    // One line naming every file; the full sentences (where each was looked for) unfold below.
+    const files = problems.map((p) => (p.match(/^mesh '([^']*)'/) || [])[1] || p);
+    const details = document.createElement('details');
+    const summary = document.createElement('summary');
+    summary.textContent = `${problems.length} mesh file${problems.length === 1 ? '' : 's'} not shown ` +
+      `(the skeleton is drawn): ${files.join(', ')}`;
+    details.append(summary, ...problems.map((p) => Object.assign(document.createElement('div'), { textContent: p })));
     const box = $('view-warning');
+    box.replaceChildren(details);
     box.hidden = false;
-    box.replaceChildren(...problems.map((p) => Object.assign(document.createElement('div'), { textContent: p })));
   });
-
   joints.set(q);
   await refresh();
   if (lastFk) {  // the IK boxes start at the tool pose

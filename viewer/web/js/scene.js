@@ -252,10 +252,16 @@ export class RobotScene {
       const mesh = j.type === 'prismatic'
         ? new THREE.Mesh(new THREE.BoxGeometry(R * 0.055, R * 0.1, R * 0.055), sleeveMaterial)
         : new THREE.Mesh(new THREE.CylinderGeometry(R * 0.032, R * 0.032, R * 0.075, 32), jointMaterial);
-      const name = label(j.name, 'joint');
-      mesh.add(name);
-      this.allLabels.push(name);
       return mesh;
+    });
+    // Joint labels ride on holders of their own, so that they stay with the visuals alone.
+    this.jointLabels = fk.joint_axes.map((j) => {
+      const name = label(j.name, 'joint');
+      this.allLabels.push(name);
+      const holder = new THREE.Object3D();
+      holder.add(name);
+      this.robot.add(holder);
+      return holder;
     });
     if (this.segments.length) this.skeleton.add(...this.segments);
     if (this.joints.length) this.skeleton.add(...this.joints);
@@ -294,6 +300,7 @@ export class RobotScene {
     fk.joint_axes.forEach((j, i) => {
       const joint = this.joints[i];
       joint.position.copy(v(j.anchor));
+      this.jointLabels[i].position.copy(joint.position);
       joint.quaternion.setFromUnitVectors(Y_UP, new THREE.Vector3(...j.axis).normalize());
     });
     fk.frames.forEach((f, i) => {
@@ -402,7 +409,7 @@ export class RobotScene {
       this.labels.render(this.scene, this.camera);  // shows or hides each label's element
       if (this.built) {
         this.scene.updateMatrixWorld();
-        const marks = [this.tool.position, ...this.joints.filter((j) => j.parent.visible).map((j) => j.position)];
+        const marks = [this.tool.position, ...this.joints.map((j) => j.position)];
         const w = Math.max(this.host.clientWidth, 1);
         const h = Math.max(this.host.clientHeight, 1);
         this.labelBoxes = placeLabels(this.allLabels, marks, this.camera, w, h);
