@@ -270,8 +270,8 @@ Json ViewerApi::visuals_json() const {
     entry["link"] = v.link;
     entry["shape"] = std::string(to_string(v.shape));
     entry["position"] = length_vector_json(v.T_frame_visual.translation(), units_);
-    entry["quaternion"] = Json::array({json_number(q.x()), json_number(q.y()), json_number(q.z()),
-                                       json_number(q.w())});
+    entry["quaternion"] = Json::array(
+        {json_number(q.x()), json_number(q.y()), json_number(q.z()), json_number(q.w())});
     if (v.shape == VisualShape::mesh) {
       entry["mesh"] = v.mesh;
       entry["url"] = visuals_.urls[k].empty() ? Json(nullptr) : Json(visuals_.urls[k].substr(1));
@@ -326,8 +326,8 @@ Json ViewerApi::fk_json(std::string_view body) const {
     frames.push_back(std::move(entry));
   }
   out["frames"] = std::move(frames);
-  // What the page draws: the skeleton that `armkin render` draws (skeleton.hpp). Each moving
-  // joint's anchor is fixed on its parent (the child's origin at q = 0), its axis in the root frame.
+  // What the page draws: the skeleton `armkin render` draws (skeleton.hpp). Each moving joint's
+  // anchor is fixed on its parent (the child's origin at q = 0); its axis is in the root frame.
   const Skeleton skeleton = skeleton_at(model, data);
   Json segments = Json::array();
   for (const SkeletonSegment& s : skeleton.segments) {
@@ -381,7 +381,8 @@ Json ViewerApi::ik_json(std::string_view body) const {
   }
   std::optional<Eigen::Matrix3d> R_root_tool;
   if (has_quaternion) {
-    const std::vector<double> v = json_number_array(request, "quaternion", {"qx", "qy", "qz", "qw"}, "ik");
+    const std::vector<double> v =
+        json_number_array(request, "quaternion", {"qx", "qy", "qz", "qw"}, "ik");
     const Eigen::Quaterniond quaternion(v[3], v[0], v[1], v[2]);
     if (!(quaternion.norm() > 1e-9)) {
       throw Error(fmt::format("ik: 'quaternion' must be a non-zero [qx, qy, qz, qw], got [{}]",
@@ -391,8 +392,8 @@ Json ViewerApi::ik_json(std::string_view body) const {
   } else if (has_rpy) {
     const std::vector<double> v = json_number_array(
         request, "rpy", {"roll [" + A + "]", "pitch [" + A + "]", "yaw [" + A + "]"}, "ik");
-    R_root_tool = rotation_from_rpy(Eigen::Vector3d(units_.angle_to_si(v[0]), units_.angle_to_si(v[1]),
-                                                    units_.angle_to_si(v[2])));
+    R_root_tool = rotation_from_rpy(Eigen::Vector3d(
+        units_.angle_to_si(v[0]), units_.angle_to_si(v[1]), units_.angle_to_si(v[2])));
   }
   if (!setup_.has_ik()) {
     throw NoSolver(fmt::format("ik: no IK solver is available for model '{}' (tool frame '{}')",
@@ -420,8 +421,8 @@ Json ViewerApi::ik_json(std::string_view body) const {
   if (R_root_tool) {
     const Eigen::Quaterniond q = quaternion_from_rotation(*R_root_tool);
     const Eigen::Vector3d rpy = rpy_from_rotation(*R_root_tool);
-    out["target_quaternion"] = Json::array({json_number(q.x()), json_number(q.y()),
-                                            json_number(q.z()), json_number(q.w())});
+    out["target_quaternion"] = Json::array(
+        {json_number(q.x()), json_number(q.y()), json_number(q.z()), json_number(q.w())});
     out["target_rpy"] = Json::array({json_number(units_.angle_from_si(rpy.x())),
                                      json_number(units_.angle_from_si(rpy.y())),
                                      json_number(units_.angle_from_si(rpy.z()))});
@@ -435,7 +436,8 @@ Json ViewerApi::ik_json(std::string_view body) const {
   };
   // An unreachable or unconverged target has no solution: what the solver returns then is the
   // closest approach it found, apart from the solutions (it does not reach the target).
-  const bool failed = result.status == IkStatus::unreachable || result.status == IkStatus::not_converged;
+  const bool failed =
+      result.status == IkStatus::unreachable || result.status == IkStatus::not_converged;
   Json solutions = Json::array();
   if (!failed) {
     for (const IkSolution& s : result.solutions) solutions.push_back(solution_json(s));

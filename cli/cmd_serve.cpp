@@ -7,8 +7,8 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -43,7 +43,8 @@ struct ServeOptions {
   std::string host = "127.0.0.1";
   int port = 8080;
   std::string assets;
-  std::vector<std::string> package_path;  ///< --package-path folders, searched before ROS_PACKAGE_PATH
+  std::vector<std::string>
+      package_path;  ///< --package-path folders, searched before ROS_PACKAGE_PATH
   bool log = false;
 };
 

@@ -22,7 +22,7 @@ struct SkeletonSegment {
 
 /// Where a moving joint sits (its anchor, fixed on the parent link) and its axis, root frame.
 struct SkeletonJoint {
-  int joint = -1;                                 ///< index into Model::joints()
+  int joint = -1;                                    ///< index into Model::joints()
   Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  ///< m
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   ///< unit vector
 };

@@ -200,7 +200,8 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
   const Skeleton skeleton = skeleton_at(model, data);
   std::vector<Vector3d> points;
   for (const Joint& joint : model.joints()) {
-    points.push_back((data.T_root_frame[static_cast<size_t>(joint.parent_frame)] * joint.origin).translation());
+    points.push_back(
+        (data.T_root_frame[static_cast<size_t>(joint.parent_frame)] * joint.origin).translation());
     points.push_back(origin(joint.child_frame));
   }
   points.push_back(origin(0));

@@ -26,7 +26,8 @@ std::string mesh_format(std::string_view file_name) {
 }
 
 std::vector<fs::path> mesh_search_path(const std::vector<std::string>& package_path,
-                                       std::string_view ros_package_path, const fs::path& urdf_file) {
+                                       std::string_view ros_package_path,
+                                       const fs::path& urdf_file) {
   std::vector<fs::path> dirs(package_path.begin(), package_path.end());
   for (fs::path& dir : split_package_path(ros_package_path)) dirs.push_back(std::move(dir));
   dirs.push_back(urdf_file.parent_path() / "meshes");
@@ -71,7 +72,8 @@ ViewerVisuals load_viewer_visuals(const std::string& urdf_file, const Model& mod
       out.warnings.push_back(fmt::format(
           "mesh '{}' of link '{}' was not found (looked at {}); that link is drawn as the skeleton "
           "(--package-path DIR adds a package folder)",
-          visual.mesh, visual.link, tried.empty() ? std::string("no path") : fmt::format("{}", fmt::join(tried, ", "))));
+          visual.mesh, visual.link,
+          tried.empty() ? std::string("no path") : fmt::format("{}", fmt::join(tried, ", "))));
     } else if (mesh_format(path->string()).empty()) {
       out.warnings.push_back(fmt::format(
           "mesh '{}' of link '{}' is not STL, COLLADA (.dae) or OBJ, which the page loads; that "

@@ -20,13 +20,13 @@ fi
 # with -fsanitize=address,undefined -fno-sanitize-recover=all, so that any UB report aborts the
 # test, and any leak fails it. Left out, because they cannot run under ASan: the Python module and
 # its tests and Python examples (ARMKIN_BUILD_PYTHON=OFF: an ASan-instrumented extension would need
-# the ASan runtime preloaded into /usr/bin/python3), and viewer.browser (headless Chromium driven by
+# the ASan runtime preloaded into /usr/bin/python3), and viewer.browser* (headless Chromium driven by
 # node, neither of them instrumented; it only exercises the page, the server's API handlers are
 # tested in-process by test_api.cpp).
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 ARMKIN_BUILD_DIR=build-asan scripts/build.sh -DARMKIN_BUILD_TESTS=ON -DARMKIN_SANITIZE=ON \
   -DARMKIN_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo -DARMKIN_CLONES=OFF
-ctest --test-dir build-asan -E '^viewer\.browser$' --output-on-failure -j"$(nproc)"
+ctest --test-dir build-asan -E '^viewer\.browser' --output-on-failure -j"$(nproc)"
 
 scripts/fuzz.sh smoke

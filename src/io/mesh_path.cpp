@@ -28,16 +28,16 @@ std::optional<fs::path> resolve_mesh_path(std::string_view filename, const fs::p
     const std::string_view rest = filename.substr(kPackage.size());
     const size_t slash = rest.find('/');
     const std::string package(rest.substr(0, slash));
-    const fs::path inside(slash == std::string_view::npos ? std::string() : std::string(rest.substr(slash + 1)));
+    const fs::path inside(slash == std::string_view::npos ? std::string()
+                                                          : std::string(rest.substr(slash + 1)));
     if (package.empty() || inside.empty()) return std::nullopt;
     for (const fs::path& dir : package_dirs) {
       if (dir.filename() == package) candidates.push_back(dir / inside);
       candidates.push_back(dir / package / inside);
     }
   } else {
-    const fs::path path(std::string(filename.substr(0, kFile.size()) == kFile
-                                        ? filename.substr(kFile.size())
-                                        : filename));
+    const fs::path path(std::string(
+        filename.substr(0, kFile.size()) == kFile ? filename.substr(kFile.size()) : filename));
     if (path.empty()) return std::nullopt;
     candidates.push_back(path.is_absolute() ? path : urdf_dir / path);
   }

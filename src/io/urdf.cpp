@@ -118,7 +118,8 @@ Model build_chain(const urdf::ModelInterface& urdf, const UrdfTree& tree,
     const Eigen::Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
     with_source(source, [&] {
       builder.add_joint(joint->name, type, joint->parent_link_name, joint->child_link_name,
-                        detail::to_isometry(joint->parent_to_joint_origin_transform), axis, lower, upper);
+                        detail::to_isometry(joint->parent_to_joint_origin_transform), axis, lower,
+                        upper);
     });
   }
   apply_mimics(urdf, path, source, builder, notes);

@@ -10,10 +10,14 @@ namespace armkin {
 
 std::string_view to_string(VisualShape shape) {
   switch (shape) {
-    case VisualShape::box: return "box";
-    case VisualShape::cylinder: return "cylinder";
-    case VisualShape::sphere: return "sphere";
-    case VisualShape::mesh: return "mesh";
+    case VisualShape::box:
+      return "box";
+    case VisualShape::cylinder:
+      return "cylinder";
+    case VisualShape::sphere:
+      return "sphere";
+    case VisualShape::mesh:
+      return "mesh";
   }
   return "box";
 }
@@ -54,8 +58,9 @@ bool read_geometry(const urdf::Geometry& geometry, UrdfVisual& out) {
 
 /// Appends the visuals of `link` (placed at T_frame_link on `frame`) and of the links below it
 /// that hang from it by fixed joints and are not frames of the model themselves.
-void collect(const urdf::Link& link, const std::string& frame, const Eigen::Isometry3d& T_frame_link,
-             const Model& model, std::vector<UrdfVisual>& out) {
+void collect(const urdf::Link& link, const std::string& frame,
+             const Eigen::Isometry3d& T_frame_link, const Model& model,
+             std::vector<UrdfVisual>& out) {
   for (const auto& visual : link.visual_array) {
     if (!visual || !visual->geometry) continue;
     UrdfVisual v;
@@ -75,9 +80,10 @@ void collect(const urdf::Link& link, const std::string& frame, const Eigen::Isom
   for (const auto& child : link.child_links) {
     if (!child || !child->parent_joint || model.find_frame(child->name)) continue;
     if (child->parent_joint->type != urdf::Joint::FIXED) continue;
-    collect(*child, frame,
-            T_frame_link * detail::to_isometry(child->parent_joint->parent_to_joint_origin_transform),
-            model, out);
+    collect(
+        *child, frame,
+        T_frame_link * detail::to_isometry(child->parent_joint->parent_to_joint_origin_transform),
+        model, out);
   }
 }
 

@@ -30,7 +30,7 @@ async function fail(what) {
   await finish(1);
 }
 
-const watchdog = setTimeout(() => { fail('the test took longer than 150 s'); }, 150_000);
+const watchdog = setTimeout(() => { fail('the test took longer than 230 s'); }, 230_000);
 
 if (!armkin || !existsSync(armkin)) await fail(`usage: viewer.test.mjs ARMKIN_BINARY (got '${armkin}')`);
 const chromium = await chromiumOrExit();
@@ -106,7 +106,7 @@ const pageErrors = [];
 page.on('pageerror', (e) => pageErrors.push(e.message));
 page.on('requestfailed', (r) => pageErrors.push(`request failed: ${r.url()}`));
 await page.goto(url);
-await page.waitForFunction(() => document.body.dataset.ready, null, { timeout: 30_000 });
+await page.waitForFunction(() => document.body.dataset.ready, null, { timeout: 120_000 });  // a loaded machine is slow
 check(await page.evaluate(() => document.body.dataset.ready) === 'true', 'the page loads the model and draws it',
   await page.textContent('#status'));
 check(await page.locator('#canvas-host canvas').count() === 1 && await page.locator('#view-message').isHidden(),

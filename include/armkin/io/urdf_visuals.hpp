@@ -18,16 +18,17 @@ std::string_view to_string(VisualShape shape);
 
 /// One <visual> of a URDF link, on the Model frame it moves with.
 struct UrdfVisual {
-  std::string frame;  ///< the Model frame: the link itself, or the chain link a fixed joint holds it to
-  std::string link;   ///< the URDF link that declares it
+  std::string
+      frame;  ///< the Model frame: the link itself, or the chain link a fixed joint holds it to
+  std::string link;  ///< the URDF link that declares it
   VisualShape shape = VisualShape::box;
   Eigen::Isometry3d T_frame_visual = Eigen::Isometry3d::Identity();  ///< m
   /// box: edge lengths x, y, z; cylinder: (radius, radius, length along z); sphere: (r, r, r); m.
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
-  std::string mesh;                                   ///< mesh filename as written in the URDF
+  std::string mesh;                                      ///< mesh filename as written in the URDF
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  ///< the mesh's scale per axis
-  std::optional<Eigen::Vector4d> rgba;                ///< material colour (r, g, b, a in 0..1)
-  std::string material;                               ///< material name; may be empty
+  std::optional<Eigen::Vector4d> rgba;                   ///< material colour (r, g, b, a in 0..1)
+  std::string material;                                  ///< material name; may be empty
 };
 
 /// The visuals of the links of `model` (a chain of the URDF text `xml`, as load_urdf_string

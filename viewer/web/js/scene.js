@@ -316,7 +316,7 @@ export class RobotScene {
     this.tool.position.copy(v(fk.position));
     const d = fk.units.length === 'mm' ? 1 : 4;
     this.toolLabel.userData.text =
-      `${fk.frame} (${fk.position.map((x) => x.toFixed(d)).join(', ')}) ${fk.units.length}`;
+      `${fk.frame} (${fk.position.map((x) => x.toFixed(d).replace(/^-(0\.?0*)$/, '$1')).join(', ')}) ${fk.units.length}`;
     if (first) this.resetCamera();
     this.render();
   }
