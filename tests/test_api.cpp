@@ -303,12 +303,17 @@ TEST(ViewerApi, FkDescribesTheSkeletonRenderDraws) {
   const json fk = body_of(api.fk(R"({"q": [0, 0, 0, 0, 0, 0]})"));
   const json& segments = fk["skeleton"]["segments"];
   ASSERT_FALSE(segments.empty());
-  // More links than moving joints: the fixed joints' offsets are drawn too.
-  EXPECT_GT(segments.size(), fk["joint_axes"].size());
+  // The upper arm, a2 = 431.8 mm, rides on the fixed joint joint2_a_alpha: it is a link.
+  bool upper_arm = false;
   for (const json& s : segments) {
     EXPECT_EQ(s["from"].size(), 3u);
     EXPECT_TRUE(s["kind"] == "link" || s["kind"] == "rod");
+    if (s["joint"] == "joint2_a_alpha") {
+      const auto a = s["from"].get<std::vector<double>>(), b = s["to"].get<std::vector<double>>();
+      upper_arm = std::abs(std::hypot(b[0] - a[0], b[1] - a[1], b[2] - a[2]) - 431.8) < 1e-9;
+    }
   }
+  EXPECT_TRUE(upper_arm) << segments.dump();
   // Every segment starts at its parent frame's origin or where the previous piece ended.
   std::map<std::string, std::vector<double>> origin;
   for (const json& f : fk["frames"]) origin[f["name"]] = f["position"].get<std::vector<double>>();
