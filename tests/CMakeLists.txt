@@ -78,8 +78,13 @@ if(ARMKIN_NODE)
   add_test(NAME viewer.browser
            COMMAND ${ARMKIN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer.test.mjs
                    $<TARGET_FILE:armkin_cli> ${CMAKE_BINARY_DIR}/viewer-screenshot.png)
+  # Every built-in, DH files and URDFs (visuals, meshes), full-pose IK: tests/browser/models.test.mjs.
+  add_test(NAME viewer.browser.models
+           COMMAND ${ARMKIN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/models.test.mjs
+                   $<TARGET_FILE:armkin_cli>)
 else()
   add_test(NAME viewer.browser COMMAND sh -c "echo 'SKIP: node not found (Debian: nodejs)'; exit 77")
+  add_test(NAME viewer.browser.models COMMAND sh -c "echo 'SKIP: node not found (Debian: nodejs)'; exit 77")
 endif()
 set_tests_properties(viewer.browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
 
@@ -88,3 +93,4 @@ add_test(NAME readme.batch_commands
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:armkin_cli> ${CMAKE_BINARY_DIR}/test-readme)
 set_tests_properties(readme.batch_commands PROPERTIES TIMEOUT 120)
+set_tests_properties(viewer.browser.models PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
