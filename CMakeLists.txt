@@ -82,11 +82,13 @@ set(ARMKIN_SOURCES
   src/io/csv.cpp
   src/io/dh_file.cpp
   src/io/dh_model.cpp
+  src/io/mesh_path.cpp
   src/io/text_file.cpp
   src/io/urdf.cpp
   src/io/urdf_limits.cpp
   src/io/urdf_parse.cpp
   src/io/urdf_tree.cpp
+  src/io/urdf_visuals.cpp
   src/jacobian.cpp
   src/kinematics.cpp
   src/manipulability.cpp
@@ -161,10 +163,12 @@ set(ARMKIN_CLI_SOURCES
   cli/output.cpp
   cli/plot_svg.cpp
   cli/robot_options.cpp
+  cli/skeleton.cpp
   cli/suggest.cpp
   cli/svg.cpp
   cli/units.cpp
   cli/viewer_assets.cpp
+  cli/viewer_meshes.cpp
 )
 add_library(armkin_cli_core STATIC ${ARMKIN_CLI_SOURCES})
 target_include_directories(armkin_cli_core PUBLIC ${PROJECT_SOURCE_DIR}/cli)

@@ -42,6 +42,7 @@ set(ARMKIN_TEST_SOURCES
   test_rrp_edges.cpp
   test_simulation.cpp
   test_sincos.cpp
+  test_skeleton.cpp
   test_urdf.cpp
 )
 add_executable(armkin_tests ${ARMKIN_TEST_SOURCES})
