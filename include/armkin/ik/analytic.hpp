@@ -76,6 +76,7 @@ class AnalyticIk {
   AnalyticStructure s_;
   int dof_ = 0;
   Eigen::VectorXd default_q_;  ///< model q for the joints off the chain, and the default seed
+  std::string names_[6];       ///< joint names, for messages
 };
 
 }  // namespace armkin

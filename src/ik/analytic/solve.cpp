@@ -461,12 +461,18 @@ void AnalyticIk::solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorX
     }
   }
   const IkSolution& best = result.solutions.front();
+  auto limit_name = [&](int q_index) -> const std::string& {
+    for (int i = 0; i < 5; ++i) {
+      if (s_.q_index[i] == q_index) return names_[i];
+    }
+    return names_[5];
+  };
   if (!best.valid) {
     result.status = IkStatus::outside_limits;
     result.message = fmt::format(
-        "reachable only outside the joint limits: the closest solution has joint {} {:.6g} rad "
+        "reachable only outside the joint limits: the closest solution has joint '{}' {:.6g} rad "
         "outside its limits",
-        best.limit_joint + 1, best.limit_excess);
+        limit_name(best.limit_joint), best.limit_excess);
   } else if (best.singular && br.shoulder_free) {
     result.status = IkStatus::singular;
     result.message =
