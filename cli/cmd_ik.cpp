@@ -8,6 +8,7 @@
 
 #include "armkin/batch.hpp"
 #include "armkin/error.hpp"
+#include "armkin/message_text.hpp"
 #include "armkin/io/csv.hpp"
 #include "armkin/pose.hpp"
 #include "batch_io.hpp"
@@ -71,14 +72,14 @@ struct Target {
 /// `where` for a zero quaternion.
 Eigen::Matrix3d rotation_from_quaternion(double x, double y, double z, double w,
                                          const std::string& where) {
-  Eigen::Quaterniond q(w, x, y, z);
-  const double norm = q.norm();
-  if (!(norm > 1e-12) || !std::isfinite(norm)) {
+  const std::optional<Eigen::Quaterniond> q = unit_quaternion(x, y, z, w);
+  if (!q) {
     throw Error(fmt::format("{}: expected a non-zero finite quaternion QX QY QZ QW, got ({}, {}, "
                             "{}, {})",
-                            where, x, y, z, w));
+                            where, message_number(x), message_number(y), message_number(z),
+                            message_number(w)));
   }
-  return q.normalized().toRotationMatrix();
+  return q->toRotationMatrix();
 }
 
 IkResult solve(const RobotSetup& setup, const Target& target,

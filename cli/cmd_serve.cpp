@@ -15,23 +15,18 @@
 
 #include "api.hpp"
 #include "armkin/error.hpp"
+#include "armkin/message_text.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "http_server.hpp"
 #include "output.hpp"
 #include "viewer_assets.hpp"
-
-// Last: httplib.h pulls in <resolv.h>, whose macro _res breaks Eigen headers parsed after it.
-#include <httplib.h>
 
 namespace armkin::cli {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-/// Largest request body the HTTP layer reads at all (a longer one gets 413 before any handler);
-/// the API's own, smaller limit (kApiMaxBodyBytes) answers 400 with a message.
-constexpr size_t kHttpMaxBodyBytes = 1024 * 1024;
 
 struct ServeOptions {
   UnitOptions units;
@@ -40,6 +35,8 @@ struct ServeOptions {
   int port = 8080;
   std::string assets;
   bool log = false;
+  std::vector<std::string> allow_hosts;    ///< --allow-host
+  std::vector<std::string> allow_origins;  ///< --allow-origin
 };
 
 bool is_loopback(const std::string& host) {
@@ -88,16 +85,17 @@ class BlockedStopSignals {
   sigset_t old_{};
 };
 
-httplib::Server::Handler make_handler(const ViewerApi& api, std::mutex& api_mutex,
-                                      const ViewerAssets& assets) {
-  return [&api, &api_mutex, &assets](const httplib::Request& req, httplib::Response& res) {
+HttpServer::BodyHandler make_handler(const ViewerApi& api, std::mutex& api_mutex,
+                                     const ViewerAssets& assets) {
+  return [&api, &api_mutex, &assets](const httplib::Request& req, const std::string& body,
+                                     httplib::Response& res) {
     if (req.path.rfind("/api/", 0) == 0) {
       ApiQuery query;
       for (const auto& [name, value] : req.params) query[name] = value;
       ApiResponse response;
       {
         std::lock_guard<std::mutex> lock(api_mutex);
-        response = api.handle(req.method, req.path, req.body, query);
+        response = api.handle(req.method, req.path, body, query);
       }
       res.status = response.status;
       res.set_header("Cache-Control", "no-store");
@@ -139,18 +137,27 @@ int run_serve(const ServeOptions& o) {
   signal(SIGPIPE, SIG_IGN);  // a browser closing a connection must not end the server
   const BlockedStopSignals stop_signals;  // before the server starts its threads
 
-  httplib::Server server;
-  server.set_payload_max_length(kHttpMaxBodyBytes);
-  // An idle browser connection is dropped after 1 s, so that Ctrl-C does not wait for it long.
-  server.set_keep_alive_timeout(1);
+  HttpServer server;
+  const HostPolicy host_policy{o.host, o.allow_hosts, o.allow_origins};
+  server.set_pre_routing_handler([host_policy](const httplib::Request& req,
+                                               httplib::Response& res) {
+    const std::string host = req.get_header_value("Host");
+    const std::string origin = req.get_header_value("Origin");
+    if (host_policy.allows(req)) return httplib::Server::HandlerResponse::Unhandled;
+    res.status = 403;
+    close_connection_after_response();  // its body, if any, stays unread
+    res.set_content(
+        api_error(403, fmt::format("refused: Host '{}' and Origin '{}' are not this server's "
+                                   "(a loopback name, an IP address or the bound address; "
+                                   "--allow-host and --allow-origin allow more)",
+                                   printable(host), printable(origin)))
+            .body,
+        "application/json");
+    return httplib::Server::HandlerResponse::Handled;
+  });
+  // An idle browser connection is dropped after 1 s (HttpLimits::keep_alive_idle).
   server.set_default_headers({{"X-Content-Type-Options", "nosniff"}});
-  const auto handler = make_handler(api, api_mutex, assets);
-  server.Get(".*", handler);
-  server.Post(".*", handler);
-  server.Put(".*", handler);
-  server.Patch(".*", handler);
-  server.Delete(".*", handler);
-  server.Options(".*", handler);
+  server.route_all(make_handler(api, api_mutex, assets));
   server.set_exception_handler(
       [](const httplib::Request&, httplib::Response& res, std::exception_ptr error) {
         std::string what = "unknown";
@@ -164,10 +171,11 @@ int run_serve(const ServeOptions& o) {
         res.status = 500;
         res.set_content(response.body, "application/json");
       });
-  server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+  const size_t max_body = server.limits().max_body_bytes;
+  server.set_error_handler([max_body](const httplib::Request&, httplib::Response& res) {
     if (!res.body.empty()) return;
     const std::string message =
-        res.status == 413 ? fmt::format("the request body is larger than {} bytes", kHttpMaxBodyBytes)
+        res.status == 413 ? fmt::format("the request body is larger than {} bytes", max_body)
                           : fmt::format("HTTP error {}", res.status);
     res.set_content(api_error(res.status, message).body, "application/json");
   });
@@ -177,16 +185,20 @@ int run_serve(const ServeOptions& o) {
     });
   }
 
-  int port = o.port;
-  if (port == 0) {
-    port = server.bind_to_any_port(o.host);
-    if (port <= 0) throw Error(fmt::format("serve: cannot listen on {} (any port)", o.host));
-  } else if (!server.bind_to_port(o.host, port)) {
-    throw Error(fmt::format("serve: cannot listen on {} port {} (is it in use? --port 0 picks a "
-                            "free one)",
-                            o.host, port));
+  const int port = server.bind(o.host, o.port);
+  if (port <= 0) {
+    throw Error(o.port == 0
+                    ? fmt::format("serve: cannot listen on '{}' (any port): not an address of "
+                                  "this machine",
+                                  o.host)
+                    : fmt::format("serve: cannot listen on '{}' port {}: the port is in use (by "
+                                  "another server?) or the address is not this machine's; "
+                                  "--port 0 picks a free port",
+                                  o.host, o.port));
   }
-  const std::string host = o.host.find(':') != std::string::npos ? "[" + o.host + "]" : o.host;
+  // The address actually bound ("--host ''" or a name resolve to one), as a URL host.
+  const std::string bound = server.bound_address();
+  const std::string host = bound.find(':') != std::string::npos ? "[" + bound + "]" : bound;
   print_line(fmt::format("http://{}:{}/", host, port));
   std::fflush(stdout);
   const Model& model = api.setup().model;
@@ -201,7 +213,7 @@ int run_serve(const ServeOptions& o) {
       const int s = stop_signals.wait(200);
       if (s != 0) stop_signal = s;
       // stop() only acts once the server runs, so repeat it until listen returns.
-      if (stop_signal != 0) server.stop();
+      if (stop_signal != 0) server.shutdown();
     }
   });
   const bool listened = server.listen_after_bind();
@@ -232,6 +244,13 @@ Subcommand add_serve_command(CLI::App& parent) {
                   "folder of the built viewer page (default: viewer/ next to the armkin binary)")
       ->type_name("DIR");
   app->add_flag("--log", o->log, "print one line per request on stderr");
+  app->add_option("--allow-host", o->allow_hosts,
+                  "another host name that requests may name in their Host header (besides "
+                  "localhost, IP addresses and --host); repeatable")
+      ->type_name("NAME");
+  app->add_option("--allow-origin", o->allow_origins,
+                  "another origin (http://NAME:PORT) whose pages may call the API; repeatable")
+      ->type_name("ORIGIN");
   add_unit_options(*app, o->units);
   add_robot_options(*app, o->robot);
   app->footer(

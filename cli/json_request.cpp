@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "armkin/error.hpp"
+#include "armkin/message_text.hpp"
 
 namespace armkin::cli {
 
@@ -58,10 +59,29 @@ json parse_json_object(std::string_view body, std::string_view where,
                             "levels are accepted", where, depth, max_depth));
   }
   json value;
+  // The keys of each open object, to refuse one given twice (nlohmann would keep the last).
+  std::vector<std::set<std::string>> open_objects;
+  std::string duplicate;
+  const json::parser_callback_t check_keys = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) {
+      open_objects.emplace_back();
+    } else if (event == json::parse_event_t::object_end && !open_objects.empty()) {
+      open_objects.pop_back();
+    } else if (event == json::parse_event_t::key && !open_objects.empty() &&
+               !open_objects.back().insert(parsed.get<std::string>()).second &&
+               duplicate.empty()) {
+      duplicate = parsed.get<std::string>();
+    }
+    return true;
+  };
   try {
-    value = json::parse(body.begin(), body.end());
+    value = json::parse(body.begin(), body.end(), check_keys);
   } catch (const json::exception& e) {
     throw Error(fmt::format("{}: the request body is not valid JSON: {}", where, json_message(e)));
+  }
+  if (!duplicate.empty()) {
+    throw Error(fmt::format("{}: key '{}' is given twice: expected each key once", where,
+                            printable(duplicate)));
   }
   if (!value.is_object()) {
     throw Error(fmt::format("{}: expected a JSON object such as {{\"{}\": [...]}}, got {}", where,
@@ -69,7 +89,7 @@ json parse_json_object(std::string_view body, std::string_view where,
   }
   for (const auto& item : value.items()) {
     if (allowed.count(item.key()) == 0) {
-      throw Error(fmt::format("{}: unknown key '{}': expected {}", where, item.key(),
+      throw Error(fmt::format("{}: unknown key '{}': expected {}", where, printable(item.key()),
                               fmt::join(allowed, ", ")));
     }
   }

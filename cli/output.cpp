@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "armkin/message_text.hpp"
 #include "armkin/pose.hpp"
 
 namespace armkin::cli {
@@ -31,6 +32,7 @@ std::string non_finite(double value) {
 
 std::string fixed(double value, int decimals) {
   if (!std::isfinite(value)) return non_finite(value);
+  if (std::abs(value) >= 1e9) return message_number(value);  // 1e+308, not 309 digits
   return drop_negative_zero(fmt::format("{:.{}f}", value, decimals));
 }
 

@@ -15,7 +15,8 @@ namespace armkin::cli {
 /// JSON with keys in insertion order (joint order stays q order).
 using Json = nlohmann::ordered_json;
 
-/// `value` with `decimals` decimals; "-0.000" is printed "0.000".
+/// `value` with `decimals` decimals; "-0.000" is printed "0.000"; from 1e9 in magnitude in
+/// scientific notation (message_number), never hundreds of digits.
 std::string fixed(double value, int decimals);
 /// `value` in scientific notation with `digits` digits after the point, e.g. "1.23e-13".
 std::string scientific(double value, int digits);

@@ -39,6 +39,12 @@ void fuzz_numeric_ik(const std::uint8_t* data, std::size_t size);
 /// The JSON API of `armkin serve` (cli/api.hpp): a request routed by the first byte, its body
 /// or query from the rest; checks status codes and that every body is JSON without NaN.
 void fuzz_api(const std::uint8_t* data, std::size_t size);
+/// URDF structure generated from the bytes (links, joints between any two of them, every joint
+/// type, huge origins, deep nesting); checks that trees load and non-trees are refused by name.
+void fuzz_urdf_tree(const std::uint8_t* data, std::size_t size);
+/// armkin serve's HTTP layer on a loopback port: pipelined, chunked, slow and malformed requests;
+/// checks the status lines and that a normal request is answered at once afterwards.
+void fuzz_http(const std::uint8_t* data, std::size_t size);
 
 /// One fuzz target: its name (the folder of its corpus and regression files) and function.
 struct FuzzTarget {
@@ -46,7 +52,7 @@ struct FuzzTarget {
   void (*run)(const std::uint8_t* data, std::size_t size);
 };
 
-/// Every fuzz target, by name: urdf, dh, csv, rrp_ik, numeric_ik, api.
+/// Every fuzz target, by name: urdf, dh, csv, rrp_ik, numeric_ik, api, urdf_tree, http.
 const std::vector<FuzzTarget>& fuzz_targets();
 
 }  // namespace armkin::fuzz

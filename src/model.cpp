@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "armkin/error.hpp"
+#include "armkin/message_text.hpp"
 #include "detail/kinematic_plan.hpp"
 
 namespace armkin {
@@ -82,6 +84,7 @@ Eigen::VectorXd Model::upper_limits() const {
 ModelBuilder::ModelBuilder(std::string model_name, std::string root_frame) {
   if (root_frame.empty()) throw Error("model root frame: expected a non-empty name");
   model_.name_ = std::move(model_name);
+  frame_by_name_.emplace(root_frame, 0);
   model_.frames_.push_back(Frame{std::move(root_frame), -1, -1});
 }
 
@@ -91,13 +94,17 @@ ModelBuilder& ModelBuilder::add_joint(std::string name, JointType type,
                                       const Eigen::Vector3d& axis, double lower, double upper) {
   const std::string where = fmt::format("joint '{}' of model '{}'", name, model_.name_);
   if (name.empty()) throw Error(fmt::format("model '{}': joint with an empty name", model_.name_));
-  if (model_.find_joint(name)) throw Error(fmt::format("{}: duplicate joint name", where));
+  if (joint_by_name_.count(name) != 0) {
+    throw Error(fmt::format("{}: duplicate joint name", where));
+  }
   if (child_frame.empty()) throw Error(fmt::format("{}: expected a child frame name", where));
-  if (model_.find_frame(child_frame)) {
+  if (frame_by_name_.count(child_frame) != 0) {
     throw Error(fmt::format("{}: child frame '{}' already exists (a frame has one parent joint)",
                             where, child_frame));
   }
-  const auto parent = model_.find_frame(parent_frame);
+  const auto parent_it = frame_by_name_.find(std::string(parent_frame));
+  const std::optional<int> parent =
+      parent_it == frame_by_name_.end() ? std::nullopt : std::optional<int>(parent_it->second);
   if (!parent) {
     throw Error(fmt::format("{}: unknown parent frame '{}', expected one of {}", where,
                             parent_frame, names_of(model_.frames_)));
@@ -134,6 +141,8 @@ ModelBuilder& ModelBuilder::add_joint(std::string name, JointType type,
   }
   joint.lower = lower;
   joint.upper = upper;
+  frame_by_name_.emplace(child_frame, static_cast<int>(model_.frames_.size()));
+  joint_by_name_.emplace(joint.name, static_cast<int>(model_.joints_.size()));
   model_.frames_.push_back(Frame{std::move(child_frame), static_cast<int>(model_.joints_.size()),
                                  joint.parent_frame});
   model_.joints_.push_back(std::move(joint));
@@ -142,8 +151,12 @@ ModelBuilder& ModelBuilder::add_joint(std::string name, JointType type,
 
 ModelBuilder& ModelBuilder::set_mimic(std::string_view follower, std::string_view source,
                                       double multiplier, double offset) {
-  const int f = model_.joint_index(follower);
-  const int s = model_.joint_index(source);
+  const auto index_of = [&](std::string_view name) {
+    const auto it = joint_by_name_.find(std::string(name));
+    return it != joint_by_name_.end() ? it->second : model_.joint_index(name);  // throws
+  };
+  const int f = index_of(follower);
+  const int s = index_of(source);
   auto& joint = model_.joints_[static_cast<size_t>(f)];
   if (!joint.moves() || !model_.joints_[static_cast<size_t>(s)].moves() || f == s) {
     throw Error(fmt::format("mimic of joint '{}': expected two distinct moving joints, got '{}'",
@@ -163,6 +176,27 @@ ModelBuilder& ModelBuilder::add_parameter(std::string name, double value, std::s
 
 Model ModelBuilder::build() && {
   auto& joints = model_.joints_;
+  // The sum of every origin's length and every prismatic stroke bounds each coordinate of each
+  // frame for in-limit joints: bounded by kModelMaxReach_m, FK and squared distances are finite.
+  double reach_m = 0.0;
+  for (const auto& joint : joints) {
+    // An unlimited (+-inf) prismatic joint is the caller's to keep finite; it adds nothing.
+    const double stroke_bound = std::max(std::abs(joint.lower), std::abs(joint.upper));
+    const double stroke = joint.type == JointType::prismatic && std::isfinite(stroke_bound)
+                              ? stroke_bound
+                              : 0.0;
+    reach_m += joint.origin.translation().stableNorm() + stroke;
+    if (!(reach_m <= kModelMaxReach_m)) {
+      throw Error(fmt::format(
+          "joint '{}' of model '{}': the chain's size reaches {} m at this joint (origin length "
+          "{} m{}): at most {} m, so that every frame's coordinates stay finite",
+          joint.name, model_.name_, message_number(reach_m),
+          message_number(joint.origin.translation().stableNorm()),
+          joint.type == JointType::prismatic ? fmt::format(", stroke {} m", message_number(stroke))
+                                             : std::string(),
+          message_number(kModelMaxReach_m)));
+    }
+  }
   // Resolve mimic chains to an independent source joint, composing the affine maps.
   for (auto& joint : joints) {
     if (!joint.mimic) continue;

@@ -34,4 +34,12 @@ double rotation_distance(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
   return Eigen::AngleAxisd(A.transpose() * B).angle();
 }
 
+std::optional<Eigen::Quaterniond> unit_quaternion(double x, double y, double z, double w) {
+  const double largest = std::max({std::abs(x), std::abs(y), std::abs(z), std::abs(w)});
+  if (!(largest > 0.0) || !std::isfinite(largest)) return std::nullopt;
+  Eigen::Quaterniond q(w / largest, x / largest, y / largest, z / largest);  // each in [-1, 1]
+  q.normalize();
+  return q;
+}
+
 }  // namespace armkin

@@ -130,9 +130,12 @@ TEST_F(CliModels, ModelOptionMistakesAreUsageErrors) {
   r = armkin("fk --urdf " + quoted(kUr5) + " --tip nowhere 0 0 0 0 0 0");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("nowhere"), std::string::npos);
-  r = armkin("fk --urdf " + quoted(kUr5) + " 0 0 0 0 0 0");  // two leaves: ee_link and tool0
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("tool0"), std::string::npos) << r.err;
+  r = armkin("fk --urdf " + quoted(kUr5) + " 0 0 0 0 0 0");  // ee_link and tool0 tie: the tool
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("tool0"), std::string::npos) << r.out;
+  r = armkin("fk --urdf " + quoted(std::string(ARMKIN_SOURCE_DIR) + "/data/robots/pr2.urdf") + " 0");
+  EXPECT_EQ(r.code, 2);  // two arms
+  EXPECT_NE(r.err.find("choose a tip"), std::string::npos) << r.err;
   r = armkin("fk --urdf " + quoted(path("missing.urdf")) + " 0");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("missing.urdf"), std::string::npos);

@@ -87,7 +87,7 @@ TEST(Urdf, ChainsKeepUrdfJointOrderNamesAndLimits) {
   EXPECT_EQ(fanuc.frames().size(), 8u);  // base_link, link_1..link_6, tool0
 }
 
-TEST(Urdf, DefaultChainIsTheSingleDeepestLeafOrAnErrorListingCandidates) {
+TEST(Urdf, DefaultChainIsTheLongestArmOrAnErrorListingCandidates) {
   const std::map<std::string, std::string> default_tips = {
       {"abb_irb2400.urdf", "tool0"},
       {"fanuc_lrmate200ic.urdf", "tool0"},
@@ -110,9 +110,8 @@ TEST(Urdf, DefaultChainIsTheSingleDeepestLeafOrAnErrorListingCandidates) {
     EXPECT_EQ(model.frames()[static_cast<size_t>(model.tool_frame())].name, tip);
     EXPECT_EQ(model.frames().front().name, inspect_urdf_file(robot_file(file)).root_link);
   }
-  // Several arms or gripper fingers: the tree branches.
-  for (const char* file :
-       {"abb_yumi.urdf", "baxter.urdf", "pr2.urdf", "panda.urdf", "abb_irb6640.urdf"}) {
+  // Several arms of equal length: the tree branches (more in test_hostile_models.cpp).
+  for (const char* file : {"abb_yumi.urdf", "baxter.urdf", "pr2.urdf"}) {
     SCOPED_TRACE(file);
     const std::string message = error_of([&] { (void)load_urdf_file(robot_file(file)); });
     EXPECT_CONTAINS(message, file);
@@ -122,11 +121,10 @@ TEST(Urdf, DefaultChainIsTheSingleDeepestLeafOrAnErrorListingCandidates) {
   const std::string yumi = error_of([] { (void)load_urdf_file(robot_file("abb_yumi.urdf")); });
   EXPECT_CONTAINS(yumi, "gripper_r_finger_r");
   EXPECT_CONTAINS(yumi, "gripper_l_finger_l");
-  // Two equally deep leaves after the same joints.
-  const std::string ur5 = error_of([] { (void)load_urdf_file(robot_file("ur5.urdf")); });
-  EXPECT_CONTAINS(ur5, "equally deep");
-  EXPECT_CONTAINS(ur5, "ee_link");
-  EXPECT_CONTAINS(ur5, "tool0");
+  // Gripper fingers end the arm above them; UR's equally deep ee_link and tool0: the tool.
+  EXPECT_EQ(load_urdf_file(robot_file("panda.urdf")).dof(), 7);
+  const Model ur5 = load_urdf_file(robot_file("ur5.urdf"));
+  EXPECT_EQ(ur5.frames()[static_cast<size_t>(ur5.tool_frame())].name, "tool0");
   // A default tip below a chosen base.
   const Model wrist = load_urdf_file(robot_file("puma560.urdf"), {"link4", ""});
   EXPECT_EQ(wrist.frames().front().name, "link4");

@@ -25,11 +25,13 @@ void fuzz_dh(const std::uint8_t* data, std::size_t size) {
     return;
   }
   expect(!table.rows.empty(), "a parsed DH table without rows");
-  // The parser checks every value, so the table it returns must make a model.
+  // The parser checks every value, so the table it returns must make a model, unless the
+  // model's size passes kModelMaxReach_m (documented, checked by ModelBuilder::build).
   Model model;
   try {
     model = make_dh_model(table);
   } catch (const Error& e) {
+    if (std::string_view(e.what()).find("the chain's size reaches") != std::string_view::npos) return;
     expect(false, fmt::format("a parsed DH table is refused by make_dh_model: {}", e.what()));
   }
   expect(model.dof() == static_cast<int>(table.rows.size()), "DH model dof != rows");

@@ -12,6 +12,7 @@ const std::vector<FuzzTarget>& fuzz_targets() {
       {"urdf", fuzz_urdf},     {"dh", fuzz_dh},
       {"csv", fuzz_csv},       {"rrp_ik", fuzz_rrp_ik},
       {"numeric_ik", fuzz_numeric_ik}, {"api", fuzz_api},
+      {"urdf_tree", fuzz_urdf_tree},   {"http", fuzz_http},
   };
   return targets;
 }

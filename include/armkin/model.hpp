@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -101,6 +102,10 @@ class Model {
   std::vector<int> dof_joints_;
 };
 
+/// Largest size of a model (m): the sum of its joints' origin lengths and prismatic strokes.
+/// Beyond it, squared distances could overflow; ModelBuilder::build refuses such a model.
+inline constexpr double kModelMaxReach_m = 1e150;
+
 /// Builds a Model joint by joint; every joint adds its child frame. Throws Error on bad input.
 class ModelBuilder {
  public:
@@ -117,11 +122,14 @@ class ModelBuilder {
                           double offset);
   ModelBuilder& add_parameter(std::string name, double value, std::string unit);
 
-  /// Checks mimic chains and assigns configuration indices.
+  /// Checks mimic chains and the model's size (at most kModelMaxReach_m, else Error naming the
+  /// joint where it is exceeded) and assigns configuration indices.
   Model build() &&;
 
  private:
   Model model_;
+  std::unordered_map<std::string, int> frame_by_name_;  ///< the frames added so far
+  std::unordered_map<std::string, int> joint_by_name_;  ///< the joints added so far
 };
 
 }  // namespace armkin

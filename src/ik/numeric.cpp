@@ -160,14 +160,16 @@ void NumericIk::make_solution(const Eigen::Ref<const Eigen::VectorXd>& x,
   const Eigen::Matrix3d Rt = T_target.linear().transpose();
   const Eigen::Vector3d ep = Rt * (T.translation() - T_target.translation());
   const Eigen::Vector3d eo = rotation_log(Rt * T.linear());
-  double pos2 = 0.0, ori2 = 0.0;
+  Eigen::Vector3d ep_weighted = Eigen::Vector3d::Zero(), eo_weighted = Eigen::Vector3d::Zero();
   for (int i = 0; i < 3; ++i) {
-    if (weights[i] > 0.0) pos2 += ep[i] * ep[i];
-    if (weights[i + 3] > 0.0) ori2 += eo[i] * eo[i];
+    if (weights[i] > 0.0) ep_weighted[i] = ep[i];
+    if (weights[i + 3] > 0.0) eo_weighted[i] = eo[i];
   }
-  // A pose so far out that FK overflows (inf - inf) is infinitely far off, not NaN.
-  s.position_error = std::isnan(pos2) ? kInf : std::sqrt(pos2);
-  s.orientation_error = std::isnan(ori2) ? kInf : std::sqrt(ori2);
+  // stableNorm: a target at 1e308 m is 1e308 m off, not inf (its square overflows); a pose so far
+  // out that FK overflows (inf - inf) is infinitely far off, not NaN.
+  const double pos = ep_weighted.stableNorm(), ori = eo_weighted.stableNorm();
+  s.position_error = std::isnan(pos) ? kInf : pos;
+  s.orientation_error = std::isnan(ori) ? kInf : ori;
   s.valid = within_limits(model_, s.q);  // allocates only to list violations
   for (const auto& link : chain_.links()) {
     const Joint& joint = model_.joints()[static_cast<size_t>(link.joint)];
@@ -232,7 +234,7 @@ void NumericIk::solve(const IkTarget& target, IkResult& result, const Eigen::Vec
 
   // Reach test: with every position axis weighted, a target beyond the reach sphere is out.
   if (weights.head<3>().minCoeff() > 0.0) {
-    const double distance = (T.translation() - chain_.reach_centre()).norm();
+    const double distance = (T.translation() - chain_.reach_centre()).stableNorm();
     const double outside = distance - chain_.reach_radius();
     if (outside > options_.position_tolerance) {
       x_ = x_seed_;

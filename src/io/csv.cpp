@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "armkin/error.hpp"
+#include "armkin/message_text.hpp"
 
 namespace armkin {
 
@@ -96,7 +97,7 @@ std::vector<std::string> split_csv_line(std::string_view line, char delimiter, s
       while (j < line.size() && is_blank(line[j]) && line[j] != delimiter) ++j;
       if (j < line.size() && line[j] != delimiter) {
         error = fmt::format("cell {}: unexpected '{}' after a closing quote", cells.size() + 1,
-                            line[j]);
+                            printable(line.substr(j, 1)));
         cells.push_back(std::move(cell));
         return cells;
       }
@@ -152,6 +153,8 @@ bool CsvReader::next(CsvRecord& record) {
       return true;
     }
     if (!buffer_.empty() && buffer_.back() == '\r') buffer_.pop_back();
+    // The UTF-8 byte-order mark that Excel writes before the first line.
+    if (line_ == 1 && buffer_.rfind("\xEF\xBB\xBF", 0) == 0) buffer_.erase(0, 3);
     const std::string_view content = trim(buffer_);
     if (content.empty() || content.front() == options_.comment) continue;
     record.line = line_;
@@ -176,13 +179,13 @@ std::string describe_bad_number(std::string_view cell) {
   double value = 0.0;
   switch (parse_number(cell, value)) {
     case NumberParse::ok: return {};
-    case NumberParse::not_finite: return fmt::format("expected a finite number, got '{}'", trim(cell));
+    case NumberParse::not_finite: return fmt::format("expected a finite number, got '{}'", printable(trim(cell)));
     case NumberParse::out_of_range:
-      return fmt::format("expected a number within double range, got '{}'", trim(cell));
+      return fmt::format("expected a number within double range, got '{}'", printable(trim(cell)));
     case NumberParse::not_a_number: break;
   }
   if (trim(cell).empty()) return "expected a number, got an empty cell";
-  return fmt::format("expected a number, got '{}'", trim(cell));
+  return fmt::format("expected a number, got '{}'", printable(trim(cell)));
 }
 
 bool is_csv_header(const CsvRecord& record) {
@@ -229,11 +232,11 @@ void NumericCsvReader::bind_header(const CsvRecord& header) {
     if (match_column(ignored_, name) >= 0) continue;
     if (ignored_.empty()) {
       throw Error(fmt::format("line {}: unknown column '{}': expected the columns {}", header.line,
-                              name, fmt::join(columns_, ", ")));
+                              printable(name), fmt::join(columns_, ", ")));
     }
     throw Error(fmt::format("line {}: unknown column '{}': expected the columns {} (and "
                             "optionally {})",
-                            header.line, name, fmt::join(columns_, ", "),
+                            header.line, printable(name), fmt::join(columns_, ", "),
                             fmt::join(ignored_, ", ")));
   }
   std::vector<std::string> missing, optional_missing;

@@ -20,6 +20,9 @@ namespace armkin {
 
 namespace {
 
+/// The UTF-8 byte-order mark that Excel and Notepad write before the first line.
+constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
+
 constexpr std::array<std::string_view, 5> kDirectives = {"robot", "convention", "angle_unit",
                                                          "length_unit", "tool"};
 constexpr std::array<std::string_view, 8> kColumns = {"joint", "type",  "a",     "alpha",
@@ -144,6 +147,7 @@ DhTable parse_dh_table(const std::string& text, const std::string& source_name) 
   // Joint names of the model so far -> what uses them (see the rows below).
   std::map<std::string, std::string> joint_names = {
       {"tool_joint", "reserved for the tool's fixed joint"}};
+  std::map<std::string, int> directive_lines;  // directive -> its line
   int header_line = 0;
   int line_number = 0;
   int last_line = 0;  // the last line with content, for errors about the whole file
@@ -154,6 +158,7 @@ DhTable parse_dh_table(const std::string& text, const std::string& source_name) 
                           (newline == std::string::npos ? text.size() : newline) - pos);
     pos = newline == std::string::npos ? text.size() + 1 : newline + 1;
     ++line_number;
+    if (line_number == 1 && line.substr(0, 3) == kUtf8Bom) line.remove_prefix(3);  // Excel's
     line = line.substr(0, line.find('#'));
     if (trim(line).empty()) continue;
     last_line = line_number;
@@ -162,6 +167,11 @@ DhTable parse_dh_table(const std::string& text, const std::string& source_name) 
     const std::string key = lower_case(fields[0]);
 
     if (header_line == 0 && contains(kDirectives, key)) {
+      if (const auto [first, fresh] = directive_lines.emplace(key, line_number); !fresh) {
+        p.fail(fmt::format("directive '{}' is given twice (first on line {}): expected each "
+                           "directive once",
+                           key, first->second));
+      }
       const auto expect_fields = [&](size_t n) {
         if (fields.size() != n) {
           p.fail(fmt::format("directive '{}': expected {} value{}, got {}", key, n - 1,

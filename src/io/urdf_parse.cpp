@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "armkin/error.hpp"
+#include "urdf_checks.hpp"
 
 namespace armkin::detail {
 
@@ -57,6 +58,7 @@ std::string urdf_joint_type_name(int type) {
 
 urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& source,
                                          std::vector<std::string>* warnings) {
+  check_urdf_text(xml, source);  // before TinyXML, which recurses once per nesting level
   CapturingHandler capture;
   urdf::ModelInterfaceSharedPtr model;
   std::string exception_text;
@@ -78,6 +80,7 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::stri
                                 : fmt::format("{}", fmt::join(capture.errors, "; "));
     throw Error(fmt::format("{}: not a valid URDF, urdfdom says: {}", source, why));
   }
+  check_urdf_tree(*model, source);
   if (warnings != nullptr) {
     for (const auto& text : capture.warnings) warnings->push_back("urdfdom: " + text);
   }
@@ -116,6 +119,7 @@ UrdfTree make_urdf_tree(const urdf::ModelInterface& model, const std::string& so
       stack.push_back({*it, item.depth + 1, item.moving_depth + (moving ? 1 : 0)});
     }
   }
+  tree.build_index();
   return tree;
 }
 

@@ -3,6 +3,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cctype>
 #include <map>
 
 #include "armkin/error.hpp"
@@ -16,9 +17,13 @@ std::string joined(const std::vector<std::string>& names) {
   return fmt::format("{}", fmt::join(names, ", "));
 }
 
+/// The link names for a message: the first 20 and how many more.
 std::vector<std::string> all_names(const UrdfTree& tree) {
+  constexpr size_t kListed = 20;
   std::vector<std::string> names;
-  for (const auto& link : tree.links) names.push_back(link.name);
+  for (size_t i = 0; i < tree.links.size() && i < kListed; ++i) names.push_back(tree.links[i].name);
+  if (tree.links.size() > kListed)
+    names.push_back(fmt::format("and {} more", tree.links.size() - kListed));
   return names;
 }
 
@@ -44,8 +49,8 @@ std::vector<char> at_or_below(const UrdfTree& tree, std::string_view ancestor) {
         found = 1;
         break;
       }
-      const auto parent = tree.links[k].parent.empty() ? index.end()
-                                                       : index.find(tree.links[k].parent);
+      const auto parent =
+          tree.links[k].parent.empty() ? index.end() : index.find(tree.links[k].parent);
       if (parent == index.end()) break;
       k = parent->second;
     }
@@ -63,62 +68,133 @@ struct LeafCandidate {
 std::string describe(const std::vector<LeafCandidate>& leaves) {
   std::vector<std::string> parts;
   for (const auto& leaf : leaves) {
-    parts.push_back(fmt::format("{} ({} joint{}, {} moving)", leaf.name, leaf.depth,
-                                leaf.depth == 1 ? "" : "s", leaf.moving_depth));
+    parts.push_back(fmt::format("{} ({} moving joint{}, {} in all)", leaf.name, leaf.moving_depth,
+                                leaf.moving_depth == 1 ? "" : "s", leaf.depth));
   }
   return joined(parts);
 }
 
-// The default tip below `base`: the deepest leaf whose path holds every moving joint below base.
+bool moving(const UrdfLink& link) {
+  return !link.parent.empty() && link.joint_type != "fixed";
+}
+
+/// Whether `name` reads like a tool frame ("tool0", "tcp"), for breaking ties.
+bool tool_like(std::string_view name) {
+  std::string lower(name);
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return lower.find("tool") != std::string::npos || lower.find("tcp") != std::string::npos;
+}
+
+// The default tip below `base` (docs/models.md): follow the one longest chain of moving joints
+// down from base; a tie between branches that are shorter than the chain so far is an end
+// effector (gripper fingers), and the arm ends there; a tie between longer branches is a real
+// tree (two arms) and an error listing the leaves by moving depth. From the arm's last link, the
+// deepest link reached through fixed joints only is the tip. Linear in the links.
 std::string default_tip(const UrdfTree& tree, const UrdfLink& base) {
-  std::vector<LeafCandidate> leaves;
-  int moving_below = 0;
-  const std::vector<char> below = at_or_below(tree, base.name);
-  for (size_t i = 0; i < tree.links.size(); ++i) {
-    const UrdfLink& link = tree.links[i];
-    if (link.name == base.name || !below[i]) continue;
-    if (link.joint_type != "fixed") ++moving_below;
-    if (link.leaf) {
-      leaves.push_back({link.name, link.depth - base.depth, link.moving_depth - base.moving_depth});
+  const size_t n = tree.links.size();
+  std::vector<std::vector<size_t>> children(n);
+  for (size_t i = 0; i < n; ++i) {
+    if (const UrdfLink* parent =
+            tree.links[i].parent.empty() ? nullptr : tree.find(tree.links[i].parent)) {
+      children[static_cast<size_t>(parent - tree.links.data())].push_back(i);
     }
   }
-  if (leaves.empty()) {
+  const auto base_index = static_cast<size_t>(&base - tree.links.data());
+  // The subtree of base in depth-first preorder; heights (moving joints on the longest way down)
+  // from the leaves up.
+  std::vector<size_t> order{base_index};
+  for (size_t k = 0; k < order.size(); ++k) {
+    for (size_t c : children[order[k]]) order.push_back(c);
+  }
+  std::vector<int> height(n, 0);
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {
+    for (size_t c : children[*it]) {
+      height[*it] = std::max(height[*it], height[c] + (moving(tree.links[c]) ? 1 : 0));
+    }
+  }
+  if (children[base_index].empty()) {
     throw Error(
         fmt::format("{}: no link below base link '{}': expected a base with a chain "
                     "below it",
                     tree.source, base.name));
   }
-  std::stable_sort(leaves.begin(), leaves.end(), [](const auto& a, const auto& b) {
-    return a.moving_depth != b.moving_depth ? a.moving_depth > b.moving_depth : a.depth > b.depth;
+  size_t arm_end = base_index;
+  int moving_so_far = 0;
+  for (;;) {
+    const int best = height[arm_end];
+    if (best == 0) break;
+    std::vector<size_t> tied;
+    for (size_t c : children[arm_end]) {
+      if (height[c] + (moving(tree.links[c]) ? 1 : 0) == best) tied.push_back(c);
+    }
+    if (tied.size() > 1) {
+      if (best < moving_so_far) break;  // fingers of a gripper: the arm ends here
+      std::vector<LeafCandidate> leaves;
+      for (size_t i : order) {
+        const UrdfLink& link = tree.links[i];
+        if (link.leaf) {
+          leaves.push_back(
+              {link.name, link.depth - base.depth, link.moving_depth - base.moving_depth});
+        }
+      }
+      std::stable_sort(leaves.begin(), leaves.end(), [](const auto& a, const auto& b) {
+        return a.moving_depth > b.moving_depth;
+      });
+      constexpr size_t kListed = 12;
+      const size_t unlisted = leaves.size() > kListed ? leaves.size() - kListed : 0;
+      leaves.resize(leaves.size() - unlisted);
+      throw Error(fmt::format(
+          "{}: cannot choose a default tip below '{}': the tree branches at link '{}' into {} "
+          "branches of {} moving joints each (several arms); choose a tip with --tip, one of "
+          "the leaves, by moving joints: {}{}",
+          tree.source, base.name, tree.links[arm_end].name, tied.size(), best, describe(leaves),
+          unlisted > 0 ? fmt::format(" and {} more", unlisted) : std::string()));
+    }
+    arm_end = tied.front();
+    moving_so_far += moving(tree.links[arm_end]) ? 1 : 0;
+  }
+  // The deepest links below the arm's end through fixed joints only.
+  std::vector<size_t> deepest{arm_end};
+  std::vector<size_t> fixed_below{arm_end};
+  for (size_t k = 0; k < fixed_below.size(); ++k) {
+    for (size_t c : children[fixed_below[k]]) {
+      if (moving(tree.links[c])) continue;
+      fixed_below.push_back(c);
+      const int depth = tree.links[c].depth;
+      if (depth > tree.links[deepest.front()].depth) deepest.clear();
+      if (deepest.empty() || depth == tree.links[deepest.front()].depth) deepest.push_back(c);
+    }
+  }
+  // Ties (UR's ee_link and tool0): a tool-like link or joint name first, then depth-first order.
+  const auto tool = std::find_if(deepest.begin(), deepest.end(), [&](size_t i) {
+    return tool_like(tree.links[i].name) || tool_like(tree.links[i].parent_joint);
   });
-  std::vector<LeafCandidate> complete;
-  for (const auto& leaf : leaves) {
-    if (leaf.moving_depth == moving_below) complete.push_back(leaf);
-  }
-  if (complete.empty()) {
-    throw Error(fmt::format(
-        "{}: cannot choose a default tip below '{}': the tree branches ({} moving joints on "
-        "several branches); choose a tip, one of the leaves: {}",
-        tree.source, base.name, moving_below, describe(leaves)));
-  }
-  // `complete` is sorted deepest first (equal moving depth), so the front is a deepest leaf.
-  std::vector<LeafCandidate> tied;
-  for (const auto& leaf : complete) {
-    if (leaf.depth == complete.front().depth) tied.push_back(leaf);
-  }
-  if (tied.size() > 1) {
+  const size_t tip =
+      tool != deepest.end() ? *tool : *std::min_element(deepest.begin(), deepest.end());
+  if (tip == base_index) {
     throw Error(
-        fmt::format("{}: cannot choose a default tip below '{}': {} leaves are equally "
-                    "deep and carry every moving joint; choose a tip, one of: {}",
-                    tree.source, base.name, tied.size(), describe(tied)));
+        fmt::format("{}: no link below base link '{}' moves or extends it: expected a base "
+                    "with a chain below it",
+                    tree.source, base.name));
   }
-  return tied.front().name;
+  return tree.links[tip].name;
 }
 
 }  // namespace
 
+void UrdfTree::build_index() {
+  index.clear();
+  index.reserve(links.size());
+  for (size_t i = 0; i < links.size(); ++i) index.emplace(links[i].name, i);
+}
+
 const UrdfLink* UrdfTree::find(std::string_view name) const {
-  for (const auto& link : links) {
+  if (index.size() == links.size()) {
+    const auto it = index.find(std::string(name));
+    return it == index.end() ? nullptr : &links[it->second];
+  }
+  for (const auto& link : links) {  // links edited by hand since build_index()
     if (link.name == name) return &link;
   }
   return nullptr;

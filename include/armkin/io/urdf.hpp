@@ -3,6 +3,7 @@
 // tree itself for choosing that chain.
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "armkin/model.hpp"
@@ -10,9 +11,9 @@
 namespace armkin {
 
 /// Which chain of a URDF tree to load. An empty base means the root link; an empty tip means the
-/// default tip (see docs/models.md): the single deepest leaf below base whose path holds every
-/// moving joint below base. When there is none (the tree branches) or several tie, loading
-/// throws an Error that lists the candidate leaves.
+/// default tip (see docs/models.md): the end of the one longest chain of moving joints below
+/// base, extended through fixed joints to its deepest link. When the tree has several arms of
+/// equal length, loading throws an Error that lists the leaves by moving depth.
 struct ChainSelection {
   std::string base;  ///< link name of the Model's root frame
   std::string tip;   ///< link name of the Model's last frame (Model::tool_frame())
@@ -35,8 +36,11 @@ struct UrdfTree {
   std::string robot_name;  ///< the <robot name="...">
   std::string root_link;
   std::vector<UrdfLink> links;
+  std::unordered_map<std::string, size_t> index;  ///< link name -> position in links
 
-  /// The link called `name`, or nullptr.
+  /// Fills `index` from `links` (the loaders do; call it after editing links).
+  void build_index();
+  /// The link called `name`, or nullptr (a hash lookup while `index` matches `links`).
   const UrdfLink* find(std::string_view name) const;
   /// Names of the leaf links at or below `below` (the root when empty), depth-first. Throws
   /// Error when `below` is not a link.
