@@ -85,6 +85,7 @@ set(ARMKIN_SOURCES
   src/io/mesh_path.cpp
   src/io/text_file.cpp
   src/io/urdf.cpp
+  src/io/urdf_checks.cpp
   src/io/urdf_limits.cpp
   src/io/urdf_parse.cpp
   src/io/urdf_tree.cpp
@@ -92,6 +93,7 @@ set(ARMKIN_SOURCES
   src/jacobian.cpp
   src/kinematics.cpp
   src/manipulability.cpp
+  src/message_text.cpp
   src/model.cpp
   src/motion/cartesian_path.cpp
   src/motion/joint_trajectory.cpp
@@ -159,6 +161,7 @@ set(ARMKIN_CLI_SOURCES
   cli/cmd_trajectory.cpp
   cli/common.cpp
   cli/dynamics_options.cpp
+  cli/http_server.cpp
   cli/json_request.cpp
   cli/output.cpp
   cli/plot_svg.cpp

@@ -5,11 +5,13 @@ set(ARMKIN_FUZZ_ENTRY_SOURCES
   api.cpp
   csv.cpp
   dh.cpp
+  http.cpp
   ik_checks.cpp
   model_checks.cpp
   numeric_ik.cpp
   rrp_ik.cpp
   targets.cpp
   urdf.cpp
+  urdf_tree.cpp
 )
 list(TRANSFORM ARMKIN_FUZZ_ENTRY_SOURCES PREPEND ${CMAKE_CURRENT_LIST_DIR}/entry/)

@@ -12,6 +12,7 @@ set(ARMKIN_TEST_SOURCES
   test_cli.cpp
   test_cli_batch.cpp
   test_cli_dynamics.cpp
+  test_cli_hostile.cpp
   test_cli_messages.cpp
   test_cli_models.cpp
   test_cli_run.cpp
@@ -22,6 +23,7 @@ set(ARMKIN_TEST_SOURCES
   test_dynamics.cpp
   test_dynamics_kdl.cpp
   test_fuzz_regressions.cpp
+  test_hostile_models.cpp
   test_huge_input.cpp
   test_ik_analytic.cpp
   test_ik_budgets.cpp
@@ -40,6 +42,7 @@ set(ARMKIN_TEST_SOURCES
   test_rrp.cpp
   test_rrp_batch.cpp
   test_rrp_edges.cpp
+  test_serve_limits.cpp
   test_simulation.cpp
   test_sincos.cpp
   test_skeleton.cpp

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "armkin/error.hpp"
+#include "urdf_checks.hpp"
 
 namespace armkin::detail {
 
@@ -104,6 +105,7 @@ std::vector<std::string> once_each(const std::vector<std::string>& warnings) {
 urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& source,
                                          std::vector<std::string>* warnings) {
   check_looks_like_xml(xml, source);
+  check_urdf_text(xml, source);  // before TinyXML, which recurses once per nesting level
   CapturingHandler capture;
   urdf::ModelInterfaceSharedPtr model;
   std::string exception_text;
@@ -125,6 +127,7 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::stri
                                 : fmt::format("{}", fmt::join(capture.errors, "; "));
     throw Error(fmt::format("{}: not a valid URDF, urdfdom says: {}", source, why));
   }
+  check_urdf_tree(*model, source);
   if (warnings != nullptr) {
     for (const auto& text : once_each(capture.warnings)) warnings->push_back("urdfdom: " + text);
   }
@@ -163,6 +166,7 @@ UrdfTree make_urdf_tree(const urdf::ModelInterface& model, const std::string& so
       stack.push_back({*it, item.depth + 1, item.moving_depth + (moving ? 1 : 0)});
     }
   }
+  tree.build_index();
   return tree;
 }
 
