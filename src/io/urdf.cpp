@@ -91,7 +91,7 @@ Inertia to_inertia(const urdf::Inertial& inertial) {
   Eigen::Matrix3d I;
   I << inertial.ixx, inertial.ixy, inertial.ixz, inertial.ixy, inertial.iyy, inertial.iyz,
       inertial.ixz, inertial.iyz, inertial.izz;
-  return Inertia::from_principal_frame(inertial.mass, to_isometry(inertial.origin), I);
+  return Inertia::from_principal_frame(inertial.mass, detail::to_isometry(inertial.origin), I);
 }
 
 // Gives every link of the chain its <inertial>, plus those of the links fixed to it off the chain
@@ -116,7 +116,7 @@ void add_inertias(const urdf::ModelInterface& urdf, const std::vector<std::strin
         if (on_chain.count(joint->child_link_name) != 0) continue;
         if (joint->type != urdf::Joint::FIXED) continue;
         stack.emplace_back(urdf.getLink(joint->child_link_name),
-                           T_chain_link * to_isometry(joint->parent_to_joint_origin_transform));
+                           T_chain_link * detail::to_isometry(joint->parent_to_joint_origin_transform));
       }
     }
   }
