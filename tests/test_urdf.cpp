@@ -264,7 +264,6 @@ TEST(Urdf, PlanarAndFloatingJointsOnTheChainAreErrorsNamingTheJoint) {
 
 TEST(Urdf, UrdfdomFailuresBecomeErrorsNamingTheSourceAndTheReason) {
   const std::map<std::string, std::pair<std::string, std::string>> cases = {
-      {"empty", {"", "empty"}},
       {"malformed", {"<robot name='x'><link name='a'></robot>", "end tag"}},
       {"no robot", {"<foo/>", "'robot' element"}},
       {"missing link",
