@@ -9,7 +9,10 @@
 #include <sstream>
 #include <string>
 
+#include "armkin/data.hpp"
 #include "armkin/error.hpp"
+#include "armkin/ik/serial_chain.hpp"
+#include "armkin/ik/solver.hpp"
 #include "armkin/io/csv.hpp"
 #include "armkin/io/dh.hpp"
 #include "armkin/io/urdf.hpp"
@@ -251,6 +254,22 @@ TEST(LongModels, AHundredThousandLinkUrdfAndDhTableLoad) {
       "convention, standard\nangle_unit, rad\njoint, type, a, alpha, d, theta, lower, upper\n";
   for (int i = 0; i < n; ++i) dh += "q" + std::to_string(i) + ", R, 0.001, 0.1, 0, 0, -1, 1\n";
   EXPECT_EQ(load_dh_string(dh).dof(), n);
+}
+
+// A chain longer than the numerical solver takes loads, moves and says why it has no IK, instead
+// of asking for an N x N matrix (armkin info on a 100k-joint chain died of std::bad_alloc).
+TEST(LongModels, AChainBeyondTheNumericalSolverHasFkAndAnIkReason) {
+  const int n = SerialChain::kMaxVariables + 1;
+  const Model model = load_urdf_string(long_chain(n), {}, "long.urdf");
+  Data data(model);
+  forward_kinematics(model, data, Eigen::VectorXd::Constant(model.dof(), 0.01));
+  EXPECT_TRUE(data.T_root_frame.back().translation().allFinite());
+  IkSolver solver(model, model.tool_frame());
+  EXPECT_EQ(solver.method(), IkMethod::none);
+  const std::string message = error_of(
+      [&] { (void)solver.solve(IkTarget::position(Eigen::Vector3d(0.1, 0.0, 0.0))); });
+  EXPECT_CONTAINS(message, "the numerical solver takes at most 1024");
+  EXPECT_CONTAINS(message, std::to_string(n) + " moving joints");
 }
 
 TEST(SmallerInput, AByteOrderMarkBeforeHeadersIsAccepted) {

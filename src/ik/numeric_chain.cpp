@@ -65,6 +65,13 @@ SerialChain::SerialChain(const Model& model, int tip_frame) : tip_frame_(tip_fra
         "the tip '{}'",
         model.name(), frames.front().name, frames[static_cast<size_t>(tip_frame)].name));
   }
+  if (variables() > kMaxVariables) {
+    throw Error(fmt::format(
+        "IK chain of model '{}': {} moving joints between the root '{}' and the tip '{}': the "
+        "numerical solver takes at most {} (FK, Jacobians and dynamics have no such limit)",
+        model.name(), variables(), frames.front().name,
+        frames[static_cast<size_t>(tip_frame)].name, kMaxVariables));
+  }
   const int n = variables();
   lower_.resize(n);
   upper_.resize(n);

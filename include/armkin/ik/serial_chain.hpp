@@ -29,8 +29,13 @@ class SerialChain {
     int joint = -1;  ///< index into Model::joints()
   };
 
+  /// The most chain variables the numerical solver takes: its damped step solves a dense
+  /// N x N system (a 100,000-joint chain would need 80 GB for it).
+  static constexpr int kMaxVariables = 1024;
+
   /// Builds the chain from `model`'s root to `tip_frame`. Throws Error when tip_frame is not a
-  /// frame of the model or no moving joint lies between the root and it.
+  /// frame of the model, no moving joint lies between the root and it, or more than
+  /// kMaxVariables do.
   SerialChain(const Model& model, int tip_frame);
 
   /// The tip frame index in the model.
