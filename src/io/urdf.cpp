@@ -105,7 +105,9 @@ void add_inertias(const urdf::ModelInterface& urdf, const std::vector<std::strin
     std::vector<std::pair<urdf::LinkConstSharedPtr, Eigen::Isometry3d>> stack = {
         {urdf.getLink(name), Eigen::Isometry3d::Identity()}};
     while (!stack.empty()) {
-      const auto [link, T_chain_link] = stack.back();
+      // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+      const urdf::LinkConstSharedPtr link = stack.back().first;
+      const Eigen::Isometry3d T_chain_link = stack.back().second;
       stack.pop_back();
       if (link->inertial) {
         with_source(source, [&] {
