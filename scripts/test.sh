@@ -59,6 +59,10 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:check_initialization_order=1:
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 asan_skip='^(Cli|CliBatch|CliDynamics|CliHostile|CliMessages|CliModels|CliRun|CliTrajectory|RenderCli|ServeHttp|ServeLimits|IkFrontDoors|LongModels)\.|^HugeInput\.(MillionRow|Overlong)'
 asan_skip+='|^(viewer|example|install|package|readme)\.'
+# DynamicsKdl (the first pass runs it): vectors that KDL's library allocates (JntArray, built
+# without the sanitizer) are freed by Eigen code built with it, which ASan reports as a
+# heap-buffer-overflow inside Eigen's handmade_aligned_free; armkin's own code is not involved.
+asan_skip+='|^DynamicsKdl\.'
 phase "configure build-asan" configure build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DARMKIN_BUILD_TESTS=ON -DARMKIN_SANITIZE=ON -DARMKIN_BUILD_PYTHON=OFF -DARMKIN_CLONES=OFF
 phase "build build-asan" cmake --build build-asan -j"$jobs" --target armkin_tests
