@@ -105,7 +105,8 @@ Worst compare(const Model& model, const KDL::Chain& chain, int count, std::uint6
   std::uniform_real_distribution<double> speed(-2.0, 2.0);
   Worst w;
   for (int k = 0; k < count; ++k) {
-    q.data = testing::random_configuration(model, rng);
+    const Eigen::VectorXd q_random = testing::random_configuration(model, rng);
+    q.data = q_random;  // copied into KDL's storage: a move would hand KDL's buffer to our Eigen
     for (unsigned i = 0; i < n; ++i) {
       qd(i) = speed(rng);
       qdd(i) = 2 * speed(rng);
