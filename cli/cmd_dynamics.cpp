@@ -91,8 +91,16 @@ int run_batch(const DynamicsCommandOptions& o, const Model& model, const Units& 
   std::vector<std::string> columns = model.dof_names();
   for (const auto& name : joint_columns(model, "qd_")) columns.push_back(name);
   for (const auto& name : joint_columns(model, "qdd_")) columns.push_back(name);
+  // A log of armkin trajectory names the speeds <joint>_vel and <joint>_acc; it and a log of
+  // armkin simulate carry t, the tool pose (and tau_<joint>): read as state files, row by row.
+  std::vector<std::string> aliases(static_cast<size_t>(dof));
+  for (const auto& name : model.dof_names()) aliases.push_back(name + "_vel");
+  for (const auto& name : model.dof_names()) aliases.push_back(name + "_acc");
+  std::vector<std::string> skipped = {"status", "t", "x", "y", "z", "qx", "qy", "qz", "qw"};
+  for (const auto& name : joint_columns(model, "tau_")) skipped.push_back(name);
   CsvInput input = open_csv_input(o.csv);
-  NumericCsvReader reader(*input.stream, columns, static_cast<size_t>(dof), {"status"});
+  NumericCsvReader reader(*input.stream, columns, static_cast<size_t>(dof), std::move(skipped));
+  reader.set_aliases(std::move(aliases));
   DynamicsData data(model);
   data.gravity_root = gravity_of(o.dynamics);
   Eigen::VectorXd q(dof), qd(dof), qdd(dof);
@@ -164,7 +172,10 @@ Subcommand add_dynamics_command(CLI::App& parent) {
       "Batch (--csv FILE): columns q (the joints), optionally qd_<joint> and qdd_<joint> for\n"
       "every joint (a header names them; without one, dof or 3 dof cells per row). Output:\n"
       "tau_<joint>...,status per row (ok or invalid_input with empty cells and a message on\n"
-      "stderr; the batch goes on and exits 2).\n" +
+      "stderr; the batch goes on and exits 2). A log of armkin trajectory or armkin simulate\n"
+      "reads as it is (<joint>_vel, <joint>_acc; t, tau_<joint>, the tool pose and status are\n"
+      "skipped): the torques along that motion, a row per sample, in the units it was made "
+      "with.\n" +
       help_footer());
   return {app, [o] { return run_dynamics(*o); }};
 }

@@ -17,10 +17,14 @@ namespace armkin {
 
 std::string_view to_string(JointType type) {
   switch (type) {
-    case JointType::revolute: return "revolute";
-    case JointType::continuous: return "continuous";
-    case JointType::prismatic: return "prismatic";
-    case JointType::fixed: return "fixed";
+    case JointType::revolute:
+      return "revolute";
+    case JointType::continuous:
+      return "continuous";
+    case JointType::prismatic:
+      return "prismatic";
+    case JointType::fixed:
+      return "fixed";
   }
   return "unknown";
 }
@@ -39,10 +43,12 @@ template <typename Items>
 std::string names_of(const Items& items) {
   std::vector<std::string_view> names;
   for (const auto& item : items) names.push_back(item.name);
-  return fmt::format("{}", fmt::join(names, ", "));
+  return printable(fmt::format("{}", fmt::join(names, ", ")));
 }
 
-bool is_finite(const Eigen::Isometry3d& t) { return t.matrix().allFinite(); }
+bool is_finite(const Eigen::Isometry3d& t) {
+  return t.matrix().allFinite();
+}
 
 }  // namespace
 
@@ -61,19 +67,19 @@ std::optional<int> Model::find_joint(std::string_view name) const {
 
 int Model::frame_index(std::string_view name) const {
   if (auto i = find_frame(name)) return *i;
-  throw Error(fmt::format("unknown frame '{}' in model '{}': expected one of {}", name, name_,
-                          names_of(frames_)));
+  throw Error(fmt::format("unknown frame '{}' in model '{}': expected one of {}", printable(name),
+                          printable(name_), names_of(frames_)));
 }
 
 void Model::throw_bad_frame(int frame, std::string_view where) const {
   throw Error(fmt::format("{}: frame index {} is out of range: model '{}' has frames 0 to {}",
-                          where, frame, name_, static_cast<int>(frames_.size()) - 1));
+                          where, frame, printable(name_), static_cast<int>(frames_.size()) - 1));
 }
 
 int Model::joint_index(std::string_view name) const {
   if (auto i = find_joint(name)) return *i;
-  throw Error(fmt::format("unknown joint '{}' in model '{}': expected one of {}", name, name_,
-                          names_of(joints_)));
+  throw Error(fmt::format("unknown joint '{}' in model '{}': expected one of {}", printable(name),
+                          printable(name_), names_of(joints_)));
 }
 
 Eigen::VectorXd Model::lower_limits() const {
@@ -107,24 +113,29 @@ ModelBuilder::ModelBuilder(Model model) : model_(std::move(model)) {
 
 ModelBuilder& ModelBuilder::add_joint(std::string name, JointType type,
                                       std::string_view parent_frame, std::string child_frame,
-                                      const Eigen::Isometry3d& origin,
-                                      const Eigen::Vector3d& axis, double lower, double upper) {
-  const std::string where = fmt::format("joint '{}' of model '{}'", name, model_.name_);
-  if (name.empty()) throw Error(fmt::format("model '{}': joint with an empty name", model_.name_));
+                                      const Eigen::Isometry3d& origin, const Eigen::Vector3d& axis,
+                                      double lower, double upper) {
+  // Names are echoed through printable(): a NUL or control character in a name must neither cut
+  // what() short nor reach a terminal.
+  const std::string where =
+      fmt::format("joint '{}' of model '{}'", printable(name), printable(model_.name_));
+  if (name.empty()) {
+    throw Error(fmt::format("model '{}': joint with an empty name", printable(model_.name_)));
+  }
   if (joint_by_name_.count(name) != 0) {
     throw Error(fmt::format("{}: duplicate joint name", where));
   }
   if (child_frame.empty()) throw Error(fmt::format("{}: expected a child frame name", where));
   if (frame_by_name_.count(child_frame) != 0) {
     throw Error(fmt::format("{}: child frame '{}' already exists (a frame has one parent joint)",
-                            where, child_frame));
+                            where, printable(child_frame)));
   }
   const auto parent_it = frame_by_name_.find(std::string(parent_frame));
   const std::optional<int> parent =
       parent_it == frame_by_name_.end() ? std::nullopt : std::optional<int>(parent_it->second);
   if (!parent) {
     throw Error(fmt::format("{}: unknown parent frame '{}', expected one of {}", where,
-                            parent_frame, names_of(model_.frames_)));
+                            printable(parent_frame), names_of(model_.frames_)));
   }
   if (!is_finite(origin)) throw Error(fmt::format("{}: origin is not finite", where));
 
@@ -153,15 +164,15 @@ ModelBuilder& ModelBuilder::add_joint(std::string name, JointType type,
   } else if (type == JointType::fixed) {
     lower = upper = 0.0;
   } else if (std::isnan(lower) || std::isnan(upper) || lower > upper) {
-    throw Error(fmt::format("{}: limits [{}, {}] must satisfy lower <= upper", where, lower,
-                            upper));
+    throw Error(
+        fmt::format("{}: limits [{}, {}] must satisfy lower <= upper", where, lower, upper));
   }
   joint.lower = lower;
   joint.upper = upper;
   frame_by_name_.emplace(child_frame, static_cast<int>(model_.frames_.size()));
   joint_by_name_.emplace(joint.name, static_cast<int>(model_.joints_.size()));
-  model_.frames_.push_back(Frame{std::move(child_frame), static_cast<int>(model_.joints_.size()),
-                                 joint.parent_frame});
+  model_.frames_.push_back(
+      Frame{std::move(child_frame), static_cast<int>(model_.joints_.size()), joint.parent_frame});
   model_.joints_.push_back(std::move(joint));
   model_.inertias_.emplace_back();
   return *this;
@@ -178,10 +189,11 @@ ModelBuilder& ModelBuilder::set_mimic(std::string_view follower, std::string_vie
   auto& joint = model_.joints_[static_cast<size_t>(f)];
   if (!joint.moves() || !model_.joints_[static_cast<size_t>(s)].moves() || f == s) {
     throw Error(fmt::format("mimic of joint '{}': expected two distinct moving joints, got '{}'",
-                            follower, source));
+                            printable(follower), printable(source)));
   }
   if (!std::isfinite(multiplier) || !std::isfinite(offset)) {
-    throw Error(fmt::format("mimic of joint '{}': multiplier and offset must be finite", follower));
+    throw Error(fmt::format("mimic of joint '{}': multiplier and offset must be finite",
+                            printable(follower)));
   }
   joint.mimic = Mimic{s, multiplier, offset};
   return *this;
@@ -194,11 +206,12 @@ ModelBuilder& ModelBuilder::add_parameter(std::string name, double value, std::s
 
 ModelBuilder& ModelBuilder::add_inertia(std::string_view frame, const Inertia& inertia) {
   const int f = model_.frame_index(frame);
-  inertia.validate(fmt::format("inertia of link '{}' of model '{}'", frame, model_.name_));
+  inertia.validate(
+      fmt::format("inertia of link '{}' of model '{}'", printable(frame), printable(model_.name_)));
   auto& slot = model_.inertias_[static_cast<size_t>(f)];
   slot = slot ? combined(*slot, inertia) : inertia;
-  slot->validate(fmt::format("inertia of link '{}' of model '{}' with what it carries", frame,
-                             model_.name_));
+  slot->validate(fmt::format("inertia of link '{}' of model '{}' with what it carries",
+                             printable(frame), printable(model_.name_)));
   return *this;
 }
 
@@ -210,15 +223,14 @@ Model ModelBuilder::build() && {
   for (const auto& joint : joints) {
     // An unlimited (+-inf) prismatic joint is the caller's to keep finite; it adds nothing.
     const double stroke_bound = std::max(std::abs(joint.lower), std::abs(joint.upper));
-    const double stroke = joint.type == JointType::prismatic && std::isfinite(stroke_bound)
-                              ? stroke_bound
-                              : 0.0;
+    const double stroke =
+        joint.type == JointType::prismatic && std::isfinite(stroke_bound) ? stroke_bound : 0.0;
     reach_m += joint.origin.translation().stableNorm() + stroke;
     if (!(reach_m <= kModelMaxReach_m)) {
       throw Error(fmt::format(
           "joint '{}' of model '{}': the chain's size reaches {} m at this joint (origin length "
           "{} m{}): at most {} m, so that every frame's coordinates stay finite",
-          joint.name, model_.name_, message_number(reach_m),
+          printable(joint.name), printable(model_.name_), message_number(reach_m),
           message_number(joint.origin.translation().stableNorm()),
           joint.type == JointType::prismatic ? fmt::format(", stroke {} m", message_number(stroke))
                                              : std::string(),
@@ -231,7 +243,8 @@ Model ModelBuilder::build() && {
     Mimic resolved = *joint.mimic;
     for (size_t steps = 0; joints[static_cast<size_t>(resolved.source_joint)].mimic; ++steps) {
       if (steps > joints.size()) {
-        throw Error(fmt::format("mimic of joint '{}': the mimic chain forms a cycle", joint.name));
+        throw Error(fmt::format("mimic of joint '{}': the mimic chain forms a cycle",
+                                printable(joint.name)));
       }
       const Mimic& next = *joints[static_cast<size_t>(resolved.source_joint)].mimic;
       resolved.offset += resolved.multiplier * next.offset;
@@ -260,7 +273,9 @@ const detail::KinematicPlan kEmptyPlan;  // a default-constructed Model has no j
 const detail::DynamicsPlan kEmptyDynamicsPlan;
 }  // namespace
 
-const detail::KinematicPlan& Model::plan() const { return plan_ ? *plan_ : kEmptyPlan; }
+const detail::KinematicPlan& Model::plan() const {
+  return plan_ ? *plan_ : kEmptyPlan;
+}
 
 const detail::DynamicsPlan& Model::dynamics_plan() const {
   return dynamics_plan_ ? *dynamics_plan_ : kEmptyDynamicsPlan;

@@ -203,5 +203,55 @@ TEST_F(CliDynamics, SimulateTracksATrajectoryAndAppliesATorqueCsv) {
   EXPECT_CONTAINS(r.err, "bad.csv");
 }
 
+TEST_F(CliDynamics, TorquesAlongATrajectoryAndASimulationLog) {
+  // UR5: the torques along a trajectory log, read as it is (<joint>_vel, <joint>_acc, t, pose).
+  Outcome r =
+      armkin("trajectory " + kUr5 + " --rate 20 --to 0,-90,90,0,90,0 --to 30,-60,60,0,90,0");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto samples = lines_of(r.out);
+  ASSERT_GT(samples.size(), 4u);
+  r = armkin("dynamics " + kUr5 + " --csv " + quoted(write("traj.csv", r.out)));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto torques = lines_of(r.out);
+  ASSERT_EQ(torques.size(), samples.size());  // a header and a row per sample
+  const Model ur5 = load_urdf_file(kRobots + "ur5.urdf", {"", "tool0"});
+  DynamicsData data(ur5);
+  const size_t middle = samples.size() / 2;
+  const std::vector<double> state = numbers_of(samples[middle]);  // t, q, qd, qdd, pose, status
+  Eigen::VectorXd q(6), qd(6), qdd(6);
+  for (int i = 0; i < 6; ++i) {
+    q[i] = state[static_cast<size_t>(1 + i)] * kDeg;
+    qd[i] = state[static_cast<size_t>(7 + i)] * kDeg;
+    qdd[i] = state[static_cast<size_t>(13 + i)] * kDeg;
+  }
+  EXPECT_GT(qd.norm(), 0.1);  // the middle sample moves
+  const Eigen::VectorXd tau = inverse_dynamics(ur5, data, q, qd, qdd);
+  const std::vector<double> row = numbers_of(torques[middle]);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(row[static_cast<size_t>(i)], tau[i], 1e-9) << i;
+  EXPECT_TRUE(torques[middle].ends_with(",ok"));
+
+  // PUMA 560 falling under no torque: the inverse dynamics of every logged state is zero (the
+  // log's qdd is forward dynamics of q, qd at zero torque).
+  r = armkin("simulate --robot puma560 --q0 0 45 180 0 45 0 --duration 0.05 --every 10");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const size_t logged = lines_of(r.out).size();
+  r = armkin("dynamics --robot puma560 --csv " + quoted(write("fall.csv", r.out)));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto zero = lines_of(r.out);
+  ASSERT_EQ(zero.size(), logged);
+  for (size_t k = 1; k < zero.size(); ++k) {
+    const std::vector<double> t = numbers_of(zero[k]);
+    for (size_t i = 0; i < 6; ++i) EXPECT_NEAR(t[i], 0.0, 1e-6) << zero[k];
+  }
+  // Both aliases of one column is an error naming the two names.
+  const std::string twice =
+      "shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,"
+      "wrist_2_joint,wrist_3_joint,qd_shoulder_pan_joint,"
+      "shoulder_pan_joint_vel\n0,0,0,0,0,0,0,0\n";
+  r = armkin("dynamics " + kUr5 + " --csv " + quoted(write("twice.csv", twice)));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "as 'qd_shoulder_pan_joint' or 'shoulder_pan_joint_vel'");
+}
+
 }  // namespace
 }  // namespace armkin

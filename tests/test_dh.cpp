@@ -129,6 +129,12 @@ TEST(DhFile, ErrorsNameTheSourceLineAndField) {
       {"convention,modified\nangle_unit,deg\njoint,type,a,alpha,d,theta,lower,upper\n"
        "tool_joint,R,0,0,0,0,-1,1\n",
        "t.dh:4: column 'joint': 'tool_joint' is reserved for the tool's fixed joint"},
+      // A control character in a cell (a fuzz find: a NUL in a joint name cut the model's
+      // message short); the column counts from 1 and the byte is written as \xNN.
+      {"convention,modified\nangle_unit,deg\njoint,type,a,alpha,d,theta,lower,upper\n" +
+           std::string("j\0x,R,0,0,0,0,-1,1\n", 19),
+       "t.dh:4: control character \\x00 in column 2: expected text"},
+      {head + "R,0,0,\x1b[2J0,0,-1,1\n", "t.dh:4: control character \\x1B in column 7"},
       {"convention,standard\nangle_unit,deg\n", "missing the header line"},
       {head, "t.dh:3: the table has no rows"},
   };
@@ -142,6 +148,13 @@ TEST(DhFile, ErrorsNameTheSourceLineAndField) {
   DhTable fixed_row = planar_dh_table("p", {1.0});
   fixed_row.rows[0].type = JointType::fixed;
   EXPECT_CONTAINS(error_of([&] { (void)make_dh_model(fixed_row); }), "row 1 (joint 'joint1')");
+  // A table built in code may hold any bytes in its names: the model's messages print them
+  // escaped and whole (a NUL would end what() early).
+  DhTable far = planar_dh_table("p", {1e200});
+  far.rows[0].joint = std::string("j\0\x1b", 3);
+  const std::string far_error = error_of([&] { (void)make_dh_model(far); });
+  EXPECT_CONTAINS(far_error, "joint 'j\\x00\\x1B");
+  EXPECT_CONTAINS(far_error, "of model 'p': the chain's size reaches");
 }
 
 TEST(DhModel, FramesAreTheProductsOfTheLinkTransformsInBothConventions) {

@@ -166,18 +166,25 @@ void fuzz_http(const std::uint8_t* data, std::size_t size) {
   expect(fd >= 0, "cannot connect to the fuzz server");
   std::string all;
   for (int r = in.integer(1, 4); r > 0; --r) all += generated_request(in);
-  // Sent in pieces, some after a pause of a few milliseconds.
+  // Sent in pieces, a few of them after a pause of some milliseconds (at most kPauses, so that
+  // one input costs tens of milliseconds, not seconds: tiny pieces of a long body would otherwise
+  // pause thousands of times).
+  constexpr int kPauses = 4;
   const size_t piece = static_cast<size_t>(in.integer(1, 4096));
+  int pauses = 0;
   for (size_t at = 0; at < all.size(); at += piece) {
     send_bytes(fd, all.substr(at, piece));
-    if (in.integer(0, 7) == 0)
+    if (pauses < kPauses && in.integer(0, 7) == 0) {
+      ++pauses;
       std::this_thread::sleep_for(std::chrono::milliseconds(in.integer(1, 20)));
+    }
   }
   const std::string answer = receive(fd, 50);
   ::close(fd);
   // Every answer starts with a status line of a code the server gives.
   for (size_t at = answer.find("HTTP/1."); at != std::string::npos;
        at = answer.find("HTTP/1.", at + 1)) {
+    if (answer.size() < at + 12) break;  // cut off by the 50 ms idle wait: nothing to judge
     const std::string code = answer.substr(at + 9, 3);
     expect(code == "200" || code == "100" || code == "400" || code == "403" || code == "404" ||
                code == "405" || code == "413" || code == "414" || code == "500" || code == "501",

@@ -232,11 +232,13 @@ void NumericIk::solve(const IkTarget& target, IkResult& result, const Eigen::Vec
 
   kernel_->set_target(LmTarget{R, T.translation(), weights});
 
-  // Reach test: with every position axis weighted, a target beyond the reach sphere is out.
+  // Reach test: with every position axis weighted, a target beyond the reach sphere is out. The
+  // radius is a floating-point sum of link lengths: beyond it by less than its rounding (1e-12
+  // relative, which passes the absolute tolerance for chains longer than 1e6 m) is not out.
   if (weights.head<3>().minCoeff() > 0.0) {
     const double distance = (T.translation() - chain_.reach_centre()).stableNorm();
     const double outside = distance - chain_.reach_radius();
-    if (outside > options_.position_tolerance) {
+    if (outside > std::max(options_.position_tolerance, 1e-12 * chain_.reach_radius())) {
       x_ = x_seed_;
       const LmReport report = kernel_->run(
           x_, std::min(options_.max_attempt_iterations, options_.max_iterations), deadline);

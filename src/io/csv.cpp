@@ -15,7 +15,9 @@ namespace armkin {
 
 namespace {
 
-bool is_blank(char c) { return c == ' ' || c == '\t'; }
+bool is_blank(char c) {
+  return c == ' ' || c == '\t';
+}
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
@@ -23,7 +25,9 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-char to_lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
+char to_lower(char c) {
+  return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c;
+}
 
 bool equal_ignoring_case(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
@@ -107,7 +111,8 @@ std::vector<std::string> split_csv_line(std::string_view line, char delimiter, s
       continue;
     }
     const size_t end = line.find(delimiter, i);
-    const std::string_view raw = line.substr(i, end == std::string_view::npos ? line.npos : end - i);
+    const std::string_view raw =
+        line.substr(i, end == std::string_view::npos ? line.npos : end - i);
     cells.emplace_back(trim(raw));
     if (end == std::string_view::npos) return cells;
     i = end + 1;
@@ -178,11 +183,14 @@ bool looks_numeric(std::string_view cell) {
 std::string describe_bad_number(std::string_view cell) {
   double value = 0.0;
   switch (parse_number(cell, value)) {
-    case NumberParse::ok: return {};
-    case NumberParse::not_finite: return fmt::format("expected a finite number, got '{}'", printable(trim(cell)));
+    case NumberParse::ok:
+      return {};
+    case NumberParse::not_finite:
+      return fmt::format("expected a finite number, got '{}'", printable(trim(cell)));
     case NumberParse::out_of_range:
       return fmt::format("expected a number within double range, got '{}'", printable(trim(cell)));
-    case NumberParse::not_a_number: break;
+    case NumberParse::not_a_number:
+      break;
   }
   if (trim(cell).empty()) return "expected a number, got an empty cell";
   return fmt::format("expected a number, got '{}'", printable(trim(cell)));
@@ -213,6 +221,14 @@ NumericCsvReader::NumericCsvReader(std::istream& in, std::vector<std::string> co
   for (size_t i = 0; i < columns_.size(); ++i) cell_of_column_[i] = static_cast<int>(i);
 }
 
+void NumericCsvReader::set_aliases(std::vector<std::string> aliases) {
+  if (!aliases.empty() && aliases.size() != columns_.size()) {
+    throw Error(fmt::format("csv: expected {} column aliases (one per column), got {}",
+                            columns_.size(), aliases.size()));
+  }
+  aliases_ = std::move(aliases);
+}
+
 void NumericCsvReader::bind_header(const CsvRecord& header) {
   std::fill(cell_of_column_.begin(), cell_of_column_.end(), -1);
   for (size_t c = 0; c < header.cells.size(); ++c) {
@@ -220,11 +236,15 @@ void NumericCsvReader::bind_header(const CsvRecord& header) {
     if (name.empty()) {
       throw Error(fmt::format("line {}: header cell {} has no column name", header.line, c + 1));
     }
-    const int column = match_column(columns_, name);
+    int column = match_column(columns_, name);
+    if (column < 0 && !aliases_.empty()) column = match_column(aliases_, name);
     if (column >= 0) {
       if (cell_of_column_[static_cast<size_t>(column)] >= 0) {
-        throw Error(fmt::format("line {}: column '{}' appears twice in the header", header.line,
-                                name));
+        const auto k = static_cast<size_t>(column);
+        const bool aliased = !aliases_.empty() && !aliases_[k].empty();
+        throw Error(fmt::format(
+            "line {}: column '{}' appears twice in the header{}", header.line, printable(name),
+            aliased ? fmt::format(" (as '{}' or '{}')", columns_[k], aliases_[k]) : std::string()));
       }
       cell_of_column_[static_cast<size_t>(column)] = static_cast<int>(c);
       continue;
@@ -234,10 +254,10 @@ void NumericCsvReader::bind_header(const CsvRecord& header) {
       throw Error(fmt::format("line {}: unknown column '{}': expected the columns {}", header.line,
                               printable(name), fmt::join(columns_, ", ")));
     }
-    throw Error(fmt::format("line {}: unknown column '{}': expected the columns {} (and "
-                            "optionally {})",
-                            header.line, printable(name), fmt::join(columns_, ", "),
-                            fmt::join(ignored_, ", ")));
+    throw Error(fmt::format(
+        "line {}: unknown column '{}': expected the columns {} (and "
+        "optionally {})",
+        header.line, printable(name), fmt::join(columns_, ", "), fmt::join(ignored_, ", ")));
   }
   std::vector<std::string> missing, optional_missing;
   for (size_t i = 0; i < columns_.size(); ++i) {
@@ -245,12 +265,12 @@ void NumericCsvReader::bind_header(const CsvRecord& header) {
   }
   const size_t optional_count = columns_.size() - required_;
   if (missing.empty() && !optional_missing.empty() && optional_missing.size() != optional_count) {
-    throw Error(fmt::format("line {}: the header names some of the columns {} but lacks {}: "
-                            "expected all of them or none",
-                            header.line,
-                            fmt::join(columns_.begin() + static_cast<long>(required_),
-                                      columns_.end(), ", "),
-                            fmt::join(optional_missing, ", ")));
+    throw Error(fmt::format(
+        "line {}: the header names some of the columns {} but lacks {}: "
+        "expected all of them or none",
+        header.line,
+        fmt::join(columns_.begin() + static_cast<long>(required_), columns_.end(), ", "),
+        fmt::join(optional_missing, ", ")));
   }
   optional_in_header_ = optional_count > 0 && optional_missing.empty();
   if (!missing.empty()) {
@@ -270,18 +290,18 @@ void NumericCsvReader::convert(const CsvRecord& record, NumericRow& row) const {
     return;
   }
   // Without a header, a row may leave out the optional columns.
-  const bool short_row = !has_header_ && required_ < columns_.size() &&
-                         record.cells.size() == required_;
+  const bool short_row =
+      !has_header_ && required_ < columns_.size() && record.cells.size() == required_;
   const size_t wanted = has_header_ ? (optional_in_header_ ? columns_.size() : required_)
                                     : (short_row ? required_ : columns_.size());
   if (!short_row && record.cells.size() != expected_cells_) {
     const std::string count = !has_header_ && required_ < columns_.size()
                                   ? fmt::format("{} or {}", required_, columns_.size())
                                   : fmt::format("{}", expected_cells_);
-    row.error = fmt::format("line {}: expected {} cells{}, got {}", record.line, count,
-                            has_header_ ? " as in the header"
-                                        : fmt::format(" ({})", fmt::join(columns_, ", ")),
-                            record.cells.size());
+    row.error = fmt::format(
+        "line {}: expected {} cells{}, got {}", record.line, count,
+        has_header_ ? " as in the header" : fmt::format(" ({})", fmt::join(columns_, ", ")),
+        record.cells.size());
     return;
   }
   row.values.resize(wanted);

@@ -163,14 +163,26 @@ DhTable parse_dh_table(const std::string& text, const std::string& source_name) 
     if (trim(line).empty()) continue;
     last_line = line_number;
     const Parser p(source_name, line_number);
+    // Names and numbers are text: a control character (a NUL, an escape) would end up in joint
+    // names, headers and messages.
+    if (const auto bad = std::find_if(
+            line.begin(), line.end(),
+            [](unsigned char c) { return (c < 0x20 && c != '\t' && c != '\r') || c == 0x7F; });
+        bad != line.end()) {
+      p.fail(
+          fmt::format("control character \\x{:02X} in column {}: expected text (comments after "
+                      "'#' may hold anything)",
+                      static_cast<unsigned char>(*bad), bad - line.begin() + 1));
+    }
     std::vector<std::string> fields = split_fields(line);
     const std::string key = lower_case(fields[0]);
 
     if (header_line == 0 && contains(kDirectives, key)) {
       if (const auto [first, fresh] = directive_lines.emplace(key, line_number); !fresh) {
-        p.fail(fmt::format("directive '{}' is given twice (first on line {}): expected each "
-                           "directive once",
-                           key, first->second));
+        p.fail(
+            fmt::format("directive '{}' is given twice (first on line {}): expected each "
+                        "directive once",
+                        key, first->second));
       }
       const auto expect_fields = [&](size_t n) {
         if (fields.size() != n) {
@@ -264,9 +276,10 @@ DhTable parse_dh_table(const std::string& text, const std::string& source_name) 
       const bool named = !row.joint.empty();
       const std::string name = named ? row.joint : fmt::format("joint{}", index + 1);
       const std::string what = named ? fmt::format("column 'joint': '{}'", name)
-                                     : fmt::format("column 'joint': the default name '{}' of this "
-                                                   "row (its joint cell is empty)",
-                                                   name);
+                                     : fmt::format(
+                                           "column 'joint': the default name '{}' of this "
+                                           "row (its joint cell is empty)",
+                                           name);
       const auto taken = joint_names.find(name);
       if (taken != joint_names.end()) p.fail(fmt::format("{} is {}", what, taken->second));
       joint_names.emplace(name, named ? "used by an earlier row"

@@ -1,5 +1,6 @@
 #pragma once
-// A small streaming CSV reader that keeps line numbers, and a reader of numeric rows by column name.
+// A small streaming CSV reader that keeps line numbers, and a reader of numeric rows by column
+// name.
 #include <cstddef>
 #include <istream>
 #include <optional>
@@ -68,9 +69,10 @@ bool is_csv_header(const CsvRecord& record);
 
 /// One data row read by NumericCsvReader.
 struct NumericRow {
-  int line = 0;                ///< 1-based line number in the stream
-  std::vector<double> values;  ///< one per requested column present, in request order; empty on error
-  std::string error;           ///< "line 7, column 'y': expected a number, got 'abc'"; "" if fine
+  int line = 0;  ///< 1-based line number in the stream
+  std::vector<double>
+      values;         ///< one per requested column present, in request order; empty on error
+  std::string error;  ///< "line 7, column 'y': expected a number, got 'abc'"; "" if fine
   bool ok() const { return error.empty(); }
 };
 
@@ -94,6 +96,11 @@ class NumericCsvReader {
   /// (unknown, missing, duplicate or unnamed column), naming the line and the column.
   bool next(NumericRow& row);
 
+  /// A second name per requested column that a header may use instead (in column order; an empty
+  /// name gives none), e.g. `j1_vel` for `qd_j1`, so that one file format reads another's log.
+  /// Call before the first next().
+  void set_aliases(std::vector<std::string> aliases);
+
   /// True once a header has been read.
   bool has_header() const { return has_header_; }
   /// The requested column names.
@@ -106,10 +113,11 @@ class NumericCsvReader {
   CsvReader reader_;
   std::vector<std::string> columns_;
   std::vector<std::string> ignored_;
+  std::vector<std::string> aliases_;  ///< empty, or one (possibly empty) name per column
   bool started_ = false;
   bool has_header_ = false;
   size_t expected_cells_ = 0;
-  size_t required_ = 0;             ///< columns that must be there; the rest are optional
+  size_t required_ = 0;              ///< columns that must be there; the rest are optional
   bool optional_in_header_ = false;  ///< the header names the optional columns
   std::vector<int> cell_of_column_;  ///< cell index of each requested column
 };
