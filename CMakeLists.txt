@@ -162,6 +162,7 @@ set(ARMKIN_CLI_SOURCES
   cli/common.cpp
   cli/dynamics_options.cpp
   cli/http_server.cpp
+  cli/ik_output.cpp
   cli/json_request.cpp
   cli/output.cpp
   cli/plot_svg.cpp

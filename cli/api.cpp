@@ -19,6 +19,7 @@
 #include "armkin/ik/random.hpp"
 #include "armkin/kinematics.hpp"
 #include "armkin/pose.hpp"
+#include "ik_output.hpp"
 #include "json_request.hpp"
 #include "skeleton.hpp"
 
@@ -437,11 +438,7 @@ Json ViewerApi::ik_json(std::string_view body) const {
                                      json_number(units_.angle_from_si(rpy.z()))});
   }
   const auto solution_json = [&](const IkSolution& s) {
-    return Json{{"joints", joints_json(model, s.q, units_)},
-                {"q", q_json(model, s.q, units_)},
-                {"valid", s.valid},
-                {"position_error", json_number(units_.length_from_si(s.position_error))},
-                {"orientation_error", json_number(units_.angle_from_si(s.orientation_error))}};
+    return ik_solution_json(model, s, units_);
   };
   // An unreachable or unconverged target has no solution: what the solver returns then is the
   // closest approach it found, apart from the solutions (it does not reach the target).

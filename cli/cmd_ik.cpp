@@ -6,14 +6,15 @@
 #include <map>
 #include <memory>
 
-#include "armkin/ik/solver.hpp"
 #include "armkin/error.hpp"
-#include "armkin/message_text.hpp"
+#include "armkin/ik/solver.hpp"
 #include "armkin/io/csv.hpp"
+#include "armkin/message_text.hpp"
 #include "armkin/pose.hpp"
 #include "batch_io.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "ik_output.hpp"
 #include "output.hpp"
 
 namespace armkin::cli {
@@ -33,16 +34,21 @@ struct IkOptions {
 /// The status in words, with how far outside the workspace an unreachable target lies.
 std::string status_words(const IkResult& result, const Units& units) {
   switch (result.status) {
-    case IkStatus::solved: return "solved";
-    case IkStatus::singular: return "solved at a singular configuration (a joint is free)";
+    case IkStatus::solved:
+      return "solved";
+    case IkStatus::singular:
+      return "solved at a singular configuration (a joint is free)";
     case IkStatus::unreachable:
-      return fmt::format("unreachable: the target lies {} {} outside the workspace",
-                         fixed(units.length_from_si(result.distance_outside),
-                               units.length_decimals(4)),
-                         units.length_name());
-    case IkStatus::outside_limits: return "reachable only with joints outside their limits";
-    case IkStatus::not_converged: return "the numerical solver did not converge";
-    case IkStatus::invalid_input: return "invalid input";
+      return fmt::format(
+          "unreachable: the target lies {} {} outside the workspace",
+          fixed(units.length_from_si(result.distance_outside), units.length_decimals(4)),
+          units.length_name());
+    case IkStatus::outside_limits:
+      return "reachable only with joints outside their limits";
+    case IkStatus::not_converged:
+      return "the numerical solver did not converge";
+    case IkStatus::invalid_input:
+      return "invalid input";
   }
   return std::string(to_string(result.status));
 }
@@ -50,16 +56,6 @@ std::string status_words(const IkResult& result, const Units& units) {
 int exit_code_of(const IkResult& result) {
   if (result.ok()) return kExitOk;
   return result.status == IkStatus::invalid_input ? kExitBadInput : kExitNoSolution;
-}
-
-Json solution_json(const Model& model, const IkSolution& s, const Units& units) {
-  Json out = Json::object();
-  out["joints"] = joints_json(model, s.q, units);
-  out["q"] = q_json(model, s.q, units);
-  out["valid"] = s.valid;
-  out["position_error"] = json_number(units.length_from_si(s.position_error));
-  out["orientation_error"] = json_number(units.angle_from_si(s.orientation_error));
-  return out;
 }
 
 /// A target from the command line or a CSV row: a position, or a pose.
@@ -74,10 +70,10 @@ Eigen::Matrix3d rotation_from_quaternion(double x, double y, double z, double w,
                                          const std::string& where) {
   const std::optional<Eigen::Quaterniond> q = unit_quaternion(x, y, z, w);
   if (!q) {
-    throw Error(fmt::format("{}: expected a non-zero finite quaternion QX QY QZ QW, got ({}, {}, "
-                            "{}, {})",
-                            where, message_number(x), message_number(y), message_number(z),
-                            message_number(w)));
+    throw Error(fmt::format(
+        "{}: expected a non-zero finite quaternion QX QY QZ QW, got ({}, {}, "
+        "{}, {})",
+        where, message_number(x), message_number(y), message_number(z), message_number(w)));
   }
   return q->toRotationMatrix();
 }
@@ -96,10 +92,11 @@ Target parse_target(const IkOptions& o, const Units& units) {
         "X Y Z) and as --rpy R P Y: give one of them");
   }
   if (n != 3 && n != 7) {
-    throw Error(fmt::format("ik: expected a target X Y Z ({}), optionally followed by a "
-                            "quaternion QX QY QZ QW or given --rpy R P Y, or --csv FILE; got {} "
-                            "value{}",
-                            units.length_name(), n, n == 1 ? "" : "s"));
+    throw Error(
+        fmt::format("ik: expected a target X Y Z ({}), optionally followed by a "
+                    "quaternion QX QY QZ QW or given --rpy R P Y, or --csv FILE; got {} "
+                    "value{}",
+                    units.length_name(), n, n == 1 ? "" : "s"));
   }
   std::vector<double> v;
   const char* names[7] = {"x", "y", "z", "qx", "qy", "qz", "qw"};
@@ -107,8 +104,8 @@ Target parse_target(const IkOptions& o, const Units& units) {
     v.push_back(parse_number_argument(o.target[i], fmt::format("ik: target {}", names[i])));
   }
   Target target;
-  target.T_root_tool.translation() = Eigen::Vector3d(
-      units.length_to_si(v[0]), units.length_to_si(v[1]), units.length_to_si(v[2]));
+  target.T_root_tool.translation() =
+      Eigen::Vector3d(units.length_to_si(v[0]), units.length_to_si(v[1]), units.length_to_si(v[2]));
   if (n == 7) {
     target.pose = true;
     target.T_root_tool.linear() = rotation_from_quaternion(v[3], v[4], v[5], v[6], "ik: target");
@@ -128,10 +125,11 @@ std::optional<Eigen::VectorXd> parse_seed(const IkOptions& o, const Model& model
                                           const Units& units) {
   if (o.seed.empty()) return std::nullopt;
   if (static_cast<int>(o.seed.size()) != model.dof()) {
-    throw Error(fmt::format("--seed: expected {} joint values ({}), got {}; --seed takes every "
-                            "value that follows it, so put X Y Z before --seed (or write "
-                            "--seed=a,b,c)",
-                            model.dof(), joint_list_text(model, units), o.seed.size()));
+    throw Error(
+        fmt::format("--seed: expected {} joint values ({}), got {}; --seed takes every "
+                    "value that follows it, so put X Y Z before --seed (or write "
+                    "--seed=a,b,c)",
+                    model.dof(), joint_list_text(model, units), o.seed.size()));
   }
   return parse_joint_values(model, o.seed, units, "--seed");
 }
@@ -154,7 +152,7 @@ int run_single(const IkOptions& o, const RobotSetup& setup, const Units& units,
                                  json_number(units.length_from_si(p.z()))});
     Json solutions = Json::array();
     for (const IkSolution& s : result.solutions) {
-      solutions.push_back(solution_json(model, s, units));
+      solutions.push_back(ik_solution_json(model, s, units));
       if (!o.all) break;
     }
     if (target.pose) {
@@ -187,8 +185,9 @@ int run_single(const IkOptions& o, const RobotSetup& setup, const Units& units,
   }
   if (!o.all) {
     const IkSolution& s = result.solutions.front();
-    print_line(fmt::format("solution: {}{}", joints_text(model, s.q, units),
-                           s.valid ? "" : "  (outside limits)"));
+    print_line(fmt::format(
+        "solution: {}{}", joints_text(model, s.q, units),
+        s.valid && !s.singular ? "" : fmt::format("  ({})", ik_solution_status(model, s, units))));
     print_line(fmt::format("position error: {} {}",
                            scientific(units.length_from_si(s.position_error), 2),
                            units.length_name()));
@@ -209,7 +208,7 @@ int run_single(const IkOptions& o, const RobotSetup& setup, const Units& units,
     const Joint& joint = dof_joint(model, i);
     header.push_back(fmt::format("{} ({})", joint.name, units.joint_unit(joint)));
   }
-  header.push_back("valid");
+  header.push_back("status");
   header.push_back(fmt::format("position error ({})", units.length_name()));
   table.add_row(std::move(header));
   for (size_t k = 0; k < result.solutions.size(); ++k) {
@@ -219,7 +218,7 @@ int run_single(const IkOptions& o, const RobotSetup& setup, const Units& units,
       const Joint& joint = dof_joint(model, i);
       row.push_back(fixed(units.joint_from_si(joint, s.q[i]), units.joint_decimals(joint, 4)));
     }
-    row.push_back(s.valid ? "yes" : "no (outside limits)");
+    row.push_back(ik_solution_status(model, s, units));
     row.push_back(scientific(units.length_from_si(s.position_error), 2));
     table.add_row(std::move(row));
   }
@@ -300,29 +299,30 @@ int run_batch(const IkOptions& o, const RobotSetup& setup, const Units& units,
     results.resize(targets.size());
     lines.resize(targets.size());
     solver.solve(targets, results, options, seeds, o.all);
-    parallel_for(targets.size(), options, kFormatGrain, [&](std::size_t begin, std::size_t end, int) {
-      for (std::size_t t = begin; t < end; ++t) {
-        const IkResult& result = results[t];
-        std::string& line = lines[t];
-        line.clear();
-        const std::string_view status = to_string(result.status);
-        if (!result.ok()) {
-          line.append(status).append(empty_cells).append("\n");
-        } else if (!o.all) {
-          line.append(status);
-          joint_cells(result.solutions.front(), line);
-          line += '\n';
-        } else {
-          int index = 0;
-          for (const IkSolution& s : result.solutions) {
-            if (!s.valid) continue;
-            fmt::format_to(std::back_inserter(line), "{},{}", status, index++);
-            joint_cells(s, line);
-            line += '\n';
-          }
-        }
-      }
-    });
+    parallel_for(targets.size(), options, kFormatGrain,
+                 [&](std::size_t begin, std::size_t end, int) {
+                   for (std::size_t t = begin; t < end; ++t) {
+                     const IkResult& result = results[t];
+                     std::string& line = lines[t];
+                     line.clear();
+                     const std::string_view status = to_string(result.status);
+                     if (!result.ok()) {
+                       line.append(status).append(empty_cells).append("\n");
+                     } else if (!o.all) {
+                       line.append(status);
+                       joint_cells(result.solutions.front(), line);
+                       line += '\n';
+                     } else {
+                       int index = 0;
+                       for (const IkSolution& s : result.solutions) {
+                         if (!s.valid) continue;
+                         fmt::format_to(std::back_inserter(line), "{},{}", status, index++);
+                         joint_cells(s, line);
+                         line += '\n';
+                       }
+                     }
+                   }
+                 });
     for (std::size_t k = 0; k < count; ++k) {
       ++total;
       if (slot[k] == kBadRow || slot[k] == kZeroQuaternion) {
@@ -338,7 +338,10 @@ int run_batch(const IkOptions& o, const RobotSetup& setup, const Units& units,
       const IkResult& result = results[slot[k]];
       ++counts[std::string(to_string(result.status))];
       if (!result.ok()) {
-        if (result.status == IkStatus::invalid_input) bad = true; else failed = true;
+        if (result.status == IkStatus::invalid_input)
+          bad = true;
+        else
+          failed = true;
       }
       std::fwrite(lines[slot[k]].data(), 1, lines[slot[k]].size(), stdout);
     }
@@ -384,9 +387,10 @@ Subcommand add_ik_command(CLI::App& parent) {
                   "target orientation as roll pitch yaw (fixed axes x, y, z, in --angle units)")
       ->type_name("R P Y")
       ->expected(3);
-  app->add_flag("--all", o->all,
-                "print every solution with its validity and position error (preferred first; the numerical "
-                "solver then collects the distinct solutions)");
+  app->add_flag(
+      "--all", o->all,
+      "print every solution with its validity and position error (preferred first; the numerical "
+      "solver then collects the distinct solutions)");
   app->add_option("--seed", o->seed,
                   "joint values to prefer, in q order and display units: free joints take them and "
                   "solutions are ordered by distance to them. Takes every value that follows: "
@@ -402,16 +406,21 @@ Subcommand add_ik_command(CLI::App& parent) {
   csv->excludes(target);
   csv->excludes(app->get_option("--json"));
   app->footer(
-      "Solvers (picked from the model; --solver auto|analytic|numeric forces one): closed form for\n"
-      "spherical RRP arms (position; a pose target keeps the solutions whose orientation matches);\n"
+      "Solvers (picked from the model; --solver auto|analytic|numeric forces one): closed form "
+      "for\n"
+      "spherical RRP arms (position; a pose target keeps the solutions whose orientation "
+      "matches);\n"
       "analytic for 6R arms with a spherical wrist or three parallel axes (pose targets: every\n"
-      "branch and every +-2 pi copy within the limits, docs/ik.md); numerical (Levenberg-Marquardt\n"
+      "branch and every +-2 pi copy within the limits, docs/ik.md); numerical "
+      "(Levenberg-Marquardt\n"
       "inside the joint limits, seeded restarts, deterministic) for every other chain and target.\n"
-      "--all lists every solution: a closed form's, or the distinct ones the numerical solver finds\n"
+      "--all lists every solution: a closed form's, or the distinct ones the numerical solver "
+      "finds\n"
       "within its budget. `armkin info` names the solver, or why a 6R arm has no closed form.\n"
       "Status: solved; singular (solved, but a joint is free: it takes the seed value or 0);\n"
       "unreachable (the message says by how much); outside_limits (reachable only outside the\n"
-      "joint limits); not_converged (the numerical solver's budget ran out). Text output prints the status, the message and the\n"
+      "joint limits); not_converged (the numerical solver's budget ran out). Text output prints "
+      "the status, the message and the\n"
       "preferred solution (--all: every solution with its validity and position error).\n"
       "--json keys: status, message, target, solutions (preferred first; every one with --all:\n"
       "joints, q, valid, position_error), distance_outside, model, frame, relative_to, solver,\n"
@@ -420,12 +429,12 @@ Subcommand add_ik_command(CLI::App& parent) {
       "per joint (--all: status, solution index, joints; one row per valid solution). The first\n"
       "row may be a header naming x, y, z and optionally qx, qy, qz, qw in any order (a pose\n"
       "target, as fk --csv writes it; its status column is ignored; any other name is an\n"
-      "error); without one a row has 3 cells (x, y, z) or 7 (x, y, z, qx, qy, qz, qw). Blank lines and lines starting with # are skipped. A bad row\n"
+      "error); without one a row has 3 cells (x, y, z) or 7 (x, y, z, qx, qy, qz, qw). Blank lines "
+      "and lines starting with # are skipped. A bad row\n"
       "gets status invalid_input and a message on stderr naming its line and column; a target\n"
       "without solution gets its status; both have empty joint cells and the batch goes on.\n"
       "Exit 2 if any row was bad, else 1 if any target had no solution, else 0.\n" +
-      batch_help_text() +
-      help_footer());
+      batch_help_text() + help_footer());
   return {app, [o] { return run_ik(*o); }};
 }
 

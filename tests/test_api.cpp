@@ -1,7 +1,7 @@
 // The viewer's JSON API (cli/api.hpp) called directly, fuzzed with malformed requests, and served
 // for real by a spawned `armkin serve --port 0` (status codes, assets, path traversal, SIGTERM).
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,8 +11,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <regex>
 #include <string>
@@ -20,12 +20,12 @@
 #include <vector>
 
 #include "api.hpp"
-#include "json_request.hpp"
 #include "armkin/error.hpp"
 #include "armkin/ik/random.hpp"
 #include "armkin/robots/rrp.hpp"
-#include "robot_options.hpp"
+#include "json_request.hpp"
 #include "robot_catalog.hpp"
+#include "robot_options.hpp"
 #include "serve_process.hpp"
 
 // Last: httplib.h pulls in <resolv.h>, whose macro _res breaks Eigen headers parsed after it.
@@ -43,7 +43,9 @@ ViewerApi make_api(const std::vector<std::string>& params = {}, Units units = {}
   return ViewerApi(make_robot_setup(options, units), units);
 }
 
-json body_of(const ApiResponse& r) { return json::parse(r.body); }
+json body_of(const ApiResponse& r) {
+  return json::parse(r.body);
+}
 
 /// The error sentence of a response that must be an error with `status`.
 std::string expect_error(const ApiResponse& r, int status) {
@@ -91,7 +93,8 @@ TEST(ViewerApi, FkMatchesTheClosedFormAndListsEveryFrame) {
   ASSERT_EQ(fk["frames"].size(), 4u);
   EXPECT_EQ(fk["frames"][3]["name"], "tool");
   for (int i = 0; i < 3; ++i) {
-    EXPECT_NEAR(fk["frames"][3]["position"][i].get<double>(), fk["position"][i].get<double>(), 1e-12);
+    EXPECT_NEAR(fk["frames"][3]["position"][i].get<double>(), fk["position"][i].get<double>(),
+                1e-12);
   }
   ASSERT_EQ(fk["joint_axes"].size(), 3u);
   const json& shoulder = fk["joint_axes"][1];
@@ -124,7 +127,8 @@ TEST(ViewerApi, BadFkRequestsGet400WithAMessage) {
   const ViewerApi api = make_api();
   EXPECT_NE(expect_error(api.fk(""), 400).find("empty"), std::string::npos);
   EXPECT_NE(expect_error(api.fk("{\"q\": [1, 2"), 400).find("not valid JSON"), std::string::npos);
-  EXPECT_NE(expect_error(api.fk("[1, 2, 3]"), 400).find("expected a JSON object"), std::string::npos);
+  EXPECT_NE(expect_error(api.fk("[1, 2, 3]"), 400).find("expected a JSON object"),
+            std::string::npos);
   EXPECT_NE(expect_error(api.fk("{}"), 400).find("missing key 'q'"), std::string::npos);
   EXPECT_NE(expect_error(api.fk(R"({"q": [1, 2]})"), 400).find("3 numbers"), std::string::npos);
   EXPECT_NE(expect_error(api.fk(R"({"q": "1 2 3"})"), 400).find("3 numbers"), std::string::npos);
@@ -132,12 +136,14 @@ TEST(ViewerApi, BadFkRequestsGet400WithAMessage) {
             std::string::npos);
   EXPECT_NE(expect_error(api.fk(R"({"q": [1, null, 3]})"), 400).find("expected a number"),
             std::string::npos);
-  EXPECT_NE(expect_error(api.fk(R"({"q": [1e999, 0, 0]})"), 400).find("overflow"), std::string::npos);
+  EXPECT_NE(expect_error(api.fk(R"({"q": [1e999, 0, 0]})"), 400).find("overflow"),
+            std::string::npos);
   EXPECT_NE(expect_error(api.fk(R"({"q": [0, 0, 0], "x": 1})"), 400).find("unknown key 'x'"),
             std::string::npos);
   const std::string deep = std::string(100, '[') + std::string(100, ']');
   EXPECT_NE(expect_error(api.fk(deep), 400).find("nests"), std::string::npos);
-  const std::string big = R"({"q": [0, 0, 0], "pad": ")" + std::string(kApiMaxBodyBytes, ' ') + "\"}";
+  const std::string big =
+      R"({"q": [0, 0, 0], "pad": ")" + std::string(kApiMaxBodyBytes, ' ') + "\"}";
   EXPECT_NE(expect_error(api.fk(big), 400).find("at most"), std::string::npos);
 }
 
@@ -183,6 +189,7 @@ TEST(ViewerApi, IkSaysUnreachableSingularAndOutsideLimitsInWords) {
   const json axis = body_of(api.ik(R"({"target": [0, 0, 800]})"));  // on the base axis
   EXPECT_EQ(axis["status"], "singular");
   EXPECT_EQ(axis["preferred"], 0);
+  EXPECT_TRUE(axis["solutions"][0]["singular"].get<bool>());  // theta1 is free on the axis
   EXPECT_NE(axis["summary"].get<std::string>().find("singular"), std::string::npos);
 
   const ViewerApi tight = make_api({"theta2_max=10"});
@@ -191,6 +198,9 @@ TEST(ViewerApi, IkSaysUnreachableSingularAndOutsideLimitsInWords) {
   EXPECT_TRUE(limited["preferred"].is_null());
   ASSERT_GE(limited["solutions"].size(), 1u);
   EXPECT_FALSE(limited["solutions"][0]["valid"].get<bool>());
+  // Which joint lies outside, and by how much (80.0015 deg against theta2 <= 10 deg).
+  EXPECT_EQ(limited["solutions"][0]["outside_limits"]["joint"], "theta2");
+  EXPECT_NEAR(limited["solutions"][0]["outside_limits"]["by"].get<double>(), 70.0015, 1e-4);
   EXPECT_NE(limited["summary"].get<std::string>().find("limits"), std::string::npos);
 }
 
@@ -199,7 +209,8 @@ TEST(ViewerApi, IkSeedAndBadRequests) {
   // On the base axis theta1 is free: it takes the seed's value.
   const json seeded = body_of(api.ik(R"({"target": [0, 0, 800], "seed": [42, 0, 0]})"));
   EXPECT_NEAR(seeded["solutions"][0]["q"][0].get<double>(), 42.0, 1e-9);
-  EXPECT_NE(expect_error(api.ik(R"({"target": [1, 2]})"), 400).find("3 numbers"), std::string::npos);
+  EXPECT_NE(expect_error(api.ik(R"({"target": [1, 2]})"), 400).find("3 numbers"),
+            std::string::npos);
   EXPECT_NE(expect_error(api.ik(R"({"seed": [0, 0, 0]})"), 400).find("missing key 'target'"),
             std::string::npos);
   EXPECT_NE(expect_error(api.ik(R"({"target": [0, 0, 800], "seed": [1]})"), 400).find("seed"),
@@ -247,13 +258,18 @@ TEST(ViewerApi, IkSolvesAFullPoseGivenAsAQuaternionOrRpy) {
       const json reached = body_of(api.fk(json{{"q", ik["solutions"][0]["q"]}}.dump()));
       const double tol = units.length == LengthUnit::mm ? 1e-4 : 1e-7;
       for (int i = 0; i < 3; ++i) {
-        EXPECT_NEAR(reached["position"][i].get<double>(), goal["position"][i].get<double>(), tol) << key;
+        EXPECT_NEAR(reached["position"][i].get<double>(), goal["position"][i].get<double>(), tol)
+            << key;
         for (int j = 0; j < 3; ++j) {
-          EXPECT_NEAR(reached["rotation"][i][j].get<double>(), goal["rotation"][i][j].get<double>(), 1e-6) << key;
+          EXPECT_NEAR(reached["rotation"][i][j].get<double>(), goal["rotation"][i][j].get<double>(),
+                      1e-6)
+              << key;
         }
       }
       for (int i = 0; i < 4; ++i) {
-        EXPECT_NEAR(ik["target_quaternion"][i].get<double>(), goal["quaternion"][i].get<double>(), 1e-9) << key;
+        EXPECT_NEAR(ik["target_quaternion"][i].get<double>(), goal["quaternion"][i].get<double>(),
+                    1e-9)
+            << key;
       }
       EXPECT_NEAR(ik["target_rpy"][2].get<double>(), goal["rpy"][2].get<double>(), 1e-9) << key;
     }
@@ -263,15 +279,24 @@ TEST(ViewerApi, IkSolvesAFullPoseGivenAsAQuaternionOrRpy) {
     EXPECT_FALSE(position.contains("target_quaternion"));
   }
   const ViewerApi api = make_urdf_api("ur5.urdf", "tool0");
-  EXPECT_CONTAINS(expect_error(api.ik(R"({"target": [400, 0, 300], "quaternion": [0, 0, 0, 0]})"), 400), "non-zero");
-  EXPECT_CONTAINS(expect_error(api.ik(R"({"target": [400, 0, 300], "quaternion": [0, 0, 1]})"), 400), "quaternion");
-  EXPECT_CONTAINS(expect_error(api.ik(R"({"target": [400, 0, 300], "quaternion": [0, 0, 0, 1], "rpy": [0, 0, 0]})"), 400),
-                  "not both");
-  EXPECT_CONTAINS(expect_error(api.ik(R"({"target": [400, 0, 300], "rpy": [0, "a", 0]})"), 400), "pitch [deg]");
+  EXPECT_CONTAINS(
+      expect_error(api.ik(R"({"target": [400, 0, 300], "quaternion": [0, 0, 0, 0]})"), 400),
+      "non-zero");
+  EXPECT_CONTAINS(
+      expect_error(api.ik(R"({"target": [400, 0, 300], "quaternion": [0, 0, 1]})"), 400),
+      "quaternion");
+  EXPECT_CONTAINS(
+      expect_error(
+          api.ik(R"({"target": [400, 0, 300], "quaternion": [0, 0, 0, 1], "rpy": [0, 0, 0]})"),
+          400),
+      "not both");
+  EXPECT_CONTAINS(expect_error(api.ik(R"({"target": [400, 0, 300], "rpy": [0, "a", 0]})"), 400),
+                  "pitch [deg]");
   // The RRP arm takes a pose too: its reachable orientations are solved.
   const ViewerApi rrp = make_api();
   const json pose = body_of(rrp.fk(R"({"q": [130, 10, 20]})"));
-  const json solved = body_of(rrp.ik(json{{"target", pose["position"]}, {"quaternion", pose["quaternion"]}}.dump()));
+  const json solved = body_of(
+      rrp.ik(json{{"target", pose["position"]}, {"quaternion", pose["quaternion"]}}.dump()));
   EXPECT_EQ(solved["status"], "solved") << solved.dump();
 }
 
@@ -288,12 +313,14 @@ TEST(ViewerApi, AFailedSolveGivesItsClosestApproachApartInThePageUnits) {
   EXPECT_FALSE(std::regex_search(message, std::regex(R"(\d m\b)"))) << message;
   EXPECT_CONTAINS(far["summary"].get<std::string>(), "mm outside");
   // In metres, the RRP arm's message (in mm from the solver) is in metres too.
-  const ViewerApi si(make_robot_setup({}, Units{LengthUnit::m, AngleUnit::rad}), Units{LengthUnit::m, AngleUnit::rad});
+  const ViewerApi si(make_robot_setup({}, Units{LengthUnit::m, AngleUnit::rad}),
+                     Units{LengthUnit::m, AngleUnit::rad});
   const std::string rrp_message = body_of(si.ik(R"({"target": [2, 0, 0]})"))["message"];
   EXPECT_FALSE(std::regex_search(rrp_message, std::regex(R"(\d mm\b)"))) << rrp_message;
   EXPECT_CONTAINS(rrp_message, " m");
   // A solved target has no closest approach.
-  EXPECT_TRUE(body_of(make_api().ik(R"({"target": [68.4, 12.0, 703.9]})"))["closest_approach"].is_null());
+  EXPECT_TRUE(
+      body_of(make_api().ik(R"({"target": [68.4, 12.0, 703.9]})"))["closest_approach"].is_null());
 }
 
 TEST(ViewerApi, FkDescribesTheSkeletonRenderDraws) {
@@ -322,7 +349,8 @@ TEST(ViewerApi, FkDescribesTheSkeletonRenderDraws) {
     if (s["kind"] != "link") continue;
     const auto from = s["from"].get<std::vector<double>>();
     const auto& parent = origin[s["parent"]];
-    EXPECT_NEAR(std::hypot(from[0] - parent[0], from[1] - parent[1], from[2] - parent[2]), 0.0, 1e-9);
+    EXPECT_NEAR(std::hypot(from[0] - parent[0], from[1] - parent[1], from[2] - parent[2]), 0.0,
+                1e-9);
   }
 }
 
@@ -337,9 +365,12 @@ TEST(ViewerApi, WorkspacePointsLieInTheWorkspaceAndRepeatWithTheSeed) {
     EXPECT_GE(r, 300.0 - 1e-3);
     EXPECT_LE(r, 600.0 + 1e-3);
   }
-  EXPECT_EQ(api.workspace({{"samples", "200"}, {"seed", "7"}}).body, api.workspace({{"samples", "200"}, {"seed", "7"}}).body);
-  EXPECT_NE(api.workspace({{"samples", "200"}, {"seed", "8"}}).body, api.workspace({{"samples", "200"}, {"seed", "7"}}).body);
-  EXPECT_EQ(body_of(api.workspace({}))["points"].size(), static_cast<size_t>(kApiDefaultWorkspaceSamples));
+  EXPECT_EQ(api.workspace({{"samples", "200"}, {"seed", "7"}}).body,
+            api.workspace({{"samples", "200"}, {"seed", "7"}}).body);
+  EXPECT_NE(api.workspace({{"samples", "200"}, {"seed", "8"}}).body,
+            api.workspace({{"samples", "200"}, {"seed", "7"}}).body);
+  EXPECT_EQ(body_of(api.workspace({}))["points"].size(),
+            static_cast<size_t>(kApiDefaultWorkspaceSamples));
   expect_error(api.workspace({{"samples", "0"}}), 400);
   expect_error(api.workspace({{"samples", "20001"}}), 400);
   expect_error(api.workspace({{"samples", "12abc"}}), 400);
@@ -354,7 +385,8 @@ TEST(ViewerApi, RoutesAnswer404And405) {
   EXPECT_EQ(api.handle("HEAD", "/api/model", "", {}).status, 200);
   EXPECT_EQ(api.handle("POST", "/api/fk", R"({"q": [0, 0, 0]})", {}).status, 200);
   expect_error(api.handle("GET", "/api/nothing", "", {}), 404);
-  EXPECT_NE(expect_error(api.handle("GET", "/api/fk", "", {}), 405).find("takes POST"), std::string::npos);
+  EXPECT_NE(expect_error(api.handle("GET", "/api/fk", "", {}), 405).find("takes POST"),
+            std::string::npos);
   expect_error(api.handle("DELETE", "/api/model", "", {}), 405);
 }
 
@@ -367,8 +399,12 @@ TEST(ViewerApi, FuzzedRequestsNeverCrashAndAlwaysAnswerJson) {
   const std::string alphabet = "{}[]\",:0123456789.eE+-tfnul qtarget\\\x01\xff";
   const char* env_count = std::getenv("ARMKIN_TEST_COUNT");
   const int count = env_count ? std::max(1, std::atoi(env_count) / 20) : 5000;
-  Xoshiro256 random(std::getenv("ARMKIN_TEST_SEED") ? std::strtoull(std::getenv("ARMKIN_TEST_SEED"), nullptr, 10) : 2024);
-  auto pick = [&](size_t n) { return static_cast<size_t>(random.uniform01() * static_cast<double>(n)); };
+  Xoshiro256 random(std::getenv("ARMKIN_TEST_SEED")
+                        ? std::strtoull(std::getenv("ARMKIN_TEST_SEED"), nullptr, 10)
+                        : 2024);
+  auto pick = [&](size_t n) {
+    return static_cast<size_t>(random.uniform01() * static_cast<double>(n));
+  };
   for (int k = 0; k < count; ++k) {
     std::string body = seeds[pick(seeds.size())];
     const int edits = 1 + static_cast<int>(pick(6));
@@ -376,9 +412,14 @@ TEST(ViewerApi, FuzzedRequestsNeverCrashAndAlwaysAnswerJson) {
       const size_t at = pick(body.size() + 1);
       const char c = alphabet[pick(alphabet.size())];
       switch (pick(3)) {
-        case 0: body.insert(at, 1, c); break;
-        case 1: if (at < body.size()) body.erase(at, 1); break;
-        default: if (at < body.size()) body[at] = c;
+        case 0:
+          body.insert(at, 1, c);
+          break;
+        case 1:
+          if (at < body.size()) body.erase(at, 1);
+          break;
+        default:
+          if (at < body.size()) body[at] = c;
       }
     }
     for (const char* endpoint : {"/api/fk", "/api/ik"}) {
@@ -400,7 +441,8 @@ TEST(ViewerApi, FuzzedRequestsNeverCrashAndAlwaysAnswerJson) {
 
 TEST(ServeHttp, ServesThePageTheApiAndNothingElse) {
   ServeProcess server;
-  ASSERT_GT(server.port(), 0) << "first line: '" << server.url() << "'; stderr: " << server.stderr_text();
+  ASSERT_GT(server.port(), 0) << "first line: '" << server.url()
+                              << "'; stderr: " << server.stderr_text();
   httplib::Client client("127.0.0.1", server.port());
   client.set_read_timeout(10, 0);
 
@@ -423,7 +465,8 @@ TEST(ServeHttp, ServesThePageTheApiAndNothingElse) {
   auto fk = client.Post("/api/fk", R"({"q": [130, 10, 20]})", "application/json");
   ASSERT_TRUE(fk);
   EXPECT_EQ(fk->status, 200);
-  EXPECT_NEAR(json::parse(fk->body)["position"][2].get<double>(), 1e3 * rrp_tool_position({}, {130 * kDeg, 10 * kDeg, 0.02}).z(), 1e-9);
+  EXPECT_NEAR(json::parse(fk->body)["position"][2].get<double>(),
+              1e3 * rrp_tool_position({}, {130 * kDeg, 10 * kDeg, 0.02}).z(), 1e-9);
   auto bad = client.Post("/api/fk", "{\"q\": [", "application/json");
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, 400);
@@ -471,10 +514,12 @@ TEST(ServeHttp, ModelOptionsApplyAndBadOnesExit2) {
   EXPECT_NEAR(json::parse(fk->body)["position"][2].get<double>(), 0.5, 1e-12);
   EXPECT_EQ(server.stop(SIGTERM), 0);
 
-  const std::string command = std::string("'") + ARMKIN_CLI + "' serve --port 0 --robot nosuch >/dev/null 2>&1";
+  const std::string command =
+      std::string("'") + ARMKIN_CLI + "' serve --port 0 --robot nosuch >/dev/null 2>&1";
   const int status = std::system(command.c_str());
   EXPECT_EQ(WEXITSTATUS(status), 2);
-  const std::string no_assets = std::string("'") + ARMKIN_CLI + "' serve --port 0 --assets /nonexistent >/dev/null 2>&1";
+  const std::string no_assets =
+      std::string("'") + ARMKIN_CLI + "' serve --port 0 --assets /nonexistent >/dev/null 2>&1";
   EXPECT_EQ(WEXITSTATUS(std::system(no_assets.c_str())), 2);
 }
 
@@ -503,10 +548,12 @@ TEST(ServeHttp, ServesTheMeshesOfTheUrdfAndNoOtherFile) {
   // Only the URLs of the mesh table, matched whole: no path reaches any other file.
   const std::string first = "/" + visuals[0]["url"].get<std::string>();
   for (const std::string path :
-       {std::string("/mesh/0/../../../CMakeLists.txt"), std::string("/mesh/%2e%2e/%2e%2e/CMakeLists.txt"),
-        std::string("/mesh/0/..%2f..%2fur5.urdf"), std::string("/mesh/99/base.dae"), std::string("/mesh/0/"),
-        std::string("/mesh/"), first + "/../../api/model", first + "x", std::string("/mesh/0/ur5.urdf"),
-        std::string("/mesh//etc/passwd"), std::string("/mesh/-1/base.dae")}) {
+       {std::string("/mesh/0/../../../CMakeLists.txt"),
+        std::string("/mesh/%2e%2e/%2e%2e/CMakeLists.txt"),
+        std::string("/mesh/0/..%2f..%2fur5.urdf"), std::string("/mesh/99/base.dae"),
+        std::string("/mesh/0/"), std::string("/mesh/"), first + "/../../api/model", first + "x",
+        std::string("/mesh/0/ur5.urdf"), std::string("/mesh//etc/passwd"),
+        std::string("/mesh/-1/base.dae")}) {
     httplib::Client raw("127.0.0.1", server.port());
     auto r = raw.Get(path);
     ASSERT_TRUE(r) << path;
@@ -524,7 +571,9 @@ TEST(ServeHttp, ServesTheMeshesOfTheUrdfAndNoOtherFile) {
   EXPECT_EQ(scara.stop(SIGTERM), 0);
   const std::string err = scara.stderr_text();
   size_t count = 0;
-  for (size_t at = err.find("meshs/base.dae' of link"); at != std::string::npos; at = err.find("meshs/base.dae' of link", at + 1)) ++count;
+  for (size_t at = err.find("meshs/base.dae' of link"); at != std::string::npos;
+       at = err.find("meshs/base.dae' of link", at + 1))
+    ++count;
   EXPECT_EQ(count, 1u) << err;
 }
 

@@ -1,4 +1,5 @@
 // Runs the built `armkin` binary (ARMKIN_CLI) and checks its outputs, messages and exit codes.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,11 +17,11 @@
 #include <vector>
 
 #include "armkin/data.hpp"
-#include "cli_fixture.hpp"
 #include "armkin/ik/rrp.hpp"
 #include "armkin/kinematics.hpp"
 #include "armkin/robots/registry.hpp"
 #include "armkin/robots/rrp.hpp"
+#include "cli_fixture.hpp"
 
 namespace armkin {
 namespace {
@@ -63,7 +64,8 @@ void expect_decimals(const std::string& text, const std::string& label, int deci
 void expect_near_all(const std::vector<double>& got, const std::vector<double>& want, double tol,
                      const std::string& what) {
   ASSERT_EQ(got.size(), want.size()) << what;
-  for (size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(got[i], want[i], tol) << what << " [" << i << "]";
+  for (size_t i = 0; i < want.size(); ++i)
+    EXPECT_NEAR(got[i], want[i], tol) << what << " [" << i << "]";
 }
 
 // The seed homework's printed tables (truncated or rounded by the seed).
@@ -94,7 +96,8 @@ TEST_F(Cli, TableReproducesTheSeedTables) {
   expect_near_all(row_numbers(t2, "theta1 (deg)"), kSeedTheta1, 1.5e-3, "Q2 theta1");
   expect_near_all(row_numbers(t2, "theta2 (deg)"), kSeedTheta2, 1.5e-3, "Q2 theta2");
   expect_near_all(row_numbers(t2, "d (mm)"), kSeedD, 1.5e-3, "Q2 d");
-  for (const char* label : {"theta1 (deg)", "theta2 (deg)", "d (mm)"}) expect_decimals(t2, label, 3);
+  for (const char* label : {"theta1 (deg)", "theta2 (deg)", "d (mm)"})
+    expect_decimals(t2, label, 3);
   // Inputs: the seed's three points, then Question 1's positions.
   std::vector<double> x = {68.4, 298.5, 184.9}, y = {12.0, -250.5, 139.3}, z = {703.9, 535.0, 86.3};
   x.insert(x.end(), kSeedX.begin(), kSeedX.end());
@@ -197,7 +200,7 @@ TEST_F(Cli, FkJsonMatchesTheLibrary) {
 TEST_F(Cli, UnitsSwitchGivesTheSamePose) {
   const Outcome mm = armkin("fk --json 130 10 20");
   const Outcome m = armkin("fk --json --length m --angle rad " + num(130 * kDeg) + " " +
-                       num(10 * kDeg) + " 0.02");
+                           num(10 * kDeg) + " 0.02");
   ASSERT_EQ(mm.code, 0);
   ASSERT_EQ(m.code, 0) << m.err;
   const json a = json::parse(mm.out), b = json::parse(m.out);
@@ -254,15 +257,16 @@ TEST_F(Cli, FkAllFramesListsEveryFrame) {
   EXPECT_NEAR(j["frames"][2]["position"][2].get<double>(), 310.0, 1e-9);
   const Outcome text = armkin("fk --all-frames 130 10 20");
   EXPECT_EQ(text.out.find("-0.0000"), std::string::npos) << text.out;  // printed as 0.0000
-  expect_near_all(row_numbers(text.out, "tool      shoulder"), {-241.4101, -202.5671, 365.5674, 10, 0, 130},
-                  1e-4, "tool row");
+  expect_near_all(row_numbers(text.out, "tool      shoulder"),
+                  {-241.4101, -202.5671, 365.5674, 10, 0, 130}, 1e-4, "tool row");
 }
 
 TEST_F(Cli, FkOutsideLimitsWarnsAndComputesAnyway) {
   const Outcome r = armkin("fk --json 130 10 400");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("warning: joint 'd' = 400.0000 mm is outside its limits [0.0000, 300.0000] mm"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("warning: joint 'd' = 400.0000 mm is outside its limits [0.0000, 300.0000] mm"),
+      std::string::npos)
       << r.err;
   const json j = json::parse(r.out);
   EXPECT_EQ(j["within_limits"], false);
@@ -370,6 +374,8 @@ TEST_F(Cli, IkJsonMatchesTheLibraryInBothUnitSystems) {
   for (size_t k = 0; k < lib.solutions.size(); ++k) {
     const auto& s = j["solutions"][k];
     EXPECT_EQ(s["valid"], lib.solutions[k].valid);
+    EXPECT_EQ(s["singular"], lib.solutions[k].singular);
+    EXPECT_EQ(s.contains("outside_limits"), !lib.solutions[k].valid);
     EXPECT_NEAR(s["joints"]["theta1"].get<double>(), lib.solutions[k].q[0] / kDeg, 1e-9);
     EXPECT_NEAR(s["q"][2].get<double>(), lib.solutions[k].q[2] * 1e3, 1e-9);
     EXPECT_LT(s["position_error"].get<double>(), 1e-9);
@@ -379,6 +385,37 @@ TEST_F(Cli, IkJsonMatchesTheLibraryInBothUnitSystems) {
   ASSERT_EQ(k["solutions"].size(), 1u);  // without --all: the preferred solution only
   EXPECT_NEAR(k["solutions"][0]["joints"]["theta1"].get<double>(), lib.solutions[0].q[0], 1e-12);
   EXPECT_NEAR(k["solutions"][0]["joints"]["d"].get<double>(), lib.solutions[0].q[2], 1e-12);
+}
+
+TEST_F(Cli, IkSolutionsSayWhichJointIsOutsideItsLimitsAndWhichAreSingular) {
+  // Built-in RRP with theta2 <= 10 deg: the solution needs theta2 = 80.0015 deg.
+  Outcome r = armkin("ik --all --param theta2_max=10 68.4 12.0 703.9");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.out.find("outside limits: theta2 by 70.0015 deg"), std::string::npos) << r.out;
+  r = armkin("ik --param theta2_max=10 68.4 12.0 703.9");
+  EXPECT_NE(r.out.find("(outside limits: theta2 by 70.0015 deg)"), std::string::npos) << r.out;
+  // UR5 (URDF and DH) with the wrist straight (q5 = 0): q4 and q6 share one axis, so the closed
+  // form gives q4 the seed's value and says so.
+  const std::string robots = std::string(ARMKIN_SOURCE_DIR) + "/data/robots/";
+  for (const std::string& model : {"--urdf " + quoted(robots + "ur5.urdf") + " --tip tool0",
+                                   "--dh " + quoted(robots + "ur5.dh")}) {
+    SCOPED_TRACE(model);
+    const json pose = json::parse(armkin("fk --json " + model + " 10 -70 80 20 0 30").out);
+    std::string target;
+    for (const auto& v : pose["position"]) target += fmt::format(" {}", v.get<double>());
+    for (const auto& v : pose["quaternion"]) target += fmt::format(" {}", v.get<double>());
+    r = armkin("ik --all --json " + model + target);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json j = json::parse(r.out);
+    int singular = 0;
+    for (const auto& s : j["solutions"]) {
+      singular += s["singular"].get<bool>() ? 1 : 0;
+      EXPECT_EQ(s.contains("outside_limits"), !s["valid"].get<bool>());
+    }
+    EXPECT_GT(singular, 0) << r.out;
+    const Outcome text = armkin("ik --all " + model + target);
+    EXPECT_NE(text.out.find("valid, singular (a free joint"), std::string::npos) << text.out;
+  }
 }
 
 TEST_F(Cli, IkUnreachableSaysByHowMuchAndExits1) {
@@ -491,13 +528,15 @@ TEST_F(Cli, IkBatchBadRowWinsOverUnreachable) {
   ASSERT_EQ(lines.size(), 4u);
   EXPECT_EQ(lines[1], "invalid_input,,,");
   EXPECT_EQ(lines[2], "unreachable,,,");
-  EXPECT_NE(r.err.find("line 1: expected 3 or 7 cells (x, y, z, qx, qy, qz, qw), got 2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("line 1: expected 3 or 7 cells (x, y, z, qx, qy, qz, qw), got 2"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST_F(Cli, IkBatchAllWritesOneRowPerValidSolution) {
   // Wide theta2 limits give two valid branches for a point off the axis.
   const Outcome r = armkin("ik --csv - --all --param theta2_min=-180 --param theta2_max=180",
-                       "300,200,500\n0,0,2000\n");
+                           "300,200,500\n0,0,2000\n");
   EXPECT_EQ(r.code, 1) << r.err;
   const auto lines = lines_of(r.out);
   ASSERT_GE(lines.size(), 4u) << r.out;
@@ -526,8 +565,8 @@ TEST_F(Cli, FkBatchPipedIntoIkBatchReturnsTheJoints) {
     for (size_t k = 0; k < 3; ++k) EXPECT_NEAR(std::stod(cells[k + 1]), want[i][k], 1e-9);
   }
   // And back again: ik's output (status column and all) feeds fk.
-  const Outcome back = shell(cli() + " fk --csv " + quoted(file) + " | " + cli() + " ik --csv - | " +
-                         cli() + " fk --csv -");
+  const Outcome back = shell(cli() + " fk --csv " + quoted(file) + " | " + cli() +
+                             " ik --csv - | " + cli() + " fk --csv -");
   ASSERT_EQ(back.code, 0) << back.err;
   EXPECT_NEAR(std::stod(split(lines_of(back.out).at(1), ',').at(0)), -241.4101, 1e-4);
 }
@@ -564,7 +603,7 @@ TEST_F(Cli, InteractivePromptAsksForEachJoint) {
   // `script` runs armkin on a pseudo-terminal, so stdin is a tty. "abc" is refused and asked
   // again; the empty answer keeps the default (0 mm for d).
   const Outcome r = shell("script -qec " + quoted(std::string(ARMKIN_CLI) + " fk") + " /dev/null",
-                      "130\nabc\n10\n\n");
+                          "130\nabc\n10\n\n");
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("theta1 (revolute, deg, limits [-180.0000, 180.0000] deg)"),
             std::string::npos)

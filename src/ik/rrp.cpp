@@ -35,8 +35,7 @@ int representations(double angle, double lower, double upper, double tol, double
   if (lo <= hi) {
     const double k_lo = std::ceil((lo - base) / (2.0 * kPi));
     const double k_hi = std::floor((hi - base) / (2.0 * kPi));
-    const double k_start =
-        k_hi - k_lo + 1.0 > max ? std::clamp(0.0, k_lo, k_hi - (max - 1)) : k_lo;
+    const double k_start = k_hi - k_lo + 1.0 > max ? std::clamp(0.0, k_lo, k_hi - (max - 1)) : k_lo;
     for (double k = k_start; k <= k_hi && count < max; k += 1.0) {
       const double value = base + 2.0 * kPi * k;
       if (value < lo || value > hi) continue;  // rounding at either end
@@ -80,8 +79,8 @@ void RrpIk::solve(const Eigen::Vector3d& p_root_tool, IkResult& result,
   if (canonical_) return solve_canonical(p_root_tool, seed, result);
   const auto& s = structure_;
   std::optional<Eigen::Vector3d> seed_c;
-  if (seed) seed_c = Eigen::Vector3d((*seed)[0], s.theta2_offset + s.theta2_sign * (*seed)[1],
-                                     (*seed)[2]);
+  if (seed)
+    seed_c = Eigen::Vector3d((*seed)[0], s.theta2_offset + s.theta2_sign * (*seed)[1], (*seed)[2]);
   solve_canonical(s.T_root_base.inverse(Eigen::Isometry) * p_root_tool, seed_c, result);
   for (auto& solution : result.solutions) {
     solution.q[1] = s.theta2_sign * (solution.q[1] - s.theta2_offset);
@@ -100,8 +99,8 @@ void RrpIk::solve_canonical(const Eigen::Vector3d& target,
   if (!target.allFinite()) {
     result.solutions.clear();
     result.status = IkStatus::invalid_input;
-    result.message = fmt::format("target ({}, {}, {}) m is not finite", target.x(), target.y(),
-                                 target.z());
+    result.message =
+        fmt::format("target ({}, {}, {}) m is not finite", target.x(), target.y(), target.z());
     return;
   }
   const bool seed_ok = seed && seed->allFinite();
@@ -163,10 +162,10 @@ void RrpIk::solve_canonical(const Eigen::Vector3d& target,
   const double lim_tol = 1e-12;
   for (int b = 0; b < branch_count; ++b) {
     double t1[4], t2[4];
-    const int n1 = representations(branches[b].theta1, p_.theta1_lower, p_.theta1_upper, lim_tol,
-                                   t1, 4);
-    const int n2 = representations(branches[b].theta2, p_.theta2_lower, p_.theta2_upper, lim_tol,
-                                   t2, 4);
+    const int n1 =
+        representations(branches[b].theta1, p_.theta1_lower, p_.theta1_upper, lim_tol, t1, 4);
+    const int n2 =
+        representations(branches[b].theta2, p_.theta2_lower, p_.theta2_upper, lim_tol, t2, 4);
     // The reach lies within [L2 + d_min, L2 + d_max]; clamping d removes the rounding of
     // reach - L2, which for a long boom (L2 >> d) can be as large as the whole d range.
     const double d = std::clamp(branches[b].reach - p_.L2, p_.d_lower, p_.d_upper);
@@ -176,9 +175,15 @@ void RrpIk::solve_canonical(const Eigen::Vector3d& target,
         IkSolution& s = result.solutions[count++];
         s.q = Eigen::Vector3d(t1[i], t2[j], d);  // no allocation once s.q has 3 entries
         s.orientation_error = 0.0;
-        s.valid = t1[i] >= p_.theta1_lower - lim_tol && t1[i] <= p_.theta1_upper + lim_tol &&
-                  t2[j] >= p_.theta2_lower - lim_tol && t2[j] <= p_.theta2_upper + lim_tol &&
-                  d >= p_.d_lower - lim_tol && d <= p_.d_upper + lim_tol;
+        // The joint farthest outside its limits (rad or m) and by how much; none: valid.
+        const double excess[3] = {std::max({p_.theta1_lower - t1[i], t1[i] - p_.theta1_upper, 0.0}),
+                                  std::max({p_.theta2_lower - t2[j], t2[j] - p_.theta2_upper, 0.0}),
+                                  std::max({p_.d_lower - d, d - p_.d_upper, 0.0})};
+        const int worst = static_cast<int>(std::max_element(excess, excess + 3) - excess);
+        s.valid = excess[worst] <= lim_tol;
+        s.limit_joint = s.valid ? -1 : worst;
+        s.limit_excess = s.valid ? 0.0 : excess[worst];
+        s.singular = at_shoulder || on_axis;  // a free joint took the seed's value
         const Eigen::Vector3d miss = rrp_tool_position(p_, s.q) - target;
         s.position_error = std::hypot(miss.x(), miss.y(), miss.z());  // no overflow on huge arms
       }
@@ -220,8 +225,7 @@ void RrpIk::solve_canonical(const Eigen::Vector3d& target,
         "are free and take the seed values (or 0)";
   } else if (on_axis) {
     result.status = IkStatus::singular;
-    result.message =
-        "target is on the base axis: theta1 is free and takes the seed value (or 0)";
+    result.message = "target is on the base axis: theta1 is free and takes the seed value (or 0)";
   } else {
     result.status = IkStatus::solved;
   }

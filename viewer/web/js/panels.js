@@ -141,7 +141,12 @@ export class IkPanel {
     const pose = answer.orientation === 'pose';
     const A = this.model.units.angle;
     this.buttons = answer.solutions.map((s, k) => {
-      const tags = [s.valid ? 'within limits' : 'outside limits'];
+      const out = s.outside_limits;
+      const joint = out && this.model.joints.find((j) => j.name === out.joint);
+      const tags = [s.valid ? 'within limits'
+        : out ? `${out.joint} ${fmt(out.by, joint ? joint.decimals : 4)}${joint && joint.unit ? ` ${joint.unit}` : ''} outside its limits`
+          : 'outside limits'];
+      if (s.singular) tags.push('singular: a free joint kept its seed');
       if (pose && s.orientation_error > 1e-9) tags.push(`${fmt(s.orientation_error, 3)} ${A} off`);
       const button = el('button', { type: 'button', class: s.valid ? 'valid' : 'invalid', 'data-solution': k },
         el('span', { text: `#${k + 1}` }), el('span', { text: this.jointsText(s.q) }),
