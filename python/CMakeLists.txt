@@ -34,6 +34,7 @@ set(ARMKIN_PYTHON_SOURCES
   src/bind_robot.cpp
   src/module.cpp
   src/robot.cpp
+  src/signatures.cpp
 )
 pybind11_add_module(armkin_python MODULE ${ARMKIN_PYTHON_SOURCES})
 set_target_properties(armkin_python PROPERTIES

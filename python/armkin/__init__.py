@@ -11,7 +11,6 @@ Bad input raises armkin.Error (a ValueError) with the C++ message; expected nume
 """
 
 import os as _os
-import warnings as _warnings
 
 from ._armkin import __version__  # "major.minor.patch", as the C++ project's
 from ._armkin import (
@@ -77,29 +76,6 @@ from ._armkin import (  # motion over time (docs/motion.md)
 from ._armkin import urdf_velocity_limits as _urdf_velocity_limits
 from . import robots
 from .units import deg, rad
-
-
-def _fk_warning_outside_limits(fk):
-    """Robot.fk that warns (UserWarning) when q is outside the joint limits, as the CLI does;
-    the pose is computed anyway."""
-
-    def fk_checked(self, q, frame=None, relative_to=None):
-        pose = fk(self, q, frame, relative_to)
-        if not self.within_limits(q):
-            _warnings.warn(
-                f"Robot.fk: q is outside the joint limits of model '{self.model.name}'; "
-                "computed anyway (Robot.within_limits(q) is False)",
-                UserWarning,
-                stacklevel=2,
-            )
-        return pose
-
-    fk_checked.__doc__ = fk.__doc__
-    fk_checked.__name__ = "fk"
-    return fk_checked
-
-
-Robot.fk = _fk_warning_outside_limits(Robot.fk)
 
 
 def _field_repr(self):

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "armkin/error.hpp"
+#include "armkin/ik/result.hpp"
 
 namespace armkin::python {
 
@@ -73,13 +74,35 @@ void require_shape(const py::array& a, std::initializer_list<py::ssize_t> shape,
   }
 }
 
-Eigen::VectorXd vector_arg(py::handle obj, py::ssize_t n, std::string_view what) {
+Eigen::VectorXd vector_arg(py::handle obj, py::ssize_t n, std::string_view what, bool finite) {
   const RealArray a = real_array(obj, what);
   require_shape(a, {n}, fmt::format("({},)", n), what);
   const auto view = a.unchecked<1>();
   Eigen::VectorXd v(n);
   for (py::ssize_t i = 0; i < n; ++i) v[i] = view(i);
+  if (finite) require_finite(v, what);
   return v;
+}
+
+void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& v, std::string_view what) {
+  if (v.allFinite()) return;
+  std::string values;
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    values += fmt::format("{}{}", i > 0 ? ", " : "", v.data()[i]);
+  }
+  throw Error(fmt::format("{}: expected finite values, got [{}]", what, values));
+}
+
+void nan_row(const Rows& out, std::ptrdiff_t i) {
+  for (std::ptrdiff_t j = 0; j < out.cols; ++j) out(i, j) = std::nan("");
+}
+
+void nan_failed_rows(const Rows& q, const std::int8_t* status) {
+  for (std::ptrdiff_t i = 0; i < q.rows; ++i) {
+    IkResult result;
+    result.status = static_cast<IkStatus>(status[i]);
+    if (!result.ok()) nan_row(q, i);
+  }
 }
 
 Eigen::Isometry3d transform_arg(py::handle obj, std::string_view what) {

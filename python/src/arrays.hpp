@@ -30,8 +30,20 @@ std::string shape_text(const py::array& a);
 void require_shape(const py::array& a, std::initializer_list<py::ssize_t> shape,
                    std::string_view expected, std::string_view what);
 
-/// A vector of n real numbers (shape (n,)).
-Eigen::VectorXd vector_arg(py::handle obj, py::ssize_t n, std::string_view what);
+/// A vector of n real numbers (shape (n,)), finite unless `finite` is false. Throws Error naming
+/// `what` for another shape or a non-finite entry (the rule of single calls: docs/python.md).
+Eigen::VectorXd vector_arg(py::handle obj, py::ssize_t n, std::string_view what,
+                           bool finite = true);
+
+/// Throws Error naming `what` unless every entry of v is finite.
+void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& v, std::string_view what);
+
+/// Sets row i of `out` to NaN: the output row of a bad input row or of a failed solve in a batch.
+void nan_row(const Rows& out, std::ptrdiff_t i);
+
+/// Sets to NaN each row of q whose status[i] is not solved or singular (IkResult::ok()): failed
+/// batch rows cannot be mistaken for solutions.
+void nan_failed_rows(const Rows& q, const std::int8_t* status);
 
 /// A rigid transform from a (4, 4) array: last row (0, 0, 0, 1), orthonormal rotation with
 /// determinant +1 (within 1e-6), finite entries. Throws Error naming `what` otherwise.

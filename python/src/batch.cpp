@@ -6,6 +6,7 @@
 #include <span>
 
 #include "armkin/ik/rrp_batch.hpp"
+#include "arrays.hpp"
 
 namespace armkin::python {
 
@@ -65,6 +66,7 @@ void rrp_ik_rows(const RrpIk& ik, const ConstRows& points, const Rows& q, std::i
       status[begin + k] = static_cast<std::int8_t>(codes[static_cast<std::size_t>(k)]);
     }
   }
+  nan_failed_rows(q, status);
 }
 
 void rrp_fk_rows(const RrpParameters& parameters, const ConstRows& q, const Rows& points) {
@@ -75,6 +77,11 @@ void rrp_fk_rows(const RrpParameters& parameters, const ConstRows& q, const Rows
     rrp_fk_batch(parameters, {head(in.a, n), head(in.b, n), head(in.c, n)},
                  {head(out.a, n), head(out.b, n), head(out.c, n)});
     scatter(out, begin, n, points);
+    for (std::ptrdiff_t k = 0; k < n; ++k) {
+      if (!(std::isfinite(in.a[k]) && std::isfinite(in.b[k]) && std::isfinite(in.c[k]))) {
+        nan_row(points, begin + k);  // inf in q could give an infinite position: NaN instead
+      }
+    }
   }
 }
 

@@ -35,7 +35,9 @@ struct Rows {
 
   double& operator()(std::ptrdiff_t i, std::ptrdiff_t j) const { return data[i * cols + j]; }
   /// Rows [begin, begin + n).
-  Rows slice(std::ptrdiff_t begin, std::ptrdiff_t n) const { return {data + begin * cols, n, cols}; }
+  Rows slice(std::ptrdiff_t begin, std::ptrdiff_t n) const {
+    return {data + begin * cols, n, cols};
+  }
 };
 
 /// True when m is a finite rigid transform: orthonormal rotation with determinant +1 and last row
@@ -44,11 +46,12 @@ bool is_rigid_transform(const Eigen::Matrix4d& m);
 
 /// Preferred RRP IK solution of each row (x, y, z in m, root frame) of `points` into the same row
 /// of `q` (N x 3: theta1 rad, theta2 rad, d m) and its IkStatus code into status[i]: the answer of
-/// rrp_ik_batch. points.cols and q.cols must be 3 and the row counts equal.
+/// rrp_ik_batch, with NaN rows where the status is not solved or singular. points.cols and q.cols
+/// must be 3 and the row counts equal.
 void rrp_ik_rows(const RrpIk& ik, const ConstRows& points, const Rows& q, std::int8_t* status);
 
 /// Tool positions (N x 3, m) of RRP configurations (N x 3: theta1 rad, theta2 rad, d m), as
-/// rrp_fk_batch computes them.
+/// rrp_fk_batch computes them; NaN rows for rows of q with a non-finite value.
 void rrp_fk_rows(const RrpParameters& parameters, const ConstRows& q, const Rows& points);
 
 }  // namespace armkin::python

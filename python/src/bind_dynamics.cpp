@@ -3,11 +3,14 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
+#include <string>
+
 #include "armkin/dynamics/algorithms.hpp"
 #include "armkin/dynamics/simulation.hpp"
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "robot.hpp"
+#include "typed.hpp"
 
 namespace armkin::python {
 
@@ -16,18 +19,21 @@ namespace {
 /// One argument: (dof,) for one state, or (N, dof) rows; the rows' count is n (0 for one state).
 struct StateArg {
   RealArray a;
+  std::string what;  ///< e.g. "Robot.inverse_dynamics qd"
   py::ssize_t n = 0;
   bool batched = false;
 };
 
-StateArg state_arg(const Model& model, py::handle obj, std::string_view what) {
-  StateArg s{real_array(obj, what)};
+StateArg state_arg(const Model& model, py::handle obj, std::string_view function,
+                   std::string_view name) {
+  StateArg s{real_array(obj, fmt::format("{} {}", function, name)),
+             fmt::format("{} {}", function, name)};
   const py::ssize_t dof = model.dof();
   if (s.a.ndim() == 2 && s.a.shape(1) == dof) {
     s.batched = true;
     s.n = s.a.shape(0);
   } else if (!(s.a.ndim() == 1 && s.a.shape(0) == dof)) {
-    throw Error(fmt::format("{}: expected an array of shape ({},) or (N, {}), got shape {}", what,
+    throw Error(fmt::format("{}: expected an array of shape ({},) or (N, {}), got shape {}", s.what,
                             dof, dof, shape_text(s.a)));
   }
   return s;
@@ -40,13 +46,15 @@ Eigen::VectorXd row_of(const StateArg& s, py::ssize_t i) {
   for (Eigen::Index k = 0; k < dof; ++k) {
     v[k] = s.batched ? r(i, static_cast<py::ssize_t>(k)) : r(static_cast<py::ssize_t>(k));
   }
+  if (!s.batched) require_finite(v, s.what);  // one state: an Error naming the argument
   return v;
 }
 
 /// Applies `f(data, rows...) -> VectorXd` to one state or to every row; the other arguments must
-/// be batched the same way as the first.
+/// be batched the same way as the first. One state: a non-finite value raises Error naming the
+/// argument. Rows: a row with a non-finite value comes out NaN and the batch goes on.
 template <typename F>
-py::array_t<double> per_state(const Robot& robot, std::vector<StateArg> args, py::handle gravity,
+py::array_t<double> per_state(const Robot& robot, std::vector<StateArg> args, Vec3OrNone gravity,
                               std::string_view what, F&& f) {
   const Model& model = robot.model();
   for (const auto& a : args) {
@@ -59,21 +67,28 @@ py::array_t<double> per_state(const Robot& robot, std::vector<StateArg> args, py
   if (!gravity.is_none())
     data.gravity_root = vector_arg(gravity, 3, fmt::format("{} gravity", what));
   std::vector<Eigen::VectorXd> rows(args.size());
-  const auto compute = [&](py::ssize_t i) {
-    for (size_t k = 0; k < args.size(); ++k) rows[k] = row_of(args[k], i);
+  if (!args[0].batched) {
+    for (size_t k = 0; k < args.size(); ++k) rows[k] = row_of(args[k], 0);
+    return to_numpy_vector(Eigen::VectorXd(f(data, rows)));
+  }
+  py::array_t<double> out = new_array({args[0].n, model.dof()});
+  const Rows w = mutable_rows(out);
+  for (py::ssize_t i = 0; i < args[0].n; ++i) {
+    bool finite = true;
+    for (size_t k = 0; k < args.size(); ++k) {
+      rows[k] = row_of(args[k], i);
+      finite = finite && rows[k].allFinite();
+    }
+    if (!finite) {
+      nan_row(w, i);
+      continue;
+    }
     try {
-      return Eigen::VectorXd(f(data, rows));
-    } catch (const Error& e) {
-      if (!args[0].batched) throw;
+      const Eigen::VectorXd v = f(data, rows);
+      for (py::ssize_t k = 0; k < model.dof(); ++k) w(i, k) = v[k];
+    } catch (const Error& e) {  // not about the row's values (e.g. the model's inertias)
       throw Error(fmt::format("{} row {}: {}", what, i, e.what()));
     }
-  };
-  if (!args[0].batched) return to_numpy_vector(compute(0));
-  py::array_t<double> out = new_array({args[0].n, model.dof()});
-  auto w = out.mutable_unchecked<2>();
-  for (py::ssize_t i = 0; i < args[0].n; ++i) {
-    const Eigen::VectorXd v = compute(i);
-    for (py::ssize_t k = 0; k < model.dof(); ++k) w(i, k) = v[k];
   }
   return out;
 }
@@ -85,91 +100,106 @@ void bind_dynamics(py::module_& m) {
   robot
       .def(
           "inverse_dynamics",
-          [](const Robot& r, py::handle q, py::handle qd, py::handle qdd, py::handle gravity) {
+          [](const Robot& r, QOrRows q, QOrRows qd, QOrRows qdd, Vec3OrNone gravity) {
             const Model& model = r.model();
             constexpr const char* what = "Robot.inverse_dynamics";
             return per_state(r,
-                             {state_arg(model, q, what), state_arg(model, qd, what),
-                              state_arg(model, qdd, what)},
+                             {state_arg(model, q, what, "q"), state_arg(model, qd, what, "qd"),
+                              state_arg(model, qdd, what, "qdd")},
                              gravity, what,
                              [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
                                return inverse_dynamics(model, d, a[0], a[1], a[2]);
                              });
           },
           py::arg("q"), py::arg("qd"), py::arg("qdd"), py::arg("gravity") = py::none(),
-          "joint torques (N m, N) for q (rad, m), qd, qdd: (dof,) each, or (N, dof) rows; gravity "
-          "(3,) m/s^2 in the root frame, (0, 0, -9.81) by default")
+          "joint torques (N m, N) for q (rad, m), qd (rad/s, m/s), qdd (rad/s^2, m/s^2): (dof,) "
+          "each, or (N, dof) rows; gravity "
+          "(3,) m/s^2 in the root frame, (0, 0, -9.81) by default. A row with a NaN or inf gives a "
+          "NaN row")
       .def(
           "gravity_torques",
-          [](const Robot& r, py::handle q, py::handle gravity) {
+          [](const Robot& r, QOrRows q, Vec3OrNone gravity) {
             const Model& model = r.model();
-            return per_state(r, {state_arg(model, q, "Robot.gravity_torques")}, gravity,
+            return per_state(r, {state_arg(model, q, "Robot.gravity_torques", "q")}, gravity,
                              "Robot.gravity_torques",
                              [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
                                return gravity_torques(model, d, a[0]);
                              });
           },
           py::arg("q"), py::arg("gravity") = py::none(),
-          "torques that hold the arm still at q against gravity: (dof,) or (N, dof)")
+          "torques (N m, N) that hold the arm still at q (rad, m) against gravity: (dof,) or (N, "
+          "dof); "
+          "gravity (3,) m/s^2 in the root frame")
       .def(
           "coriolis_torques",
-          [](const Robot& r, py::handle q, py::handle qd) {
+          [](const Robot& r, QOrRows q, QOrRows qd) {
             const Model& model = r.model();
             constexpr const char* what = "Robot.coriolis_torques";
-            return per_state(r, {state_arg(model, q, what), state_arg(model, qd, what)}, py::none(),
-                             what, [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
+            return per_state(r, {state_arg(model, q, what, "q"), state_arg(model, qd, what, "qd")},
+                             {py::none()}, what,
+                             [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
                                return coriolis_torques(model, d, a[0], a[1]);
                              });
           },
-          py::arg("q"), py::arg("qd"), "Coriolis and centrifugal torques C(q, qd) qd")
+          py::arg("q"), py::arg("qd"),
+          "Coriolis and centrifugal torques C(q, qd) qd (N m, N): (dof,) or (N, dof)")
       .def(
           "forward_dynamics",
-          [](const Robot& r, py::handle q, py::handle qd, py::handle tau, py::handle gravity) {
+          [](const Robot& r, QOrRows q, QOrRows qd, QOrRows tau, Vec3OrNone gravity) {
             const Model& model = r.model();
             constexpr const char* what = "Robot.forward_dynamics";
             return per_state(r,
-                             {state_arg(model, q, what), state_arg(model, qd, what),
-                              state_arg(model, tau, what)},
+                             {state_arg(model, q, what, "q"), state_arg(model, qd, what, "qd"),
+                              state_arg(model, tau, what, "tau")},
                              gravity, what,
                              [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
                                return forward_dynamics(model, d, a[0], a[1], a[2]);
                              });
           },
           py::arg("q"), py::arg("qd"), py::arg("tau"), py::arg("gravity") = py::none(),
-          "joint accelerations (rad/s^2, m/s^2) under torques tau: (dof,) or (N, dof)")
+          "joint accelerations (rad/s^2, m/s^2) at q, qd under torques tau (N m, N): (dof,) or (N, "
+          "dof)")
       .def(
           "mass_matrix",
-          [](const Robot& r, py::handle q) {
+          [](const Robot& r, QOrRows q) {
             const Model& model = r.model();
-            const StateArg s = state_arg(model, q, "Robot.mass_matrix");
+            const StateArg s = state_arg(model, q, "Robot.mass_matrix", "q");
             DynamicsData data(model);
             if (!s.batched) return to_numpy(mass_matrix(model, data, row_of(s, 0)));
             const py::ssize_t dof = model.dof();
             py::array_t<double> out = new_array({s.n, dof, dof});
-            auto w = out.mutable_unchecked<3>();
+            const Rows w{out.mutable_data(), s.n, dof * dof};
             for (py::ssize_t i = 0; i < s.n; ++i) {
-              const Eigen::MatrixXd& M = mass_matrix(model, data, row_of(s, i));
+              const Eigen::VectorXd qi = row_of(s, i);
+              if (!qi.allFinite()) {  // a bad row: a NaN matrix, and the batch goes on
+                nan_row(w, i);
+                continue;
+              }
+              const Eigen::MatrixXd& M = mass_matrix(model, data, qi);
               for (py::ssize_t a = 0; a < dof; ++a)
-                for (py::ssize_t b = 0; b < dof; ++b) w(i, a, b) = M(a, b);
+                for (py::ssize_t b = 0; b < dof; ++b) w(i, a * dof + b) = M(a, b);
             }
             return out;
           },
-          py::arg("q"), "joint-space mass matrix: (dof, dof), or (N, dof, dof) for (N, dof) q")
+          py::arg("q"),
+          "joint-space mass matrix (kg, kg m^2): (dof, dof), or (N, dof, dof) for (N, dof) q (a "
+          "NaN "
+          "block for a row with a NaN or inf)")
       .def(
           "energy",
-          [](const Robot& r, py::handle q, py::handle qd) {
+          [](const Robot& r, QArg q, QArg qd) -> EnergyResult {
             const Model& model = r.model();
             DynamicsData data(model);
             const Eigen::VectorXd qv = vector_arg(q, model.dof(), "Robot.energy q");
             const Eigen::VectorXd qdv = vector_arg(qd, model.dof(), "Robot.energy qd");
-            return py::make_tuple(kinetic_energy(model, data, qv, qdv),
-                                  potential_energy(model, data, qv));
+            return {py::make_tuple(kinetic_energy(model, data, qv, qdv),
+                                   potential_energy(model, data, qv))};
           },
           py::arg("q"), py::arg("qd"),
           "(kinetic, potential) energy in J at (q, qd); the potential is zero at the root origin")
       .def_property_readonly(
           "masses",
-          [](const Robot& r) {
+          [](const Robot& r) -> FloatDict {
             py::dict masses;
             const Model& model = r.model();
             for (size_t f = 0; f < model.frames().size(); ++f) {
@@ -177,15 +207,17 @@ void bind_dynamics(py::module_& m) {
                 masses[py::str(model.frames()[f].name)] = inertia->mass;
               }
             }
-            return masses;
+            return {masses};
           },
           "mass (kg) of each link that has one, links fixed to it off the chain included")
       .def_property_readonly(
           "total_mass", [](const Robot& r) { return total_mass(r.model()); }, "kg, every link")
       .def(
           "simulate",
-          [](const Robot& r, py::handle q0, py::handle qd0, double duration, double dt,
-             py::object torque, const std::string& integrator, bool stops, double damping) {
+          [](const Robot& r, QArg q0, QArgOrNone qd0, double duration, double dt,
+             TorqueArg torque_arg, const std::string& integrator, bool stops,
+             double damping) -> SimulationResult {
+            const py::object torque = torque_arg.obj;
             const Model& model = r.model();
             const Eigen::VectorXd q = vector_arg(q0, model.dof(), "Robot.simulate q0");
             const Eigen::VectorXd qd = qd0.is_none()
@@ -229,7 +261,7 @@ void bind_dynamics(py::module_& m) {
                 rows.row(static_cast<Eigen::Index>(i)) = log[k][i].transpose();
               out[names[k]] = to_numpy(rows);
             }
-            return out;
+            return {out};
           },
           py::arg("q0"), py::arg("qd0") = py::none(), py::arg("duration") = 1.0,
           py::arg("dt") = 1e-3, py::arg("torque") = py::none(), py::arg("integrator") = "rk4",

@@ -2,11 +2,14 @@
 #include <fmt/format.h>
 #include <pybind11/stl.h>
 
+#include <optional>
+
 #include "armkin/error.hpp"
 #include "armkin/io/dh.hpp"
 #include "armkin/io/urdf.hpp"
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "typed.hpp"
 
 namespace armkin::python {
 
@@ -22,29 +25,29 @@ void bind_urdf(py::module_& m) {
       .def_readwrite("tip", &ChainSelection::tip, "last link; '' for the default tip");
   m.def(
       "load_urdf_file",
-      [](const std::string& path, const ChainSelection& chain, py::object notes) {
+      [](const std::string& path, const std::optional<ChainSelection>& chain, NotesArg notes) {
         std::vector<std::string> found;
-        Model model = load_urdf_file(path, chain, &found);
+        Model model = load_urdf_file(path, chain.value_or(ChainSelection{}), &found);
         if (!notes.is_none()) {
-          for (const auto& note : found) notes.attr("append")(note);
+          for (const auto& note : found) notes.obj.attr("append")(note);
         }
         return model;
       },
-      py::arg("path"), py::arg("chain") = ChainSelection{}, py::arg("notes") = py::none(),
-      "Model of the chain base -> tip of a URDF file; `notes` (a list) receives the loader's "
-      "notes");
+      py::arg("path"), py::arg("chain") = py::none(), py::arg("notes") = py::none(),
+      "Model of the chain base -> tip of a URDF file (chain None: the root to the default tip); "
+      "`notes` (a list) receives the loader's notes");
   m.def(
       "load_urdf_string",
-      [](const std::string& xml, const ChainSelection& chain, const std::string& source_name,
-         py::object notes) {
+      [](const std::string& xml, const std::optional<ChainSelection>& chain,
+         const std::string& source_name, NotesArg notes) {
         std::vector<std::string> found;
-        Model model = load_urdf_string(xml, chain, source_name, &found);
+        Model model = load_urdf_string(xml, chain.value_or(ChainSelection{}), source_name, &found);
         if (!notes.is_none()) {
-          for (const auto& note : found) notes.attr("append")(note);
+          for (const auto& note : found) notes.obj.attr("append")(note);
         }
         return model;
       },
-      py::arg("xml"), py::arg("chain") = ChainSelection{}, py::arg("source_name") = "<string>",
+      py::arg("xml"), py::arg("chain") = py::none(), py::arg("source_name") = "<string>",
       py::arg("notes") = py::none(), "As load_urdf_file, from URDF text");
   m.def("urdf_leaf_links", &urdf_leaf_links, py::arg("path"),
         "names of the leaf links of a URDF file: the candidate tips");
@@ -71,14 +74,14 @@ void bind_dh(py::module_& m) {
       .def(py::init(
                [](const py::kwargs& kwargs) { return with_fields(DhTable{}, kwargs, "DhTable"); }),
            "Defaults (standard convention, no rows), with keywords overriding fields")
-      .def_readwrite("name", &DhTable::name)
-      .def_readwrite("convention", &DhTable::convention)
+      .def_readwrite("name", &DhTable::name, "the model's name")
+      .def_readwrite("convention", &DhTable::convention, "a DhConvention")
       .def_readwrite("rows", &DhTable::rows, "list of DhRow (assign a whole list)")
       .def_property(
           "T_last_tool", [](const DhTable& t) { return Pose{t.T_last_tool}; },
-          [](DhTable& t, py::handle T) { t.T_last_tool = pose_arg(T, "DhTable.T_last_tool"); },
+          [](DhTable& t, PoseArg T) { t.T_last_tool = pose_arg(T, "DhTable.T_last_tool"); },
           "tool frame in link<N>, m")
-      .def_readwrite("parameters", &DhTable::parameters);
+      .def_readwrite("parameters", &DhTable::parameters, "list of Parameter (SI)");
 
   m.def(
       "dh_link_transform",

@@ -5,6 +5,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <vector>
 
 #include "armkin/error.hpp"
@@ -13,6 +14,7 @@
 #include "armkin/motion/joint_trajectory.hpp"
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "typed.hpp"
 
 namespace armkin::python {
 
@@ -23,7 +25,7 @@ Eigen::VectorXd limit_arg(py::handle obj, int dof, std::string_view what) {
   if (py::isinstance<py::float_>(obj) || py::isinstance<py::int_>(obj)) {
     return Eigen::VectorXd::Constant(dof, obj.cast<double>());
   }
-  return vector_arg(obj, dof, what);
+  return vector_arg(obj, dof, what, /*finite=*/false);  // inf: no limit
 }
 
 /// Rows of an (N, dof) array as waypoints.
@@ -39,7 +41,7 @@ std::vector<Eigen::VectorXd> waypoints_arg(py::handle obj) {
 }
 
 /// (q, qd, qdd) at each time of `times` as three (len(times), dof) arrays.
-py::tuple sample_many(const JointTrajectory& traj, py::handle times) {
+Arrays3 sample_many(const JointTrajectory& traj, Times times) {
   const RealArray t = real_array(times, "t");
   require_shape(t, {-1}, "(N,)", "t");
   const auto view = t.unchecked<1>();
@@ -49,11 +51,15 @@ py::tuple sample_many(const JointTrajectory& traj, py::handle times) {
   double* pv = qd.mutable_data();
   double* pa = qdd.mutable_data();
   for (py::ssize_t k = 0; k < n; ++k) {
+    if (!std::isfinite(view(k))) {  // a bad time: NaN rows, and the batch goes on
+      for (py::array_t<double>* a : {&q, &qd, &qdd}) nan_row(mutable_rows(*a), k);
+      continue;
+    }
     traj.evaluate(view(k), Eigen::Map<Eigen::VectorXd>(pq + k * dof, dof),
                   Eigen::Map<Eigen::VectorXd>(pv + k * dof, dof),
                   Eigen::Map<Eigen::VectorXd>(pa + k * dof, dof));
   }
-  return py::make_tuple(q, qd, qdd);
+  return {py::make_tuple(q, qd, qdd)};
 }
 
 }  // namespace
@@ -61,12 +67,12 @@ py::tuple sample_many(const JointTrajectory& traj, py::handle times) {
 void bind_motion(py::module_& m) {
   m.def(
       "default_motion_limits",
-      [](const Model& model, py::object velocity) {
+      [](const Model& model, LimitArgOrNone velocity) -> Arrays3 {
         const Eigen::VectorXd v =
             velocity.is_none() ? Eigen::VectorXd() : limit_arg(velocity, model.dof(), "velocity");
         const JointMotionLimits l = default_motion_limits(model, v);
-        return py::make_tuple(to_numpy_vector(l.velocity), to_numpy_vector(l.acceleration),
-                              to_numpy_vector(l.jerk));
+        return {py::make_tuple(to_numpy_vector(l.velocity), to_numpy_vector(l.acceleration),
+                               to_numpy_vector(l.jerk))};
       },
       py::arg("model"), py::arg("velocity") = py::none(),
       "(velocity, acceleration, jerk) limits per joint: the given speeds (default 1 rad/s, "
@@ -82,9 +88,8 @@ void bind_motion(py::module_& m) {
   py::class_<JointTrajectory>(m, "JointTrajectory",
                               "Joint motion through waypoints, at rest at each, evaluated at any "
                               "time (SI: rad, m, s)")
-      .def(py::init([](py::handle waypoints, py::handle velocity, py::handle acceleration,
-                       py::handle jerk, const std::string& profile, double duration,
-                       const Model* model) {
+      .def(py::init([](QRows waypoints, LimitArg velocity, LimitArg acceleration, LimitArg jerk,
+                       const std::string& profile, double duration, const Model* model) {
              const std::vector<Eigen::VectorXd> w = waypoints_arg(waypoints);
              const int dof = w.empty() ? 0 : static_cast<int>(w[0].size());
              JointMotionLimits limits{limit_arg(velocity, dof, "velocity"),
@@ -101,7 +106,7 @@ void bind_motion(py::module_& m) {
            "Plans through waypoints ((N, dof) array) under per-joint limits (a number or dof "
            "numbers); profile 'jerk', 'trapezoid' or 'quintic' (duration: its total time, 0 for "
            "the shortest). With a model, waypoints must be within its joint limits.")
-      .def_property_readonly("dof", &JointTrajectory::dof)
+      .def_property_readonly("dof", &JointTrajectory::dof, "joint values per sample")
       .def_property_readonly("duration", &JointTrajectory::duration, "total time, s")
       .def_property_readonly(
           "waypoint_times",
@@ -112,15 +117,15 @@ void bind_motion(py::module_& m) {
           "time each waypoint is reached, s")
       .def(
           "sample",
-          [](const JointTrajectory& t, double time) {
+          [](const JointTrajectory& t, double time) -> Arrays4 {
             Eigen::VectorXd q(t.dof()), qd(t.dof()), qdd(t.dof()), qddd(t.dof());
             t.evaluate(time, q, qd, qdd, qddd);
-            return py::make_tuple(to_numpy_vector(q), to_numpy_vector(qd), to_numpy_vector(qdd),
-                                  to_numpy_vector(qddd));
+            return {py::make_tuple(to_numpy_vector(q), to_numpy_vector(qd), to_numpy_vector(qdd),
+                                   to_numpy_vector(qddd))};
           },
           py::arg("t"), "(q, qd, qdd, jerk) at time t (s, clamped to [0, duration])")
       .def("sample_many", &sample_many, py::arg("t"),
-           "(q, qd, qdd) as (len(t), dof) arrays at each time of t")
+           "(q, qd, qdd) as (len(t), dof) arrays at each time of t (s); NaN rows for a NaN time")
       .def(
           "sample_times",
           [](const JointTrajectory& t, double rate) {
@@ -146,15 +151,17 @@ void bind_motion(py::module_& m) {
       .def_property_readonly(
           "status", [](const CartesianTrajectory& c) { return std::string(to_string(c.status)); },
           "ok, unreachable, outside_limits, singular or branch_change")
-      .def_readonly("stop_sample", &CartesianTrajectory::stop_sample)
-      .def_readonly("stop_time", &CartesianTrajectory::stop_time)
-      .def_readonly("message", &CartesianTrajectory::message);
+      .def_readonly("stop_sample", &CartesianTrajectory::stop_sample,
+                    "index of the sample where the path stopped")
+      .def_readonly("stop_time", &CartesianTrajectory::stop_time, "s")
+      .def_readonly("message", &CartesianTrajectory::message, "why it stopped; '' when ok");
 
   m.def(
       "plan_cartesian_path",
-      [](const Model& model, int tool_frame, py::handle q_start, const py::list& poses,
-         py::handle velocity, double max_speed, double max_acceleration, double rate_hz,
+      [](const Model& model, int tool_frame, QArg q_start, PoseList poses_arg,
+         LimitArgOrNone velocity, double max_speed, double max_acceleration, double rate_hz,
          bool position_only) {
+        const py::list poses(poses_arg.obj);
         std::vector<Eigen::Isometry3d> T;
         for (size_t k = 0; k < poses.size(); ++k) {
           T.push_back(pose_arg(poses[k], fmt::format("poses[{}]", k)));
@@ -175,7 +182,8 @@ void bind_motion(py::module_& m) {
       py::arg("max_acceleration") = 1.0, py::arg("rate_hz") = 100.0,
       py::arg("position_only") = false,
       "The tool from FK(q_start) along straight lines through poses (Pose or (4, 4) arrays, m), "
-      "IK at every sample; joint speed limits velocity (default: 1 rad/s, 0.5 m/s)");
+      "IK at every sample; joint speed limits velocity (default: 1 rad/s, 0.5 m/s); max_speed m/s "
+      "and max_acceleration m/s^2 of the tool, rate_hz samples per second");
 }
 
 }  // namespace armkin::python

@@ -7,6 +7,7 @@
 #include "armkin/pose.hpp"
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "typed.hpp"
 
 namespace armkin::python {
 
@@ -55,8 +56,8 @@ py::array_t<double> quaternion_xyzw(const Eigen::Matrix3d& R) {
   return to_numpy_vector(Eigen::Vector4d(q.x(), q.y(), q.z(), q.w()));
 }
 
-Pose make_pose(py::object matrix, py::object position, py::object rotation, py::object rpy,
-               py::object quaternion) {
+Pose make_pose(Mat4OrNone matrix, Vec3OrNone position, Mat3OrNone rotation, Vec3OrNone rpy,
+               Vec4OrNone quaternion) {
   const int orientations =
       int(!rotation.is_none()) + int(!rpy.is_none()) + int(!quaternion.is_none());
   if (!matrix.is_none()) {
@@ -120,7 +121,8 @@ void bind_pose(py::module_& m) {
             py::array matrix = to_numpy(p.T.matrix());
             return dtype.is_none() ? matrix : py::array(matrix.attr("astype")(dtype));
           },
-          py::arg("dtype") = py::none(), py::arg("copy") = py::none())
+          py::arg("dtype") = py::none(), py::arg("copy") = py::none(),
+          "the (4, 4) matrix, for np.asarray(pose)")
       .def("__repr__", [](const Pose& p) {
         const Eigen::Vector3d t = p.T.translation();
         const Eigen::Vector3d rpy = rpy_from_rotation(p.T.linear());
@@ -132,23 +134,23 @@ void bind_pose(py::module_& m) {
 
   m.def(
       "rpy_from_rotation",
-      [](py::handle R) {
+      [](Mat3 R) {
         return to_numpy_vector(rpy_from_rotation(rotation_arg(R, "rpy_from_rotation R")));
       },
       py::arg("R"), "Roll, pitch, yaw (rad) of a (3, 3) rotation, R = Rz(yaw) Ry(pitch) Rx(roll)");
   m.def(
       "rotation_from_rpy",
-      [](py::handle rpy) {
+      [](Vec3 rpy) {
         return to_numpy(rotation_from_rpy(vector3_arg(rpy, "rotation_from_rpy rpy")));
       },
       py::arg("rpy"), "(3, 3) rotation Rz(yaw) Ry(pitch) Rx(roll) for rpy = (roll, pitch, yaw)");
   m.def(
       "quaternion_from_rotation",
-      [](py::handle R) { return quaternion_xyzw(rotation_arg(R, "quaternion_from_rotation R")); },
+      [](Mat3 R) { return quaternion_xyzw(rotation_arg(R, "quaternion_from_rotation R")); },
       py::arg("R"), "Unit quaternion (x, y, z, w), w >= 0, of a (3, 3) rotation");
   m.def(
       "rotation_distance",
-      [](py::handle A, py::handle B) {
+      [](Mat3 A, Mat3 B) {
         return rotation_distance(rotation_arg(A, "rotation_distance A"),
                                  rotation_arg(B, "rotation_distance B"));
       },

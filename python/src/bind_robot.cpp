@@ -10,15 +10,29 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "robot.hpp"
+#include "typed.hpp"
 
 namespace armkin::python {
 
 namespace {
 
-Robot make_robot(const Model& model, py::handle tool, py::object options) {
+Robot make_robot(const Model& model, FrameArg tool,
+                 const std::optional<NumericIkOptions>& options) {
   const int tool_frame = frame_arg(model, tool, model.tool_frame(), "Robot tool");
-  if (options.is_none()) return Robot(model, tool_frame);
-  return Robot(model, tool_frame, options.cast<NumericIkOptions>());
+  return Robot(model, tool_frame, options.value_or(NumericIkOptions{}));
+}
+
+/// A UserWarning for each joint of q outside its limits (limit_violations), worded as the CLI's.
+void warn_outside_limits(const Model& model, const Eigen::VectorXd& q, std::string_view what) {
+  for (const LimitViolation& v : limit_violations(model, q)) {
+    const Joint& joint = model.joints()[static_cast<size_t>(model.dof_joint(v.dof))];
+    const char* unit = joint.type == JointType::prismatic ? "m" : "rad";
+    const std::string message = fmt::format(
+        "{}: joint '{}' = {:.6g} {} is outside its limits [{:.6g}, {:.6g}] {}; "
+        "computed anyway",
+        what, joint.name, v.value, unit, v.lower, v.upper, unit);
+    if (PyErr_WarnEx(PyExc_UserWarning, message.c_str(), 1) != 0) throw py::error_already_set();
+  }
 }
 
 /// BatchOptions for a threads= argument (0: every core), checked while the GIL is held.
@@ -32,8 +46,7 @@ BatchOptions threads_arg(int threads, const char* what) {
   return options;
 }
 
-py::array_t<double> fk_batch(const Robot& robot, py::handle q, py::handle frame, bool pose,
-                             int threads) {
+py::array_t<double> fk_batch(const Robot& robot, QRows q, FrameArg frame, bool pose, int threads) {
   const BatchOptions options = threads_arg(threads, "Robot.fk_batch");
   const int dof = robot.model().dof();
   const RealArray a = real_array(q, "Robot.fk_batch q");
@@ -50,7 +63,7 @@ py::array_t<double> fk_batch(const Robot& robot, py::handle q, py::handle frame,
   return out;
 }
 
-py::tuple ik_batch(const Robot& robot, py::handle targets, py::handle seed, int threads) {
+QAndStatus ik_batch(const Robot& robot, BatchTargets targets, SeedRows seed, int threads) {
   constexpr std::string_view what = "Robot.ik_batch targets";
   const BatchOptions options = threads_arg(threads, "Robot.ik_batch");
   const int dof = robot.model().dof();
@@ -90,7 +103,7 @@ py::tuple ik_batch(const Robot& robot, py::handle targets, py::handle seed, int 
     py::gil_scoped_release release;
     robot.ik_rows(in, seed_rows ? &*seed_rows : nullptr, out, codes, options);
   }
-  return py::make_tuple(q, status);
+  return {py::make_tuple(q, status)};
 }
 
 }  // namespace
@@ -102,9 +115,11 @@ void bind_robot(py::module_& m) {
       .def(py::init(&make_robot), py::arg("model"), py::arg("tool") = py::none(),
            py::arg("ik_options") = py::none(),
            "tool: the frame (name or index) IK solves for, the model's last frame by default; "
-           "ik_options: a NumericIkOptions")
-      .def_property_readonly("model", &Robot::model, py::return_value_policy::reference_internal)
-      .def_property_readonly("name", [](const Robot& r) { return r.model().name(); })
+           "ik_options: the NumericIk budgets and tolerances (defaults when None)")
+      .def_property_readonly("model", &Robot::model, py::return_value_policy::reference_internal,
+                             "the Model")
+      .def_property_readonly(
+          "name", [](const Robot& r) { return r.model().name(); }, "the model's name")
       .def_property_readonly(
           "dof", [](const Robot& r) { return r.model().dof(); }, "number of joint values in q")
       .def_property_readonly(
@@ -144,70 +159,85 @@ void bind_robot(py::module_& m) {
           "'rrp', 'analytic', 'numeric' or 'none': the solver IkSolver picked for the tool frame")
       .def_property_readonly("rrp", &Robot::rrp, py::return_value_policy::reference_internal,
                              "the closed-form RrpIk, or None")
-      .def_property_readonly("ik_options", &Robot::ik_options)
+      .def_property_readonly("ik_options", &Robot::ik_options, "the NumericIkOptions")
       .def(
           "frame_index",
           [](const Robot& r, const std::string& name) { return r.model().frame_index(name); },
-          py::arg("name"))
+          py::arg("name"), "index of the frame `name`; armkin.Error listing the frames if none")
       .def(
           "fk",
-          [](Robot& r, py::handle q, py::handle frame, py::handle relative_to) {
+          [](Robot& r, QArg q, FrameArg frame, FrameArg relative_to) {
             const Model& model = r.model();
             const int f = frame_arg(model, frame, r.tool_frame(), "Robot.fk frame");
             const int from = frame_arg(model, relative_to, 0, "Robot.fk relative_to");
-            return Pose{r.fk(vector_arg(q, model.dof(), "Robot.fk q"), f, from)};
+            const Eigen::VectorXd qv = vector_arg(q, model.dof(), "Robot.fk q");
+            const Pose pose{r.fk(qv, f, from)};
+            warn_outside_limits(model, qv, "Robot.fk");
+            return pose;
           },
           py::arg("q"), py::arg("frame") = py::none(), py::arg("relative_to") = py::none(),
-          "Pose of `frame` (the tool by default) in `relative_to` (the root by default) at q")
+          "Pose T_relative_frame (m) of `frame` (name or index; the tool by default) in "
+          "`relative_to` (the root by default) at q (rad, m; (dof,)). Outside the joint limits "
+          "it is computed anyway, with a UserWarning per joint as the CLI warns")
       .def("fk_batch", &fk_batch, py::arg("q"), py::arg("frame") = py::none(),
            py::arg("pose") = false, py::arg("threads") = 0,
-           "(N, 3) positions (m) of `frame` for (N, dof) configurations; (N, 4, 4) poses with "
-           "pose=True. threads: worker threads (0: every core, 1: this thread), the GIL released; "
+           "(N, 3) positions (m, root frame) of `frame` for (N, dof) configurations (rad, m); "
+           "(N, 4, 4) poses T_root_frame with pose=True. A row of q with a NaN or inf gives a NaN "
+           "row (the batch goes on). threads: worker threads (0: every core, 1: this thread), the "
+           "GIL released; "
            "the same result for any count")
       .def(
           "jacobian",
-          [](Robot& r, py::handle q, py::handle frame, bool local) {
+          [](Robot& r, QArg q, FrameArg frame, bool local) {
             const Model& model = r.model();
             const int f = frame_arg(model, frame, r.tool_frame(), "Robot.jacobian frame");
             return to_numpy(r.jacobian(vector_arg(q, model.dof(), "Robot.jacobian q"), f,
                                        local ? JacobianFrame::local : JacobianFrame::root));
           },
           py::arg("q"), py::arg("frame") = py::none(), py::arg("local") = false,
-          "(6, dof) geometric Jacobian, rows [v; w], in the root axes (the frame's with local)")
+          "(6, dof) geometric Jacobian of `frame` (the tool by default) at q (rad, m): rows [v; w] "
+          "(m/s, rad/s per unit of q), in the root axes (the frame's own with local=True)")
       .def(
           "manipulability",
-          [](Robot& r, py::handle q, py::handle frame) {
+          [](Robot& r, QArg q, FrameArg frame) {
             const Model& model = r.model();
             const int f = frame_arg(model, frame, r.tool_frame(), "Robot.manipulability frame");
             return manipulability(r.jacobian(vector_arg(q, model.dof(), "Robot.manipulability q"),
                                              f, JacobianFrame::root));
           },
           py::arg("q"), py::arg("frame") = py::none(),
-          "Singular values, Yoshikawa measure, condition and rank of the Jacobian at q")
+          "Singular values, Yoshikawa measure, condition and rank of the Jacobian of `frame` "
+          "(the tool by default) at q (rad, m)")
       .def(
           "ik",
-          [](Robot& r, py::handle target, py::handle seed, bool all) {
+          [](Robot& r, TargetArg target, QArgOrNone seed, bool all) {
             const IkTarget t = target_arg(target, "Robot.ik target");
             std::optional<Eigen::VectorXd> s;
             if (!seed.is_none()) s = vector_arg(seed, r.model().dof(), "Robot.ik seed");
             return r.ik(t, s, all);
           },
           py::arg("target"), py::arg("seed") = py::none(), py::arg("all") = false,
-          "IK of the tool for a (3,) position or a (4, 4) / Pose / IkTarget; every solution with "
-          "all=True, else the preferred one")
+          "IK of the tool frame for a target in the root frame: a (3,) position (m), a (4, 4) "
+          "pose or Pose, or an IkTarget. seed: (dof,) start (rad, m). Every solution with "
+          "all=True, "
+          "else the preferred one. Unreachable or out-of-limit targets are a status; a NaN or a "
+          "wrong shape raises armkin.Error")
       .def("ik_batch", &ik_batch, py::arg("targets"), py::arg("seed") = py::none(),
            py::arg("threads") = 0,
-           "(q (N, dof), status (N,) int8 IkStatus codes) for (N, 3) positions or (N, 4, 4) "
-           "poses; q 0 where no solution was found. threads: worker threads (0: every core, 1: "
+           "(q (N, dof) rad/m, status (N,) int8 IkStatus codes) for (N, 3) positions (m) or "
+           "(N, 4, 4) poses, root frame. Rows whose status is not solved or singular are NaN; a "
+           "bad row (NaN, not a rigid transform) gets invalid_input and the batch goes on. seed: "
+           "(dof,) for every row or (N, dof). threads: worker threads (0: every core, 1: "
            "this thread), the GIL released; the same result for any count")
       .def(
           "within_limits",
-          [](const Robot& r, py::handle q, double tolerance) {
+          [](const Robot& r, QArg q, double tolerance) {
             const Model& model = r.model();
             return within_limits(model, vector_arg(q, model.dof(), "Robot.within_limits q"),
                                  tolerance);
           },
-          py::arg("q"), py::arg("tolerance") = 1e-12)
+          py::arg("q"), py::arg("tolerance") = 1e-12,
+          "True when every entry of q is within its limits, up to tolerance (rad or m)")
       .def("__repr__", [](const Robot& r) {
         return fmt::format(
             "Robot('{}', dof={}, tool='{}', solver='{}')", r.model().name(), r.model().dof(),

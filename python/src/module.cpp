@@ -4,6 +4,7 @@
 #include "armkin/error.hpp"
 #include "bind_motion.hpp"
 #include "bindings.hpp"
+#include "typed.hpp"
 
 PYBIND11_MODULE(_armkin, m) {
   namespace py = pybind11;
@@ -21,4 +22,5 @@ PYBIND11_MODULE(_armkin, m) {
   armkin::python::bind_robot(m);
   armkin::python::bind_dynamics(m);
   armkin::python::bind_motion(m);
+  armkin::python::add_text_signatures(m);  // last: inspect.signature for every function
 }

@@ -10,6 +10,7 @@
 
 #include "armkin/error.hpp"
 #include "armkin/kinematics.hpp"
+#include "arrays.hpp"
 
 namespace armkin::python {
 
@@ -22,7 +23,10 @@ constexpr ParallelGrain kRrpGrain{8192, 256};
 }  // namespace
 
 Robot::Robot(Model model, int tool_frame, const NumericIkOptions& options)
-    : model_(std::move(model)), data_(model_), tool_frame_(tool_frame), options_(options),
+    : model_(std::move(model)),
+      data_(model_),
+      tool_frame_(tool_frame),
+      options_(options),
       solver_mutex_(std::make_unique<std::mutex>()) {
   const int frames = static_cast<int>(model_.frames().size());
   if (tool_frame_ < 0 || tool_frame_ >= frames) {
@@ -49,9 +53,10 @@ Jacobian Robot::jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, int frame,
 
 void Robot::require_solver() const {
   if (solver_->method() == IkMethod::none) {
-    throw Error(fmt::format("robot '{}' has no IK solver for its tool frame '{}': no moving joint "
-                            "lies between the root and it",
-                            model_.name(), model_.frames()[static_cast<size_t>(tool_frame_)].name));
+    throw Error(
+        fmt::format("robot '{}' has no IK solver for its tool frame '{}': no moving joint "
+                    "lies between the root and it",
+                    model_.name(), model_.frames()[static_cast<size_t>(tool_frame_)].name));
   }
 }
 
@@ -66,19 +71,13 @@ IkResult Robot::ik(const IkTarget& target, const std::optional<Eigen::VectorXd>&
 
 void Robot::fk_rows(const ConstRows& q, int frame, const Rows& out,
                     const BatchOptions& options) const {
-  Eigen::VectorXd qi(model_.dof());
-  for (std::ptrdiff_t i = 0; i < q.rows; ++i) {
-    for (std::ptrdiff_t j = 0; j < q.cols; ++j) qi[j] = q(i, j);
-    if (!qi.allFinite()) {
-      throw Error(fmt::format("fk_batch: row {} of q is not finite: [{}]", i,
-                              fmt::join(qi.data(), qi.data() + qi.size(), ", ")));
-    }
-  }
   const std::size_t n = static_cast<std::size_t>(q.rows);
-  // Tool positions of the canonical RRP arm: the closed form of rrp_fk_batch.
+  // Tool positions of the canonical RRP arm: the closed form of rrp_fk_batch (a non-finite row
+  // comes out NaN there).
   if (rrp() && rrp()->canonical() && frame == tool_frame_ && out.cols == 3) {
     parallel_for(n, options, kRrpGrain, [&](std::size_t begin, std::size_t end, int) {
-      const auto b = static_cast<std::ptrdiff_t>(begin), m = static_cast<std::ptrdiff_t>(end - begin);
+      const auto b = static_cast<std::ptrdiff_t>(begin),
+                 m = static_cast<std::ptrdiff_t>(end - begin);
       rrp_fk_rows(rrp()->parameters(), q.slice(b, m), out.slice(b, m));
     });
     return;
@@ -88,6 +87,10 @@ void Robot::fk_rows(const ConstRows& q, int frame, const Rows& out,
     Eigen::VectorXd qk(model_.dof());
     for (auto i = static_cast<std::ptrdiff_t>(begin); i < static_cast<std::ptrdiff_t>(end); ++i) {
       for (std::ptrdiff_t j = 0; j < q.cols; ++j) qk[j] = q(i, j);
+      if (!qk.allFinite()) {  // a bad row: NaN, and the batch goes on
+        nan_row(out, i);
+        continue;
+      }
       forward_kinematics(model_, data, qk);
       const Eigen::Isometry3d& T = data.T_root_frame[static_cast<size_t>(frame)];
       if (out.cols == 3) {
@@ -138,7 +141,6 @@ void Robot::ik_rows(const ConstRows& targets, const ConstRows* seeds, const Rows
       }
       if (!is_rigid_transform(m)) {
         codes[i] = IkStatus::invalid_input;
-        for (std::size_t j = 0; j < dof; ++j) q_out[i * dof + j] = 0.0;
         continue;
       }
       Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -146,7 +148,8 @@ void Robot::ik_rows(const ConstRows& targets, const ConstRows* seeds, const Rows
       poses.push_back(IkTarget::pose(T));
       row_of.push_back(i);
       if (seeds != nullptr && seeds->rows != 1) {
-        pose_seeds.insert(pose_seeds.end(), seed_values.begin() + static_cast<std::ptrdiff_t>(i * dof),
+        pose_seeds.insert(pose_seeds.end(),
+                          seed_values.begin() + static_cast<std::ptrdiff_t>(i * dof),
                           seed_values.begin() + static_cast<std::ptrdiff_t>((i + 1) * dof));
       }
     }
@@ -164,6 +167,7 @@ void Robot::ik_rows(const ConstRows& targets, const ConstRows* seeds, const Rows
     }
   }
   for (std::size_t i = 0; i < n; ++i) status[i] = static_cast<std::int8_t>(codes[i]);
+  nan_failed_rows(q, status);
 }
 
 }  // namespace armkin::python

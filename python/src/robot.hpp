@@ -51,20 +51,20 @@ class Robot {
 
   /// Positions (out: N x 3, m) or poses (out: N x 16, row-major T_root_frame) of `frame` for
   /// each row of q (N x dof); the tool positions of a canonical RRP arm by rrp_fk_batch's closed
-  /// form. Throws Error naming the first row with a non-finite value. Runs on options.threads
-  /// threads (contiguous chunks of rows, the same bits for any count), each with its own
-  /// workspace: safe to call without the GIL.
+  /// form. A row of q with a non-finite value gives a NaN row (the batch goes on). Runs on
+  /// options.threads threads (contiguous chunks of rows, the same bits for any count), each with
+  /// its own workspace: safe to call without the GIL.
   void fk_rows(const ConstRows& q, int frame, const Rows& out,
                const BatchOptions& options = {}) const;
 
   /// Preferred IK solution of each target row (N x 3 positions, or N x 16 row-major poses, root
-  /// frame, m) into q (N x dof) and its IkStatus code into status[i]; 0 where no solution was
-  /// found. A row that is not finite or not a rigid transform gets invalid_input. `seeds`, when
-  /// given, holds one row (for every target) or N rows of dof() values. Runs on options.threads
-  /// threads by IkSolver's batch (the same answers for any count). Safe without the GIL: calls on
-  /// one robot take turns.
-  void ik_rows(const ConstRows& targets, const ConstRows* seeds, const Rows& q,
-               std::int8_t* status, const BatchOptions& options = {}) const;
+  /// frame, m) into q (N x dof) and its IkStatus code into status[i]; NaN where the status is not
+  /// solved or singular. A row that is not finite or not a rigid transform gets invalid_input.
+  /// `seeds`, when given, holds one row (for every target) or N rows of dof() values. Runs on
+  /// options.threads threads by IkSolver's batch (the same answers for any count). Safe without the
+  /// GIL: calls on one robot take turns.
+  void ik_rows(const ConstRows& targets, const ConstRows* seeds, const Rows& q, std::int8_t* status,
+               const BatchOptions& options = {}) const;
 
  private:
   /// Throws Error when no moving joint serves the tool frame.

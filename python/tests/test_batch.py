@@ -32,15 +32,15 @@ def test_ik_batch_equals_one_point_ik(rrp):
     for i, p in enumerate(points):
         result = rrp.ik(p)
         assert status[i] == result.status
-        expected = result.solutions[0].q if result.solutions else np.zeros(3)
+        expected = result.solutions[0].q if result.ok() else np.full(3, np.nan)
         # The batch's vectorised closed form agrees with the scalar one within 1e-12 relative
         # (docs/ik.md); statuses are equal.
-        assert np.allclose(q_batch[i], expected, rtol=1e-12, atol=1e-12)
+        assert np.allclose(q_batch[i], expected, rtol=1e-12, atol=1e-12, equal_nan=True)
     assert set(np.unique(status)) >= {armkin.IkStatus.solved, armkin.IkStatus.singular,
                                       armkin.IkStatus.unreachable}
 
 
-def test_bad_rows_get_their_own_status_and_no_nan(rrp):
+def test_bad_rows_get_their_own_status_and_failed_rows_are_nan(rrp):
     points = np.array([[0.0, 0.45, 0.31],
                        [np.nan, 0.1, 0.2],
                        [5.0, 5.0, 5.0],
@@ -50,8 +50,9 @@ def test_bad_rows_get_their_own_status_and_no_nan(rrp):
     assert list(status) == [armkin.IkStatus.solved, armkin.IkStatus.invalid_input,
                             armkin.IkStatus.unreachable, armkin.IkStatus.singular,
                             armkin.IkStatus.invalid_input]
-    assert np.isfinite(q).all()
-    assert np.array_equal(q[[1, 2, 4]], np.zeros((3, 3)))
+    # Rows whose status is not ok (solved, singular) are NaN: never mistaken for a solution.
+    assert np.isfinite(q[[0, 3]]).all()
+    assert np.isnan(q[[1, 2, 4]]).all()
     np.testing.assert_allclose(q[0], [0, 0, 0.15], atol=1e-15)
 
 
@@ -65,10 +66,11 @@ def test_layouts_and_dtypes_give_the_same_answer(rrp):
     for variant, order in variants:
         q, status = rrp.ik_batch(variant)
         assert q.flags.c_contiguous
-        assert np.array_equal(q, q_ref[order]) and np.array_equal(status, status_ref[order])
+        assert np.array_equal(q, q_ref[order], equal_nan=True)
+        assert np.array_equal(status, status_ref[order])
     integers = np.array([[0, 1, 0], [1, 0, 1]])
     q_int, _ = rrp.ik_batch(integers)
-    assert np.array_equal(q_int, rrp.ik_batch(integers.astype(float))[0])
+    assert np.array_equal(q_int, rrp.ik_batch(integers.astype(float))[0], equal_nan=True)
     q32, status32 = rrp.ik_batch(points.astype(np.float32))
     assert (status32 == status_ref).all()
     np.testing.assert_allclose(rrp.fk_batch(q32), points, atol=1e-6)
@@ -117,7 +119,7 @@ def test_numeric_ik_batch_of_poses(ur5):
     bad = poses[:3].copy()
     bad[1, 0, 0] = 2.0  # not a rotation
     q_bad, status_bad = ur5.ik_batch(bad)
-    assert status_bad[1] == armkin.IkStatus.invalid_input and np.array_equal(q_bad[1], np.zeros(6))
+    assert status_bad[1] == armkin.IkStatus.invalid_input and np.isnan(q_bad[1]).all()
     assert status_bad[0] == armkin.IkStatus.solved
 
 

@@ -88,8 +88,13 @@ def test_bad_input_is_an_error(robot):
         robot.gravity_torques(np.zeros(robot.dof + 1))
     q = np.zeros((3, robot.dof))
     q[1, 0] = np.nan
-    with pytest.raises(armkin.Error, match="row 1"):
-        robot.gravity_torques(q)
+    with pytest.raises(armkin.Error, match="Robot.gravity_torques q: expected finite values"):
+        robot.gravity_torques(q[1])
+    # A batch never raises for a bad row: that row is NaN, the others are computed.
+    tau = robot.gravity_torques(q)
+    assert np.isnan(tau[1]).all()
+    np.testing.assert_array_equal(tau[[0, 2]], [robot.gravity_torques(q[0])] * 2)
+    assert np.isnan(robot.mass_matrix(q)[1]).all() and np.isfinite(robot.mass_matrix(q)[0]).all()
     with pytest.raises(armkin.Error, match="same shape"):
         robot.inverse_dynamics(np.zeros((2, robot.dof)), np.zeros(robot.dof), np.zeros(robot.dof))
     bare = armkin.load_urdf(ROBOTS_DIR / "abb_irb2400.urdf")

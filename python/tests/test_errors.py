@@ -29,10 +29,11 @@ def test_bad_configuration_shapes_and_dtypes(rrp, q, message):
 
 
 def test_non_finite_configuration(rrp):
-    with pytest.raises(armkin.Error, match="finite"):
+    with pytest.raises(armkin.Error, match=r"Robot.fk q: expected finite values, got \[nan, 0, 0\]"):
         rrp.fk([math.nan, 0, 0])
-    with pytest.raises(armkin.Error, match="row 1 of q is not finite"):
-        rrp.fk_batch([[0, 0, 0], [0, math.inf, 0]])
+    # A batch marks the bad row (NaN) and goes on.
+    p = rrp.fk_batch([[0, 0, 0], [0, math.inf, 0]])
+    assert np.isnan(p[1]).all() and np.array_equal(p[0], rrp.fk([0, 0, 0]).position)
 
 
 def test_bad_batch_shapes(rrp, ur5):

@@ -34,9 +34,10 @@ def test_singular_on_the_base_axis_takes_theta1_from_the_seed(rrp):
     assert rrp.ik(target).q[0] == 0.0
 
 
-def test_invalid_input_is_a_status_not_an_exception(rrp):
-    result = rrp.ik([math.nan, 0.0, 0.0])
-    assert result.status == armkin.IkStatus.invalid_input and result.solutions == []
+def test_a_nan_target_raises_naming_the_argument(rrp):
+    # Single calls raise for bad values (docs/python.md, "NaN and shapes"); ik_batch marks the row.
+    with pytest.raises(armkin.Error, match=r"Robot.ik target: expected finite values"):
+        rrp.ik([math.nan, 0.0, 0.0])
 
 
 def test_all_solutions_lists_every_branch(rrp):

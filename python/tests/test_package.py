@@ -51,7 +51,9 @@ def test_every_class_prints_its_fields():
 
 def test_fk_outside_the_limits_warns_and_computes():
     rrp = armkin.robots.rrp()
-    with pytest.warns(UserWarning, match="outside the joint limits of model 'rrp'"):
+    # Worded as the CLI's warning; the limits come from the library's limit_violations.
+    with pytest.warns(UserWarning, match=r"Robot.fk: joint 'd' = 1 m is outside its limits "
+                                         r"\[0, 0.3\] m; computed anyway"):
         pose = rrp.fk([0.0, 0.0, 1.0])  # d = 1 m, beyond d_max = 0.3 m
     assert np.isclose(pose.position[2], 0.31)
     import warnings
