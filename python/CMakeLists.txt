@@ -44,8 +44,10 @@ target_link_libraries(armkin_python PRIVATE armkin::armkin fmt::fmt)
 target_compile_definitions(armkin_python PRIVATE ARMKIN_VERSION="${PROJECT_VERSION}")
 target_compile_options(armkin_python PRIVATE ${ARMKIN_WARNINGS})
 
-# The pure-Python files, copied next to the extension on every build.
-file(GLOB ARMKIN_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/armkin/*.py)
+# The pure-Python files, the extension's type stub (_armkin.pyi, written by tools/make_stub.py)
+# and the py.typed marker, copied next to the extension on every build and installed with it.
+file(GLOB ARMKIN_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/armkin/*.py
+     ${CMAKE_CURRENT_SOURCE_DIR}/armkin/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/armkin/py.typed)
 set(ARMKIN_PYTHON_COPIES)
 foreach(file ${ARMKIN_PYTHON_FILES})
   get_filename_component(name ${file} NAME)

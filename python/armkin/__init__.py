@@ -11,6 +11,10 @@ Bad input raises armkin.Error (a ValueError) with the C++ message; expected nume
 """
 
 import os as _os
+from typing import List as _List, Optional as _Optional, Union as _Union
+
+import numpy as _np
+import numpy.typing as _npt
 
 from ._armkin import __version__  # "major.minor.patch", as the C++ project's
 from ._armkin import (
@@ -95,7 +99,13 @@ for _cls in [v for v in list(globals().values()) if isinstance(v, type)]:
         _cls.__repr__ = _field_repr
 
 
-def load_urdf(path, base=None, tip=None, ik_options=None, notes=None):
+def load_urdf(
+    path: "_Union[str, _os.PathLike[str]]",
+    base: _Optional[str] = None,
+    tip: _Optional[str] = None,
+    ik_options: _Optional[NumericIkOptions] = None,
+    notes: _Optional[_List[str]] = None,
+) -> Robot:
     """Robot of the chain base -> tip of a URDF file (base: the URDF root link by default; tip: the
     default tip, the single deepest leaf holding every moving joint). ik_options: NumericIkOptions.
     notes, when a list, receives the loader's notes (mimic changes, urdfdom warnings)."""
@@ -104,13 +114,17 @@ def load_urdf(path, base=None, tip=None, ik_options=None, notes=None):
     return Robot(model, ik_options=ik_options)
 
 
-def urdf_velocity_limits(path, model):
+def urdf_velocity_limits(
+    path: "_Union[str, _os.PathLike[str]]", model: Model
+) -> "_npt.NDArray[_np.float64]":
     """The <limit velocity> of each joint of model from the URDF file at path (rad/s, m/s; inf
     where the URDF gives none)."""
     return _urdf_velocity_limits(_os.fspath(path), model)
 
 
-def load_dh(path, ik_options=None):
+def load_dh(
+    path: "_Union[str, _os.PathLike[str]]", ik_options: _Optional[NumericIkOptions] = None
+) -> Robot:
     """Robot of a DH table file (the format of docs/models.md); ik_options: NumericIkOptions."""
     return Robot(load_dh_file(_os.fspath(path)), ik_options=ik_options)
 

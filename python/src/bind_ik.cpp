@@ -190,6 +190,11 @@ void bind_rrp(py::module_& m) {
           "armkin.Error")
       .def("parameters", &RrpIk::parameters, "the canonical geometry and limits (m, rad)")
       .def("structure", &RrpIk::structure, "where the arm sits in its model")
+      .def("__repr__",
+           [](const RrpIk& ik) {
+             return fmt::format("RrpIk(L1={:.6g}, L2={:.6g}, canonical={})", ik.parameters().L1,
+                                ik.parameters().L2, ik.canonical() ? "True" : "False");
+           })
       .def("canonical", &RrpIk::canonical,
            "True when the model is the canonical arm (no mount transform, no shoulder offset)");
 
@@ -266,6 +271,11 @@ void bind_numeric(py::module_& m) {
           },
           py::arg("target"), py::arg("seed") = py::none(),
           "solutions for a target (IkTarget, Pose, (4, 4) or (3,)); seed: (dof,) start")
+      .def("__repr__",
+           [](const NumericIk& ik) {
+             return fmt::format("NumericIk(model='{}', dof={})", ik.model().name(),
+                                ik.model().dof());
+           })
       .def("model", &NumericIk::model, py::return_value_policy::reference_internal, "the Model")
       .def("options", &NumericIk::options, "the NumericIkOptions")
       .def(

@@ -114,7 +114,7 @@ void bind_pose(py::module_& m) {
           "T_b_a, the inverse transform")
       .def(
           "__matmul__", [](const Pose& a, const Pose& b) { return Pose{a.T * b.T}; },
-          py::is_operator(), "Composition: T_a_b @ T_b_c = T_a_c")
+          py::is_operator(), py::arg("other"), "Composition: T_a_b @ T_b_c = T_a_c")
       .def(
           "__array__",
           [](const Pose& p, py::object dtype, py::object /*copy*/) {
