@@ -96,7 +96,7 @@ def _field_repr(self):
 # Every bound class prints its fields rather than "<armkin._armkin.X object at 0x...>".
 for _cls in [v for v in list(globals().values()) if isinstance(v, type)]:
     if _cls.__module__ == "armkin._armkin" and _cls.__repr__ is object.__repr__:
-        _cls.__repr__ = _field_repr
+        setattr(_cls, "__repr__", _field_repr)
 
 
 def load_urdf(

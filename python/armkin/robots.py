@@ -5,7 +5,7 @@
     armkin.robots.builtin("rrp", L2=0.4)
 """
 
-from typing import Dict, List, Optional, Union
+from typing import Any, Dict, List, Optional, Union
 
 from ._armkin import Error, NumericIkOptions, Robot, builtin_robots, make_builtin_robot
 
@@ -37,7 +37,7 @@ def builtin(name: str, *, tool: Union[str, int, None] = None,
     return Robot(make_builtin_robot(name, overrides), tool=tool, ik_options=ik_options)
 
 
-def rrp(**params: float) -> Robot:
+def rrp(**params: Any) -> Robot:
     """The seed's spherical RRP arm: parameters L1, L2 (m), theta1_min, theta1_max, theta2_min,
     theta2_max (rad), d_min, d_max (m); defaults L1 = 0.31 m, L2 = 0.30 m, d in [0, 0.3] m."""
     return builtin("rrp", **params)
