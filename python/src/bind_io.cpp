@@ -86,6 +86,7 @@ void bind_dh(py::module_& m) {
   m.def(
       "dh_link_transform",
       [](DhConvention convention, const DhRow& row, double q) {
+        require_finite(Eigen::Matrix<double, 1, 1>(q), "dh_link_transform q");
         return Pose{dh_link_transform(convention, row, q)};
       },
       py::arg("convention"), py::arg("row"), py::arg("q"),

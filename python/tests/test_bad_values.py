@@ -62,6 +62,8 @@ def test_single_calls_raise_naming_the_argument(robot):
         armkin.IkTarget.position([NAN, 0, 0])
     with pytest.raises(armkin.Error, match="manipulability J: expected finite values"):
         armkin.manipulability(nan_in(robot.jacobian(q)))
+    with pytest.raises(armkin.Error, match=r"dh_link_transform q: expected finite values, got \[nan\]"):
+        armkin.dh_link_transform(armkin.DhConvention.standard, armkin.DhRow(a=0.1), NAN)
 
 
 def test_batches_give_nan_rows_and_go_on(robot):

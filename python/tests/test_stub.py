@@ -5,6 +5,8 @@ public name of the module and every public attribute of each class, as make_stub
 import ast
 import importlib.util
 import inspect
+import pathlib
+import pydoc
 
 import pytest
 
@@ -13,7 +15,7 @@ import armkin._armkin as extension
 from conftest import REPO_ROOT
 
 PACKAGE_SOURCE = REPO_ROOT / "python" / "armkin"
-PACKAGE_BUILT = __import__("pathlib").Path(armkin.__file__).parent
+PACKAGE_BUILT = pathlib.Path(armkin.__file__).parent
 
 
 def pybind_functions():
@@ -55,6 +57,9 @@ def test_robot_ik_names_its_parameters_types_and_units():
     assert "target: numpy.ndarray[numpy.float64[3]] | numpy.ndarray[numpy.float64[4, 4]]" in text
     assert "seed: numpy.ndarray[numpy.float64[dof]] | None = None" in text
     assert "(m)" in text and "root frame" in text
+    shown = pydoc.render_doc(armkin.Robot.ik, renderer=pydoc.plaintext)  # what help() prints
+    assert "ik(self, target, seed=None, all=False)" in shown
+    assert "target: numpy.ndarray[numpy.float64[3]]" in shown and "(m)" in shown
     fk = inspect.signature(armkin.Robot.fk)
     assert str(fk) == "(self, q, frame=None, relative_to=None)"
     assert "q: numpy.ndarray[numpy.float64[dof]]" in armkin.Robot.fk.__doc__
