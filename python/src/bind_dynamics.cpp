@@ -113,9 +113,8 @@ void bind_dynamics(py::module_& m) {
           },
           py::arg("q"), py::arg("qd"), py::arg("qdd"), py::arg("gravity") = py::none(),
           "joint torques (N m, N) for q (rad, m), qd (rad/s, m/s), qdd (rad/s^2, m/s^2): (dof,) "
-          "each, or (N, dof) rows; gravity "
-          "(3,) m/s^2 in the root frame, (0, 0, -9.81) by default. A row with a NaN or inf gives a "
-          "NaN row")
+          "each, or (N, dof) rows; gravity (3,) m/s^2 in the root frame, (0, 0, -9.81) by "
+          "default. A row with a NaN or inf gives a NaN row")
       .def(
           "gravity_torques",
           [](const Robot& r, QOrRows q, Vec3OrNone gravity) {
@@ -127,9 +126,8 @@ void bind_dynamics(py::module_& m) {
                              });
           },
           py::arg("q"), py::arg("gravity") = py::none(),
-          "torques (N m, N) that hold the arm still at q (rad, m) against gravity: (dof,) or (N, "
-          "dof); "
-          "gravity (3,) m/s^2 in the root frame")
+          "torques (N m, N) that hold the arm still at q (rad, m) against gravity: (dof,) or "
+          "(N, dof); gravity (3,) m/s^2 in the root frame")
       .def(
           "coriolis_torques",
           [](const Robot& r, QOrRows q, QOrRows qd) {
@@ -157,8 +155,8 @@ void bind_dynamics(py::module_& m) {
                              });
           },
           py::arg("q"), py::arg("qd"), py::arg("tau"), py::arg("gravity") = py::none(),
-          "joint accelerations (rad/s^2, m/s^2) at q, qd under torques tau (N m, N): (dof,) or (N, "
-          "dof)")
+          "joint accelerations (rad/s^2, m/s^2) at q, qd under torques tau (N m, N): (dof,) or "
+          "(N, dof)")
       .def(
           "mass_matrix",
           [](const Robot& r, QOrRows q) {
@@ -182,9 +180,8 @@ void bind_dynamics(py::module_& m) {
             return out;
           },
           py::arg("q"),
-          "joint-space mass matrix (kg, kg m^2): (dof, dof), or (N, dof, dof) for (N, dof) q (a "
-          "NaN "
-          "block for a row with a NaN or inf)")
+          "joint-space mass matrix (kg, kg m^2): (dof, dof), or (N, dof, dof) for (N, dof) q "
+          "(a NaN block for a row with a NaN or inf)")
       .def(
           "energy",
           [](const Robot& r, QArg q, QArg qd) -> EnergyResult {

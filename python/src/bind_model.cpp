@@ -37,7 +37,7 @@ void bind_model_parts(py::module_& m) {
 
   py::class_<Mimic>(m, "Mimic", "q_this = multiplier * q_source + offset (SI units)")
       .def_readonly("source_joint", &Mimic::source_joint, "index into Model.joints")
-      .def_readonly("multiplier", &Mimic::multiplier, "rad/rad, m/m (or across kinds)")
+      .def_readonly("multiplier", &Mimic::multiplier, "q_this per unit of q_source")
       .def_readonly("offset", &Mimic::offset, "rad or m");
 
   py::class_<Joint>(m, "Joint", "One joint; its child frame sits at origin * motion(q)")
@@ -172,8 +172,7 @@ void bind_manipulability(py::module_& m) {
           [](const Manipulability& mm) { return to_numpy_vector(mm.position_singular_values); },
           "of the position block, descending")
       .def_readonly("yoshikawa", &Manipulability::yoshikawa,
-                    "product of the singular values, "
-                    "sqrt(det(J J^T))")
+                    "product of the singular values (sqrt(det(J J^T)) for N >= 6)")
       .def_readonly("position_yoshikawa", &Manipulability::position_yoshikawa,
                     "the same for the position block")
       .def_readonly("condition", &Manipulability::condition, "largest / smallest singular value")
