@@ -98,8 +98,8 @@ void nan_row(const Rows& out, std::ptrdiff_t i) {
 }
 
 void nan_failed_rows(const Rows& q, const std::int8_t* status) {
+  IkResult result;  // one, outside the loop: ok() is the library's rule for a usable solution
   for (std::ptrdiff_t i = 0; i < q.rows; ++i) {
-    IkResult result;
     result.status = static_cast<IkStatus>(status[i]);
     if (!result.ok()) nan_row(q, i);
   }

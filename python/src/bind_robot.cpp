@@ -157,8 +157,13 @@ void bind_robot(py::module_& m) {
       .def_property_readonly(
           "solver", [](const Robot& r) { return std::string(r.solver()); },
           "'rrp', 'analytic', 'numeric' or 'none': the solver IkSolver picked for the tool frame")
-      .def_property_readonly("rrp", &Robot::rrp, py::return_value_policy::reference_internal,
-                             "the closed-form RrpIk, or None")
+      .def_property_readonly(
+          "rrp", [](const py::object& self) -> Typed<"RrpIk | None"> {
+            const RrpIk* rrp = self.cast<const Robot&>().rrp();
+            if (rrp == nullptr) return {py::none()};
+            return {py::cast(rrp, py::return_value_policy::reference_internal, self)};
+          },
+          "the closed-form RrpIk (kept alive by the Robot), or None")
       .def_property_readonly("ik_options", &Robot::ik_options, "the NumericIkOptions")
       .def(
           "frame_index",
