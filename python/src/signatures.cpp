@@ -3,6 +3,8 @@
 // reads a signature from a docstring that starts "name(params)\n--\n\n" (__text_signature__):
 // this prepends one, built from pybind11's record of the parameters (names, defaults, keyword-only
 // and *args/**kwargs), to every function and method (a class's is its __init__'s).
+// It reads pybind11's detail::function_record (pybind11 2.10, Debian 12): an internal that a
+// new pybind11 may change; python/tests/test_stub.py fails then, naming the functions.
 #include <fmt/format.h>
 
 #include <cmath>
