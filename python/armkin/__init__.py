@@ -11,7 +11,10 @@ Bad input raises armkin.Error (a ValueError) with the C++ message; expected nume
 """
 
 import os as _os
-import warnings as _warnings
+from typing import List as _List, Optional as _Optional, Union as _Union
+
+import numpy as _np
+import numpy.typing as _npt
 
 from ._armkin import __version__  # "major.minor.patch", as the C++ project's
 from ._armkin import (
@@ -79,29 +82,6 @@ from . import robots
 from .units import deg, rad
 
 
-def _fk_warning_outside_limits(fk):
-    """Robot.fk that warns (UserWarning) when q is outside the joint limits, as the CLI does;
-    the pose is computed anyway."""
-
-    def fk_checked(self, q, frame=None, relative_to=None):
-        pose = fk(self, q, frame, relative_to)
-        if not self.within_limits(q):
-            _warnings.warn(
-                f"Robot.fk: q is outside the joint limits of model '{self.model.name}'; "
-                "computed anyway (Robot.within_limits(q) is False)",
-                UserWarning,
-                stacklevel=2,
-            )
-        return pose
-
-    fk_checked.__doc__ = fk.__doc__
-    fk_checked.__name__ = "fk"
-    return fk_checked
-
-
-Robot.fk = _fk_warning_outside_limits(Robot.fk)
-
-
 def _field_repr(self):
     """ClassName(field=value, ...) from the class's properties, each value cut to 60 characters."""
     fields = []
@@ -116,10 +96,16 @@ def _field_repr(self):
 # Every bound class prints its fields rather than "<armkin._armkin.X object at 0x...>".
 for _cls in [v for v in list(globals().values()) if isinstance(v, type)]:
     if _cls.__module__ == "armkin._armkin" and _cls.__repr__ is object.__repr__:
-        _cls.__repr__ = _field_repr
+        setattr(_cls, "__repr__", _field_repr)
 
 
-def load_urdf(path, base=None, tip=None, ik_options=None, notes=None):
+def load_urdf(
+    path: "_Union[str, _os.PathLike[str]]",
+    base: _Optional[str] = None,
+    tip: _Optional[str] = None,
+    ik_options: _Optional[NumericIkOptions] = None,
+    notes: _Optional[_List[str]] = None,
+) -> Robot:
     """Robot of the chain base -> tip of a URDF file (base: the URDF root link by default; tip: the
     default tip, the single deepest leaf holding every moving joint). ik_options: NumericIkOptions.
     notes, when a list, receives the loader's notes (mimic changes, urdfdom warnings)."""
@@ -128,13 +114,17 @@ def load_urdf(path, base=None, tip=None, ik_options=None, notes=None):
     return Robot(model, ik_options=ik_options)
 
 
-def urdf_velocity_limits(path, model):
+def urdf_velocity_limits(
+    path: "_Union[str, _os.PathLike[str]]", model: Model
+) -> "_npt.NDArray[_np.float64]":
     """The <limit velocity> of each joint of model from the URDF file at path (rad/s, m/s; inf
     where the URDF gives none)."""
     return _urdf_velocity_limits(_os.fspath(path), model)
 
 
-def load_dh(path, ik_options=None):
+def load_dh(
+    path: "_Union[str, _os.PathLike[str]]", ik_options: _Optional[NumericIkOptions] = None
+) -> Robot:
     """Robot of a DH table file (the format of docs/models.md); ik_options: NumericIkOptions."""
     return Robot(load_dh_file(_os.fspath(path)), ik_options=ik_options)
 
