@@ -146,6 +146,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 # Every cli/*.cpp but main.cpp, one per line, sorted.
 set(ARMKIN_CLI_SOURCES
   cli/api.cpp
+  cli/api_trajectory.cpp
   cli/batch_io.cpp
   cli/cmd_dynamics.cpp
   cli/cmd_fk.cpp
@@ -162,6 +163,7 @@ set(ARMKIN_CLI_SOURCES
   cli/common.cpp
   cli/dynamics_options.cpp
   cli/http_server.cpp
+  cli/joint_plan.cpp
   cli/json_request.cpp
   cli/output.cpp
   cli/plot_svg.cpp
@@ -169,6 +171,7 @@ set(ARMKIN_CLI_SOURCES
   cli/skeleton.cpp
   cli/suggest.cpp
   cli/svg.cpp
+  cli/trajectory_log.cpp
   cli/units.cpp
   cli/viewer_assets.cpp
   cli/viewer_meshes.cpp

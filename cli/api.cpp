@@ -192,6 +192,14 @@ ApiResponse ViewerApi::workspace(const ApiQuery& query) const {
   return guarded([&] { return workspace_json(query); });
 }
 
+ApiResponse ViewerApi::trajectory() const {
+  return guarded([&] { return served_trajectory_json(); });
+}
+
+ApiResponse ViewerApi::plan_trajectory(std::string_view body) const {
+  return guarded([&] { return plan_trajectory_json(body); });
+}
+
 ViewerApi::ViewerApi(RobotSetup setup, Units units, ViewerVisuals visuals)
     : setup_(std::move(setup)), units_(units), visuals_(std::move(visuals)) {
   const Model& model = setup_.model;
@@ -514,21 +522,27 @@ ApiResponse ViewerApi::handle(std::string_view method, std::string_view path,
     std::string_view path;
     std::string_view method;
   };
-  static constexpr Route routes[] = {{"/api/model", "GET"},
-                                     {"/api/fk", "POST"},
-                                     {"/api/ik", "POST"},
-                                     {"/api/workspace", "GET"}};
-  const Route* route = nullptr;
+  static constexpr Route routes[] = {{"/api/model", "GET"},      {"/api/fk", "POST"},
+                                     {"/api/ik", "POST"},        {"/api/workspace", "GET"},
+                                     {"/api/trajectory", "GET"}, {"/api/trajectory", "POST"}};
+  std::vector<std::string_view> methods;  // those the path takes
+  bool allowed = false;
   for (const Route& r : routes) {
-    if (r.path == path) route = &r;
+    if (r.path != path) continue;
+    methods.push_back(r.method);
+    allowed = allowed || method == r.method || (method == "HEAD" && r.method == "GET");
   }
-  if (route == nullptr) {
+  if (methods.empty()) {
     return api_error(404, fmt::format("no API endpoint {}: expected GET /api/model, POST /api/fk, "
-                                      "POST /api/ik or GET /api/workspace", path));
+                                      "POST /api/ik, GET /api/workspace or GET|POST "
+                                      "/api/trajectory",
+                                      path));
   }
-  if (method != route->method && !(method == "HEAD" && route->method == "GET")) {
-    return api_error(405, fmt::format("{} takes {}, not {}", path, route->method, method));
+  if (!allowed) {
+    return api_error(405, fmt::format("{} takes {}, not {}", path, fmt::join(methods, " or "),
+                                      method));
   }
+  if (path == "/api/trajectory") return method == "POST" ? plan_trajectory(body) : trajectory();
   if (path == "/api/model") return model();
   if (path == "/api/fk") return fk(body);
   if (path == "/api/ik") return ik(body);

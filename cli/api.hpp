@@ -4,11 +4,14 @@
 // Lengths and angles are in the display units the server was started with (mm, deg by default).
 #include <cstddef>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 
+#include "armkin/motion/limits.hpp"
 #include "output.hpp"
 #include "robot_options.hpp"
+#include "trajectory_log.hpp"
 #include "units.hpp"
 #include "viewer_meshes.hpp"
 
@@ -28,6 +31,9 @@ inline constexpr int kApiMaxDepth = 8;
 inline constexpr int kApiMaxWorkspaceSamples = 20000;
 /// Points GET /api/workspace returns when the query does not say.
 inline constexpr int kApiDefaultWorkspaceSamples = 3000;
+
+/// Most samples a trajectory of the player may have (POST /api/trajectory, serve --trajectory).
+inline constexpr std::size_t kApiMaxTrajectorySamples = 20000;
 
 /// Query parameters of a GET request, name to value (already percent-decoded).
 using ApiQuery = std::map<std::string, std::string>;
@@ -55,6 +61,22 @@ class ViewerApi {
   /// GET /api/workspace?samples=N&seed=S: tool positions at N configurations drawn uniformly
   /// within the joint limits (seeded; the same query gives the same points).
   ApiResponse workspace(const ApiQuery& query) const;
+  /// GET /api/trajectory: {"trajectory": the trajectory set by set_trajectory (serve --trajectory),
+  /// or null}. A trajectory: source, samples, start and duration (s), times t, per joint its name,
+  /// unit, position limits, speed limit (and acceleration limit when known), the samples q, qd,
+  /// qdd (q[joint][sample], joint units, /s, /s^2), and the tool path (FK of each sample).
+  ApiResponse trajectory() const;
+  /// POST /api/trajectory, body {"to": [[q...], ...], "start": [q...], "rate": Hz, "profile":
+  /// "jerk"|"trapezoid"|"quintic", "duration": s, "vel"/"acc"/"jerk": a number or one per joint}
+  /// (all but "to" optional; the options of `armkin trajectory`): {"trajectory": ...} planned as
+  /// the command plans it, with the limits used. More than kApiMaxTrajectorySamples samples: 400.
+  ApiResponse plan_trajectory(std::string_view body) const;
+
+  /// Serves `log` at GET /api/trajectory (its joints must be the model's).
+  void set_trajectory(TrajectoryLog log);
+  /// The speed limits the model gives (model_speed_limits: a URDF's; empty: the defaults), for
+  /// the limits the trajectories are drawn and planned with.
+  void set_model_speed_limits(Eigen::VectorXd speed);
 
   /// Routes a request to its handler: 404 for an unknown path, 405 for a known path with the
   /// wrong method. `path` is the request path without the query string.
@@ -65,6 +87,10 @@ class ViewerApi {
   const RobotSetup& setup() const { return setup_; }
   /// The units of every value in requests and responses.
   const Units& units() const { return units_; }
+  /// The trajectory GET /api/trajectory serves, or null.
+  const TrajectoryLog* served_trajectory() const {
+    return trajectory_ ? &*trajectory_ : nullptr;
+  }
   /// The robot's visuals and the mesh files served.
   const ViewerVisuals& visuals() const { return visuals_; }
 
@@ -75,11 +101,18 @@ class ViewerApi {
   Json ik_json(std::string_view body) const;
   Json workspace_json(const ApiQuery& query) const;
   Json visuals_json() const;
+  Json served_trajectory_json() const;
+  Json plan_trajectory_json(std::string_view body) const;
+  /// A trajectory's JSON (see trajectory()); acceleration limits drawn only when `acceleration`.
+  Json trajectory_json(const TrajectoryLog& log, const JointMotionLimits& limits,
+                       bool acceleration) const;
 
   RobotSetup setup_;
   Units units_;
   ViewerVisuals visuals_;
   double reach_m_ = 0.0;  ///< largest distance of a frame origin from the root over samples, m
+  std::optional<TrajectoryLog> trajectory_;  ///< what GET /api/trajectory serves
+  Eigen::VectorXd model_speed_;              ///< the model's speed limits (rad/s, m/s); empty: none
 };
 
 /// An error response {"error": message, "status": status}.

@@ -8,13 +8,13 @@
 #include <vector>
 
 #include "armkin/error.hpp"
-#include "armkin/io/csv.hpp"
-#include "armkin/io/urdf_limits.hpp"
 #include "armkin/motion/limits.hpp"
 #include "common.hpp"
+#include "joint_plan.hpp"
 #include "motion_commands.hpp"
 #include "output.hpp"
 #include "plot_svg.hpp"
+#include "trajectory_log.hpp"
 
 namespace armkin::cli {
 
@@ -31,58 +31,39 @@ int run_plot(const PlotOptions& o) {
   const Units units = o.common.units.resolve();
   const RobotSetup setup = make_robot_setup(o.common.robot, units);
   const Model& model = setup.model;
-  const std::vector<std::string> names = model.dof_names();
-  std::vector<std::string> columns = {"t"};
-  for (const char* suffix : {"", "_vel", "_acc"}) {
-    for (const std::string& name : names) columns.push_back(name + suffix);
-  }
-  CsvInput input = open_csv_input(o.input);
-  NumericCsvReader reader(*input.stream, columns,
-                          {"x", "y", "z", "qx", "qy", "qz", "qw", "status"});
-  std::vector<double> t;
-  std::vector<std::vector<double>> values(columns.size() - 1);
-  NumericRow row;
-  int skipped = 0;
-  while (read_csv_row(reader, row, input)) {
-    if (!row.ok()) {  // a stop row of a Cartesian trajectory has empty cells
-      ++skipped;
-      continue;
+  const TrajectoryLog log = [&] {
+    try {
+      return read_trajectory_log(o.input, model);
+    } catch (const Error& e) {
+      throw Error(fmt::format("plot: {}", e.what()));
     }
-    t.push_back(row.values[0]);
-    for (size_t c = 1; c < columns.size(); ++c) values[c - 1].push_back(row.values[c]);
+  }();
+  if (log.rows_without_values > 0) {
+    note(fmt::format("plot: {}: {} row(s) without values left out", log.name,
+                     log.rows_without_values));
   }
-  if (!reader.has_header()) {
-    throw Error(
-        fmt::format("plot: {}: expected a header naming the columns ({}, ...), as armkin "
-                    "trajectory writes it",
-                    input.name, fmt::join(columns, ",")));
-  }
-  if (t.empty()) throw Error(fmt::format("plot: {}: no samples", input.name));
-  if (skipped > 0)
-    note(fmt::format("plot: {}: {} row(s) without values left out", input.name, skipped));
 
-  const JointMotionLimits limits = default_motion_limits(
-      model, o.common.robot.urdf.empty() ? Eigen::VectorXd()
-                                         : urdf_velocity_limits_file(o.common.robot.urdf, model));
+  const JointMotionLimits limits =
+      default_motion_limits(model, model_speed_limits(o.common.robot, model));
   const std::string A(units.angle_name()), L(units.length_name());
   std::vector<PlotPanel> panels = {
       {"joint positions", A + " | " + L, {}},
       {"joint speeds (dashed: speed limits)", A + "/s | " + L + "/s", {}},
       {"joint accelerations", A + "/s^2 | " + L + "/s^2", {}}};
-  const size_t dof = names.size();
+  const size_t dof = log.joints.size();
   for (size_t i = 0; i < dof; ++i) {
     const Joint& joint = dof_joint(model, static_cast<int>(i));
-    const std::string label = fmt::format("{} ({})", names[i], units.joint_unit(joint));
+    const std::string label = fmt::format("{} ({})", log.joints[i], units.joint_unit(joint));
     const double v = units.joint_from_si(joint, limits.velocity[static_cast<Eigen::Index>(i)]);
-    panels[0].series.push_back({label, values[i], units.joint_from_si(joint, joint.lower),
+    panels[0].series.push_back({label, log.q[i], units.joint_from_si(joint, joint.lower),
                                 units.joint_from_si(joint, joint.upper)});
-    panels[1].series.push_back({label, values[dof + i], -v, v});
-    panels[2].series.push_back({label, values[2 * dof + i], 0.0, 0.0});
+    panels[1].series.push_back({label, log.qd[i], -v, v});
+    panels[2].series.push_back({label, log.qdd[i], 0.0, 0.0});
   }
   const std::string svg =
-      plot_svg(o.title.empty() ? fmt::format("{}: trajectory of {} samples", model.name(), t.size())
+      plot_svg(o.title.empty() ? fmt::format("{}: trajectory of {} samples", model.name(), log.size())
                                : o.title,
-               t, panels);
+               log.t, panels);
   if (o.output == "-") {
     std::fwrite(svg.data(), 1, svg.size(), stdout);
     return kExitOk;

@@ -23,7 +23,9 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "http_server.hpp"
+#include "joint_plan.hpp"
 #include "output.hpp"
+#include "trajectory_log.hpp"
 #include "viewer_assets.hpp"
 
 namespace armkin::cli {
@@ -43,6 +45,7 @@ struct ServeOptions {
   bool log = false;
   std::vector<std::string> allow_hosts;    ///< --allow-host
   std::vector<std::string> allow_origins;  ///< --allow-origin
+  std::string trajectory;                  ///< --trajectory: a CSV of armkin trajectory to play
 };
 
 bool is_loopback(const std::string& host) {
@@ -162,8 +165,20 @@ int run_serve(const ServeOptions& o) {
   const Units units = o.units.resolve();
   RobotSetup setup = make_robot_setup(o.robot, units);
   const ViewerAssets assets = ViewerAssets::load(find_assets(o));
+  std::optional<TrajectoryLog> trajectory;
+  if (!o.trajectory.empty()) {
+    try {
+      trajectory = read_trajectory_log(o.trajectory, setup.model, kApiMaxTrajectorySamples);
+    } catch (const Error& e) {
+      throw Error(fmt::format("serve: --trajectory: {}", e.what()));
+    }
+  }
   ViewerVisuals visuals = load_visuals(o, setup.model);
-  const ViewerApi api(std::move(setup), units, std::move(visuals));
+  Eigen::VectorXd speed_limits = model_speed_limits(o.robot, setup.model);
+  ViewerApi served(std::move(setup), units, std::move(visuals));
+  served.set_model_speed_limits(std::move(speed_limits));
+  if (trajectory) served.set_trajectory(std::move(*trajectory));
+  const ViewerApi& api = served;
   std::mutex api_mutex;
   if (!is_loopback(o.host)) {
     warn(fmt::format("serving on {}: anyone who can reach this machine on that address can use "
@@ -243,6 +258,15 @@ int run_serve(const ServeOptions& o) {
   note(fmt::format("serving the viewer of model '{}' ({} joints; IK: {}) from {}; Ctrl-C stops",
                    model.name(), model.dof(), api.setup().ik_solver_name(),
                    assets.dir().string()));
+  if (!o.trajectory.empty()) {
+    const TrajectoryLog& log = *api.served_trajectory();
+    note(fmt::format("playing {}: {} samples, {} s{}", log.name, log.size(),
+                     log.t.back() - log.t.front(),
+                     log.rows_without_values > 0
+                         ? fmt::format(" ({} row(s) without values left out)",
+                                       log.rows_without_values)
+                         : ""));
+  }
 
   std::atomic<bool> listening_done{false};
   std::atomic<int> stop_signal{0};
@@ -293,13 +317,22 @@ Subcommand add_serve_command(CLI::App& parent) {
   app->add_option("--allow-origin", o->allow_origins,
                   "another origin (http://NAME:PORT) whose pages may call the API; repeatable")
       ->type_name("ORIGIN");
+  app->add_option("--trajectory", o->trajectory,
+                  "a trajectory CSV (as armkin trajectory writes it, in the --length/--angle "
+                  "units, for the same model) for the page to play; read and checked before "
+                  "serving")
+      ->type_name("FILE");
   add_unit_options(*app, o->units);
   add_robot_options(*app, o->robot);
   app->footer(
       "Prints the viewer's address (http://HOST:PORT/) as the first line of stdout, then serves\n"
       "until Ctrl-C (SIGINT) or SIGTERM, and exits 0. The page calls a JSON API: GET /api/model,\n"
-      "POST /api/fk, POST /api/ik, GET /api/workspace (docs/viewer.md). Every value in it is in\n"
-      "the --length and --angle units.\n" +
+      "POST /api/fk, POST /api/ik, GET /api/workspace, GET and POST /api/trajectory\n"
+      "(docs/viewer.md). Every value in it is in the --length and --angle units.\n"
+      "The page's player plays the --trajectory file, or one it plans from waypoints: play,\n"
+      "pause, a time slider, the tool path in 3D and plots of the joints with their limits.\n"
+      "Example: armkin trajectory --to 0,0,0 --to 90,30,100 > traj.csv && armkin serve\n"
+      "--trajectory traj.csv\n" +
       help_footer());
   return {app, [o] { return run_serve(*o); }};
 }

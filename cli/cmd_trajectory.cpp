@@ -12,12 +12,12 @@
 #include "armkin/data.hpp"
 #include "armkin/error.hpp"
 #include "armkin/io/csv.hpp"
-#include "armkin/io/urdf_limits.hpp"
 #include "armkin/kinematics.hpp"
 #include "armkin/motion/cartesian_path.hpp"
 #include "armkin/motion/joint_trajectory.hpp"
 #include "armkin/pose.hpp"
 #include "common.hpp"
+#include "joint_plan.hpp"
 #include "motion_commands.hpp"
 #include "output.hpp"
 
@@ -50,44 +50,40 @@ std::vector<std::string> split_commas(const std::string& text) {
   }
 }
 
-/// A per-joint limit option ("V" for every joint or "V1,V2,..." one per joint, display units per
-/// s^order) into `si`; empty text keeps `si`.
-void parse_limit(const Model& model, const Units& units, const std::string& text,
-                 const std::string& option, Eigen::VectorXd& si) {
-  if (text.empty()) return;
-  std::vector<std::string> cells = split_commas(text);
-  if (cells.size() == 1) cells.assign(static_cast<size_t>(model.dof()), cells[0]);
-  if (static_cast<int>(cells.size()) != model.dof()) {
-    throw Error(fmt::format("trajectory: {}: expected 1 value or {} ({}), got {}", option,
-                            model.dof(), joint_list_text(model, units), cells.size()));
+/// The numbers of a limit option ("V" for every joint or "V1,V2,...", display units); none for
+/// empty text.
+std::vector<double> limit_values(const Model& model, const std::string& text,
+                                 const std::string& option) {
+  std::vector<double> values;
+  if (text.empty()) return values;
+  const std::vector<std::string> cells = split_commas(text);
+  for (size_t i = 0; i < cells.size(); ++i) {
+    values.push_back(parse_number_argument(
+        cells[i], static_cast<int>(cells.size()) == model.dof()
+                      ? fmt::format("trajectory: {} of joint '{}'", option,
+                                    dof_joint(model, static_cast<int>(i)).name)
+                      : fmt::format("trajectory: {}", option)));
   }
-  for (int i = 0; i < model.dof(); ++i) {
-    const Joint& joint = dof_joint(model, i);
-    const double v =
-        parse_number_argument(cells[static_cast<size_t>(i)],
-                              fmt::format("trajectory: {} of joint '{}'", option, joint.name));
-    if (!(v > 0.0)) {
-      throw Error(fmt::format("trajectory: {} of joint '{}' is {}, expected a value > 0", option,
-                              joint.name, cells[static_cast<size_t>(i)]));
-    }
-    si[i] = units.joint_to_si(joint, v);
-  }
+  return values;
 }
 
-/// Default limits: the URDF's speed limits when the model comes from one, then --vel, --acc and
-/// --jerk.
+/// The plan options of the command line.
+JointPlanOptions plan_options(const TrajectoryOptions& o, const Model& model) {
+  JointPlanOptions plan;
+  plan.profile = o.profile;
+  plan.duration = o.duration;
+  plan.vel = limit_values(model, o.vel, "--vel");
+  plan.acc = limit_values(model, o.acc, "--acc");
+  plan.jerk = limit_values(model, o.jerk, "--jerk");
+  return plan;
+}
+
+/// The motion limits of the options: the URDF's speed limits when the model comes from one, then
+/// --vel, --acc and --jerk.
 JointMotionLimits motion_limits(const TrajectoryOptions& o, const Model& model,
                                 const Units& units) {
-  JointMotionLimits limits = default_motion_limits(
-      model, o.common.robot.urdf.empty() ? Eigen::VectorXd()
-                                         : urdf_velocity_limits_file(o.common.robot.urdf, model));
-  if (!o.vel.empty()) {  // the derived defaults follow a given speed
-    parse_limit(model, units, o.vel, "--vel", limits.velocity);
-    limits = default_motion_limits(model, limits.velocity);
-  }
-  parse_limit(model, units, o.acc, "--acc", limits.acceleration);
-  parse_limit(model, units, o.jerk, "--jerk", limits.jerk);
-  return limits;
+  return joint_plan_limits(model, units, model_speed_limits(o.common.robot, model),
+                           plan_options(o, model));
 }
 
 /// Writes the CSV header: t, joints, <joint>_vel, <joint>_acc, x..qw, status.
@@ -178,21 +174,8 @@ int run_joint(const TrajectoryOptions& o, const RobotSetup& setup, const Units& 
                     "FILE",
                     joint_list_text(model, units)));
   }
-  for (size_t k = 0; k < waypoints.size(); ++k) {  // in display units, before the library's check
-    for (const LimitViolation& v : limit_violations(model, waypoints[k])) {
-      const Joint& joint = dof_joint(model, v.dof);
-      throw Error(fmt::format(
-          "trajectory: waypoint {}: joint '{}' = {} {} is outside its limits "
-          "{}",
-          k, joint.name, fixed(units.joint_from_si(joint, v.value), units.joint_decimals(joint, 4)),
-          units.joint_unit(joint), limits_text(joint, units)));
-    }
-  }
-  const JointMotionLimits limits = motion_limits(o, model, units);
-  JointTrajectoryOptions options;
-  options.profile = parse_trajectory_profile(o.profile);
-  options.duration = o.duration;
-  const JointTrajectory traj = JointTrajectory::plan(waypoints, limits, options, &model);
+  const JointTrajectory traj = plan_joint_trajectory(
+      model, units, waypoints, motion_limits(o, model, units), plan_options(o, model));
   Data data(model);
   Eigen::VectorXd q(model.dof()), qd(model.dof()), qdd(model.dof());
   print_header(model);

@@ -78,7 +78,8 @@ int frame_option(const Model& model, const std::string& name, const std::string&
   }
 }
 
-CsvInput open_csv_input(const std::string& path) {
+CsvInput open_csv_input(const std::string& path, std::string_view option) {
+  const std::string where = option.empty() ? "" : fmt::format("{}: ", option);
   CsvInput input;
   if (path == "-") {
     input.name = "<stdin>";
@@ -88,11 +89,12 @@ CsvInput open_csv_input(const std::string& path) {
   input.name = path;
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
-    throw Error(fmt::format("--csv: '{}' is a directory, expected a CSV file", path));
+    throw Error(fmt::format("{}'{}' is a directory, expected a CSV file", where, path));
   }
   input.file = std::make_unique<std::ifstream>(path);
   if (!*input.file) {
-    throw Error(fmt::format("--csv: cannot open '{}' for reading: {}", path, std::strerror(errno)));
+    throw Error(
+        fmt::format("{}cannot open '{}' for reading: {}", where, path, std::strerror(errno)));
   }
   input.stream = input.file.get();
   return input;

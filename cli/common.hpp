@@ -57,8 +57,9 @@ struct CsvInput {
   std::unique_ptr<std::ifstream> file;
 };
 
-/// Opens --csv PATH ("-" for stdin); throws Error when the file cannot be read.
-CsvInput open_csv_input(const std::string& path);
+/// Opens --csv PATH ("-" for stdin); throws Error, prefixed by `option` when not empty, when the
+/// file cannot be read.
+CsvInput open_csv_input(const std::string& path, std::string_view option = "--csv");
 
 /// reader.next(row), with the input's name added to the message of a bad-header Error.
 bool read_csv_row(NumericCsvReader& reader, NumericRow& row, const CsvInput& input);
