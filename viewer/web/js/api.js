@@ -44,3 +44,10 @@ export const postIk = (request, seed) =>
 
 /** GET /api/workspace: tool positions at `samples` random configurations within limits. */
 export const getWorkspace = (samples) => call('GET', `api/workspace?samples=${samples}`);
+
+/** GET /api/trajectory: {trajectory: the trajectory of serve --trajectory, or null}. */
+export const getTrajectory = () => call('GET', 'api/trajectory');
+
+/** POST /api/trajectory: {trajectory} planned through `request.to` (waypoints, display units)
+ *  with the options of `armkin trajectory` (rate, profile, duration, vel, acc, jerk). */
+export const postTrajectory = (request) => call('POST', 'api/trajectory', request);

@@ -1,6 +1,7 @@
 // armkin viewer: wires the API, the 3D view and the panels together.
 import { getModel, getWorkspace, postFk, postIk } from './api.js';
 import { IkPanel, JointPanel, PoseReadout, RecordTable, fmt } from './panels.js';
+import { Player } from './player.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -253,6 +254,22 @@ async function start() {
     box.replaceChildren(details);
     box.hidden = false;
   });
+  // The trajectory player: the served trajectory (serve --trajectory), or one planned here.
+  const player = new Player(model, {
+    onPose(values) {
+      q = values;
+      joints.set(q);
+      ikPanel.mark(-1);
+      refresh();
+    },
+    currentJoints: () => q,
+    scene,
+  });
+  try {
+    await player.loadServed();
+  } catch (e) {
+    setStatus(e.message, true);
+  }
   joints.set(q);
   await refresh();
   if (lastFk) {  // the IK boxes start at the tool pose

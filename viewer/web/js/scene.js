@@ -340,6 +340,30 @@ export class RobotScene {
     this.render();
   }
 
+  /** Draws the tool path of a trajectory (API length units, in time order) as a tube, or hides it
+   *  for null. Long paths are thinned to a few hundred points (far below a pixel). */
+  showPath(points) {
+    if (this.path) {
+      this.scene.remove(this.path);
+      this.path.geometry.dispose();
+      this.path = null;
+    }
+    if (points && points.length >= 2) {
+      const every = Math.ceil(points.length / 400);
+      const kept = points.filter((_, i) => i % every === 0 || i === points.length - 1);
+      const curve = new THREE.CurvePath();
+      const v = (p) => new THREE.Vector3(p[0] * this.toMetres, p[1] * this.toMetres, p[2] * this.toMetres);
+      for (let i = 1; i < kept.length; ++i) curve.add(new THREE.LineCurve3(v(kept[i - 1]), v(kept[i])));
+      if (curve.getLength() > 1e-9) {
+        this.path = new THREE.Mesh(new THREE.TubeGeometry(curve, 2 * kept.length, this.reach * 0.005, 8, false),
+          new THREE.MeshStandardMaterial({ color: 0xd9480f, roughness: 0.5 }));
+        this.path.userData.points = points.length;
+        this.scene.add(this.path);
+      }
+    }
+    this.render();
+  }
+
   setFramesVisible(on) {
     this.frames?.forEach((f) => { f.triad.visible = on && f.triad.userData.shown; });
     this.render();
@@ -360,6 +384,10 @@ export class RobotScene {
     const points = [new THREE.Vector3()];
     this.frames?.forEach((f) => points.push(f.triad.position.clone()));
     if (this.target.visible) points.push(this.target.position.clone());
+    if (this.path) {
+      const box = new THREE.Box3().setFromObject(this.path);
+      points.push(box.min.clone(), box.max.clone());
+    }
     if (this.visuals.visible && this.hasVisuals) {
       this.visuals.updateMatrixWorld(true);
       const box = new THREE.Box3().setFromObject(this.visuals);
@@ -483,6 +511,17 @@ class SceneProbe {
 
   /** The label boxes of the last frame drawn (px), with their text. */
   labels() { return this.s.labelBoxes || []; }
+
+  /** The tool path drawn: its number of points and its bounding box (metres), or null. */
+  path() {
+    const p = this.s.path;
+    if (!p) return null;
+    const box = new THREE.Box3().setFromObject(p);
+    return { points: p.userData.points, min: box.min.toArray(), max: box.max.toArray(), drawn: p.visible };
+  }
+
+  /** The tool's drawn position (metres). */
+  tool() { return this.s.tool ? this.s.tool.position.toArray() : null; }
 
   /** The target's pose (API units) and the gizmo's mode. */
   target() { return { ...this.s.targetPose(), visible: this.s.target.visible, mode: this.s.drag.mode }; }
