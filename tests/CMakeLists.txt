@@ -6,6 +6,7 @@ include(GoogleTest)
 set(ARMKIN_TEST_SOURCES
   test_allocations.cpp
   test_api.cpp
+  test_api_trajectory.cpp
   test_atan2.cpp
   test_bad_input.cpp
   test_batch.cpp
@@ -86,10 +87,17 @@ if(ARMKIN_NODE)
   add_test(NAME viewer.browser.models
            COMMAND ${ARMKIN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/models.test.mjs
                    $<TARGET_FILE:armkin_cli>)
+  # The trajectory player (serve --trajectory, a trajectory planned on the page) on the RRP, a DH
+  # file and the UR5 URDF: tests/browser/player.test.mjs (~35 s); screenshots left in the build.
+  add_test(NAME viewer.browser.player
+           COMMAND ${ARMKIN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/player.test.mjs
+                   $<TARGET_FILE:armkin_cli> ${CMAKE_BINARY_DIR}/player-screenshots)
 else()
   add_test(NAME viewer.browser COMMAND sh -c "echo 'SKIP: node not found (Debian: nodejs)'; exit 77")
   add_test(NAME viewer.browser.models COMMAND sh -c "echo 'SKIP: node not found (Debian: nodejs)'; exit 77")
+  add_test(NAME viewer.browser.player COMMAND sh -c "echo 'SKIP: node not found (Debian: nodejs)'; exit 77")
 endif()
+set_tests_properties(viewer.browser.player PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
 set_tests_properties(viewer.browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
 
 # The README's batch commands, as written (tests/readme_commands.sh; ~1 s).

@@ -215,5 +215,75 @@ TEST_F(CliTrajectory, PlotWritesTheThreePanelsWithLimits) {
   EXPECT_CONTAINS(r.err, "shoulder_pan_joint");
 }
 
+TEST_F(CliTrajectory, PlotLeavesOutTheStopRowAndRefusesABadRowByLine) {
+  // A Cartesian trajectory that stops: its last row has empty cells, left out with a note.
+  Outcome r = armkin("trajectory --cartesian --start 0,0,0 --to 0,3000,310");
+  ASSERT_EQ(r.code, 1);
+  const std::string stopped = write("stopped.csv", r.out);
+  r = armkin("plot " + quoted(stopped) + " -o " + quoted(path("stopped.svg")));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_CONTAINS(r.err, "1 row(s) without values left out");
+  // A bad number is an error naming the file and the line.
+  r = armkin("trajectory --to 0,0,0 --to 20,10,30");
+  ASSERT_EQ(r.code, 0);
+  auto lines = lines_of(r.out);
+  auto cells = split(lines[3], ',');
+  cells[2] = "abc";
+  std::string text;
+  for (size_t k = 0; k < lines.size(); ++k) {
+    std::string line = lines[k];
+    if (k == 3) {
+      line = cells[0];
+      for (size_t c = 1; c < cells.size(); ++c) line += "," + cells[c];
+    }
+    text += line + "\n";
+  }
+  const std::string bad = write("bad.csv", text);
+  r = armkin("plot " + quoted(bad));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "plot: " + bad + ": line 4, column 'theta2': expected a number, got 'abc'");
+}
+
+/// `armkin serve --trajectory FILE`: exit 2 with a message naming the file and line, and no URL
+/// printed (it does not listen).
+TEST_F(CliTrajectory, ServeRefusesABadTrajectoryFileBeforeListening) {
+  Outcome good = armkin("trajectory --to 0,0,0 --to 20,10,30");
+  ASSERT_EQ(good.code, 0);
+  const auto lines = lines_of(good.out);
+  const std::string header = lines[0];
+  const auto expect_refused = [&](const std::string& name, const std::string& text,
+                                  const std::string& message, const std::string& options = "") {
+    const std::string file = write(name, text);
+    const Outcome r = armkin("serve --port 0 " + options + " --trajectory " + quoted(file));
+    EXPECT_EQ(r.code, 2) << name << ": " << r.err;
+    EXPECT_EQ(r.out, "") << name;  // no URL: it never listened
+    EXPECT_CONTAINS(r.err, "serve: --trajectory: " + file + message);
+  };
+  expect_refused("short.csv", header + "\n" + lines[1] + "\n0.5,1,2\n",
+                 ": line 3: expected 18 cells as in the header, got 3");
+  expect_refused("nan.csv", header + "\n" + lines[1] + "\n" + lines[2].substr(0, lines[2].find(',')) +
+                                ",x" + lines[2].substr(lines[2].find(',', lines[2].find(',') + 1)) + "\n",
+                 ": line 3, column 'theta1': expected a number, got 'x'");
+  expect_refused("backwards.csv", header + "\n" + lines[2] + "\n" + lines[1] + "\n",
+                 ": line 3: t = 0 s comes before the previous sample's 0.01 s");
+  expect_refused("noheader.csv", lines[1] + "\n", ": line 1: expected a header naming the columns");
+  expect_refused("empty.csv", header + "\n", ": no samples");
+  // Another model's file: the header names other joints.
+  expect_refused("other.csv", good.out, ": line 1: unknown column 'theta1': expected the columns t, shoulder_pan_joint",
+                 "--urdf " + kUr5 + " --tip tool0");
+  // A row with empty cells is a Cartesian stop: only the last row may be one.
+  const std::string stop = "0.02" + std::string(9, ',') + ",,,,,,,,unreachable";
+  expect_refused("stop.csv", header + "\n" + lines[1] + "\n" + stop + "\n" + lines[2] + "\n",
+                 ": line 3, column 'theta1': expected a number, got an empty cell (only the last row");
+  const Outcome missing = armkin("serve --port 0 --trajectory " + quoted(path("none.csv")));
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_CONTAINS(missing.err, "serve: --trajectory: cannot open '" + path("none.csv") + "'");
+  // More samples than the player takes (20000): refused at the first one too many.
+  Outcome long_run = armkin("trajectory --to 0,0,0 --to 90,30,100 --rate 12000");
+  ASSERT_EQ(long_run.code, 0);
+  ASSERT_GT(lines_of(long_run.out).size(), 20001u);
+  expect_refused("long.csv", long_run.out, ": line 20002: more than 20000 samples");
+}
+
 }  // namespace
 }  // namespace armkin

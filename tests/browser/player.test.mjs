@@ -83,19 +83,20 @@ async function checkModel(name, modelArgs, waypointArgs, extra) {
     const q = await Promise.all([...Array(dof).keys()].map((i) => page.inputValue(`#joint-${i}-value`)));
     check(near(q.map(Number), row.slice(1, 1 + dof), 2e-3), `${name}: the joint sliders follow`, `${q} vs ${row.slice(1, 1 + dof)}`);
 
-    // Play from the start (x4 for a long trajectory): time advances and the robot moves; pause
-    // holds it where it is.
-    const speed = last > 2 ? 4 : 1;
+    // Play from the start (x2 on the RRP: faster than x1 can go): time advances and the robot
+    // moves; pause holds it where it is. Every trajectory here lasts more than 1.5 s.
+    const speed = name === 'rrp' ? 2 : 1;
+    const wait = name === 'rrp' ? 800 : 500;
     await page.locator('#player-time').fill('0');
     await page.selectOption('#player-speed', String(speed));
     before = await fkCount(page);
     await page.click('#player-play');
-    await page.waitForTimeout((last * 300) / speed);  // a third of the way
-    if ((await page.evaluate(() => window.__armkinPlayer.state())).playing) await page.click('#player-play');
+    await page.waitForTimeout(wait);
+    await page.click('#player-play');
     await settled(page, before);
     const played = await page.evaluate(() => window.__armkinPlayer.state());
-    check(!played.playing && played.time > 0.1 * last,
-      `${name}: play at x${speed} advances time (to ${played.time.toFixed(2)} s in ${(last * 0.3 / speed).toFixed(2)} s)`, JSON.stringify(played));
+    check(!played.playing && played.time > (speed === 1 ? 0.1 : 1.25 * wait / 1000) && played.time < last,
+      `${name}: play at x${speed} advances time (to ${played.time.toFixed(2)} s in ${wait / 1000} s)`, JSON.stringify(played));
     await page.waitForTimeout(200);
     check((await page.evaluate(() => window.__armkinPlayer.state())).time === played.time, `${name}: pause holds the time`);
     const at = await page.evaluate((t) => window.__armkinPlayer.at(t), played.time);
@@ -141,9 +142,10 @@ async function planOnThePage(page) {
 }
 
 await checkModel('rrp', [], ['--to', '0,0,0', '--to', '90,30,100', '--to', '-45,-20,20'], planOnThePage);
-await checkModel('puma560.dh', ['--dh', path.join(data, 'puma560.dh')], ['--to', '0,0,0,0,0,0', '--to', '40,30,-60,20,40,60']);
+await checkModel('puma560.dh', ['--dh', path.join(data, 'puma560.dh')],
+  ['--to', '0,0,0,0,0,0', '--to', '120,60,-120,60,60,120', '--rate', '50']);
 await checkModel('ur5.urdf', ['--urdf', path.join(data, 'ur5.urdf'), '--tip', 'tool0'],
-  ['--to', '0,-90,90,-90,-90,0', '--to', '60,-60,60,-30,-60,40']);
+  ['--to', '0,-90,90,-90,-90,0', '--to', '120,-45,30,-120,-30,90', '--to', '0,-90,90,-90,-90,0', '--rate', '50']);
 
 await browser.close();
 clearTimeout(watchdog);
