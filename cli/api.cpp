@@ -539,8 +539,8 @@ ApiResponse ViewerApi::handle(std::string_view method, std::string_view path,
                                       path));
   }
   if (!allowed) {
-    return api_error(405, fmt::format("{} takes {}, not {}", path, fmt::join(methods, " or "),
-                                      method));
+    return api_error(405,
+                     fmt::format("{} takes {}, not {}", path, fmt::join(methods, " or "), method));
   }
   if (path == "/api/trajectory") return method == "POST" ? plan_trajectory(body) : trajectory();
   if (path == "/api/model") return model();

@@ -88,9 +88,7 @@ class ViewerApi {
   /// The units of every value in requests and responses.
   const Units& units() const { return units_; }
   /// The trajectory GET /api/trajectory serves, or null.
-  const TrajectoryLog* served_trajectory() const {
-    return trajectory_ ? &*trajectory_ : nullptr;
-  }
+  const TrajectoryLog* served_trajectory() const { return trajectory_ ? &*trajectory_ : nullptr; }
   /// The robot's visuals and the mesh files served.
   const ViewerVisuals& visuals() const { return visuals_; }
 

@@ -41,16 +41,20 @@ std::vector<double> limit_values(const nlohmann::json& request, const std::strin
 
 }  // namespace
 
-void ViewerApi::set_trajectory(TrajectoryLog log) { trajectory_ = std::move(log); }
+void ViewerApi::set_trajectory(TrajectoryLog log) {
+  trajectory_ = std::move(log);
+}
 
-void ViewerApi::set_model_speed_limits(Eigen::VectorXd speed) { model_speed_ = std::move(speed); }
+void ViewerApi::set_model_speed_limits(Eigen::VectorXd speed) {
+  model_speed_ = std::move(speed);
+}
 
 Json ViewerApi::served_trajectory_json() const {
   Json out = Json::object();
-  out["trajectory"] = trajectory_ ? trajectory_json(*trajectory_,
-                                                    default_motion_limits(setup_.model, model_speed_),
-                                                    false)
-                                  : Json(nullptr);
+  out["trajectory"] =
+      trajectory_
+          ? trajectory_json(*trajectory_, default_motion_limits(setup_.model, model_speed_), false)
+          : Json(nullptr);
   return out;
 }
 
@@ -65,8 +69,8 @@ Json ViewerApi::plan_trajectory_json(std::string_view body) const {
     labels.push_back(fmt::format("{} [{}]", joint.name, units_.joint_unit(joint)));
   }
   const auto waypoint = [&](const nlohmann::json& value, const std::string& name) {
-    const std::vector<double> v = json_number_array(nlohmann::json{{name, value}}, name, labels,
-                                                    "trajectory");
+    const std::vector<double> v =
+        json_number_array(nlohmann::json{{name, value}}, name, labels, "trajectory");
     Eigen::VectorXd q(model.dof());
     for (int i = 0; i < model.dof(); ++i) {
       q[i] = units_.joint_to_si(dof_joint(model, i), v[static_cast<size_t>(i)]);
@@ -118,9 +122,10 @@ Json ViewerApi::plan_trajectory_json(std::string_view body) const {
   // The samples sample_times gives, counted before they are made.
   const double count = std::floor(traj.duration() * rate) + 2.0;
   if (count > static_cast<double>(kApiMaxTrajectorySamples)) {
-    throw Error(fmt::format("trajectory: {:.6g} s at {} Hz is {:.0f} samples, more than the {} "
-                            "the viewer plays: lower 'rate'",
-                            traj.duration(), rate, count, kApiMaxTrajectorySamples));
+    throw Error(
+        fmt::format("trajectory: {:.6g} s at {} Hz is {:.0f} samples, more than the {} "
+                    "the viewer plays: lower 'rate'",
+                    traj.duration(), rate, count, kApiMaxTrajectorySamples));
   }
   TrajectoryLog log = TrajectoryLog::empty_for(model, "request");
   Eigen::VectorXd q(model.dof()), qd(model.dof()), qdd(model.dof());
@@ -189,7 +194,8 @@ Json ViewerApi::trajectory_json(const TrajectoryLog& log, const JointMotionLimit
       q_si[i] = units_.joint_to_si(dof_joint(model, i), log.q[static_cast<size_t>(i)][k]);
     }
     forward_kinematics(model, data, q_si);
-    const Eigen::Vector3d p = data.T_root_frame[static_cast<size_t>(setup_.tool_frame)].translation();
+    const Eigen::Vector3d p =
+        data.T_root_frame[static_cast<size_t>(setup_.tool_frame)].translation();
     path.push_back(Json::array({rounded(units_.length_from_si(p.x()), decimals),
                                 rounded(units_.length_from_si(p.y()), decimals),
                                 rounded(units_.length_from_si(p.z()), decimals)}));

@@ -60,10 +60,10 @@ int run_plot(const PlotOptions& o) {
     panels[1].series.push_back({label, log.qd[i], -v, v});
     panels[2].series.push_back({label, log.qdd[i], 0.0, 0.0});
   }
-  const std::string svg =
-      plot_svg(o.title.empty() ? fmt::format("{}: trajectory of {} samples", model.name(), log.size())
-                               : o.title,
-               log.t, panels);
+  const std::string svg = plot_svg(
+      o.title.empty() ? fmt::format("{}: trajectory of {} samples", model.name(), log.size())
+                      : o.title,
+      log.t, panels);
   if (o.output == "-") {
     std::fwrite(svg.data(), 1, svg.size(), stdout);
     return kExitOk;

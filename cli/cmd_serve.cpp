@@ -260,12 +260,11 @@ int run_serve(const ServeOptions& o) {
                    assets.dir().string()));
   if (!o.trajectory.empty()) {
     const TrajectoryLog& log = *api.served_trajectory();
-    note(fmt::format("playing {}: {} samples, {} s{}", log.name, log.size(),
-                     log.t.back() - log.t.front(),
-                     log.rows_without_values > 0
-                         ? fmt::format(" ({} row(s) without values left out)",
-                                       log.rows_without_values)
-                         : ""));
+    note(fmt::format(
+        "playing {}: {} samples, {} s{}", log.name, log.size(), log.t.back() - log.t.front(),
+        log.rows_without_values > 0
+            ? fmt::format(" ({} row(s) without values left out)", log.rows_without_values)
+            : ""));
   }
 
   std::atomic<bool> listening_done{false};

@@ -13,8 +13,7 @@ namespace armkin::cli {
 namespace {
 
 std::string option_name(OptionStyle style, const char* name) {
-  return style == OptionStyle::command_line ? fmt::format("--{}", name)
-                                            : fmt::format("'{}'", name);
+  return style == OptionStyle::command_line ? fmt::format("--{}", name) : fmt::format("'{}'", name);
 }
 
 /// A limit option (none, one value or one per joint, display units per s^order) into `si`.

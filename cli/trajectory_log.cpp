@@ -44,18 +44,20 @@ TrajectoryLog read_trajectory_log(const std::string& path, const Model& model,
   const size_t dof = log.joints.size();
   NumericRow row;
   std::string without_values;  // the error of the last row with empty cells, until one follows
-  bool first = true;  // the first data row, after the header
+  bool first = true;           // the first data row, after the header
   while (read_csv_row(reader, row, input)) {
     if (first && !reader.has_header()) {
-      throw Error(fmt::format("{}: line {}: expected a header naming the columns ({}, ...), as "
-                              "armkin trajectory writes it",
-                              input.name, row.line, fmt::join(columns, ",")));
+      throw Error(
+          fmt::format("{}: line {}: expected a header naming the columns ({}, ...), as "
+                      "armkin trajectory writes it",
+                      input.name, row.line, fmt::join(columns, ",")));
     }
     first = false;
     if (!without_values.empty()) {
-      throw Error(fmt::format("{}: {} (only the last row, the stop of a Cartesian trajectory, "
-                              "may have empty cells)",
-                              input.name, without_values));
+      throw Error(
+          fmt::format("{}: {} (only the last row, the stop of a Cartesian trajectory, "
+                      "may have empty cells)",
+                      input.name, without_values));
     }
     if (!row.ok()) {
       if (std::string_view(row.error).ends_with("got an empty cell")) {
@@ -66,24 +68,26 @@ TrajectoryLog read_trajectory_log(const std::string& path, const Model& model,
       throw Error(fmt::format("{}: {}", input.name, row.error));
     }
     if (!log.t.empty() && row.values[0] < log.t.back()) {
-      throw Error(fmt::format("{}: line {}: t = {} s comes before the previous sample's {} s: "
-                              "expected the samples in time order",
-                              input.name, row.line, row.values[0], log.t.back()));
+      throw Error(
+          fmt::format("{}: line {}: t = {} s comes before the previous sample's {} s: "
+                      "expected the samples in time order",
+                      input.name, row.line, row.values[0], log.t.back()));
     }
     if (log.size() >= max_samples) {
-      throw Error(fmt::format("{}: line {}: more than {} samples, the most taken here: write the "
-                              "trajectory with a lower --rate",
-                              input.name, row.line, max_samples));
+      throw Error(
+          fmt::format("{}: line {}: more than {} samples, the most taken here: write the "
+                      "trajectory with a lower --rate",
+                      input.name, row.line, max_samples));
     }
     log.add(row.values[0], &row.values[1], &row.values[1 + dof], &row.values[1 + 2 * dof]);
   }
   if (log.t.empty()) {
-    throw Error(reader.has_header()
-                    ? fmt::format("{}: no samples: the header is followed by no row of values",
-                                  input.name)
-                    : fmt::format("{}: no samples: expected a header ({}, ...) and rows, as "
-                                  "armkin trajectory writes them",
-                                  input.name, fmt::join(columns, ",")));
+    throw Error(
+        reader.has_header()
+            ? fmt::format("{}: no samples: the header is followed by no row of values", input.name)
+            : fmt::format("{}: no samples: expected a header ({}, ...) and rows, as "
+                          "armkin trajectory writes them",
+                          input.name, fmt::join(columns, ",")));
   }
   return log;
 }

@@ -13,11 +13,11 @@ namespace armkin::cli {
 
 /// The samples of a trajectory, in the display units of the file (or of the request).
 struct TrajectoryLog {
-  std::string name;                    ///< where it came from: the file path, "<stdin>", "request"
-  std::vector<std::string> joints;     ///< the model's degree-of-freedom names, in q order
-  std::vector<double> t;               ///< sample times, s, non-decreasing
-  std::vector<std::vector<double>> q;  ///< q[joint][sample], joint units
-  std::vector<std::vector<double>> qd;   ///< qd[joint][sample], joint units/s
+  std::string name;                     ///< where it came from: the file path, "<stdin>", "request"
+  std::vector<std::string> joints;      ///< the model's degree-of-freedom names, in q order
+  std::vector<double> t;                ///< sample times, s, non-decreasing
+  std::vector<std::vector<double>> q;   ///< q[joint][sample], joint units
+  std::vector<std::vector<double>> qd;  ///< qd[joint][sample], joint units/s
   std::vector<std::vector<double>> qdd;  ///< qdd[joint][sample], joint units/s^2
   int rows_without_values = 0;  ///< rows with empty cells (a Cartesian trajectory's stop), left out
 
@@ -35,7 +35,8 @@ struct TrajectoryLog {
 /// last. Throws Error naming the file and the line for a missing header, an unknown, missing or
 /// duplicate column, a bad number, a time before the previous sample's, a row with empty cells
 /// that is not the last, more than `max_samples` samples, or none.
-TrajectoryLog read_trajectory_log(const std::string& path, const Model& model,
-                                  std::size_t max_samples = std::numeric_limits<std::size_t>::max());
+TrajectoryLog read_trajectory_log(
+    const std::string& path, const Model& model,
+    std::size_t max_samples = std::numeric_limits<std::size_t>::max());
 
 }  // namespace armkin::cli

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <numbers>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -124,12 +124,14 @@ TEST_F(ApiTrajectory, APlannedTrajectoryIsTheCommandsOnThreeModels) {
     ASSERT_EQ(cli.code, 0) << cli.err;
     expect_same_samples(traj, rows_of(cli.out), c.dof, c.name);
     EXPECT_EQ(traj["source"], "request");
-    EXPECT_EQ(traj["frame"], api.setup().model.frames()[static_cast<size_t>(api.setup().tool_frame)].name);
+    EXPECT_EQ(traj["frame"],
+              api.setup().model.frames()[static_cast<size_t>(api.setup().tool_frame)].name);
   }
   // The limits drawn: the joint limits, and the speed limits planned with (the UR5's from its
   // URDF: 3.15 rad/s; given ones; else 1 rad/s), with acceleration limits.
   const json ur5_traj = ok_body(make_api(ur5).plan_trajectory(cases[3].body))["trajectory"];
-  EXPECT_NEAR(ur5_traj["joints"][0]["velocity_limit"].get<double>(), 3.15 * 180 / std::numbers::pi, 1e-9);
+  EXPECT_NEAR(ur5_traj["joints"][0]["velocity_limit"].get<double>(), 3.15 * 180 / std::numbers::pi,
+              1e-9);
   EXPECT_NEAR(ur5_traj["joints"][2]["limits"][1].get<double>(), 180.0, 1e-9);
   const json given = ok_body(make_api(rrp).plan_trajectory(cases[1].body))["trajectory"];
   EXPECT_NEAR(given["joints"][1]["velocity_limit"].get<double>(), 20.0, 1e-9);
@@ -155,11 +157,13 @@ TEST_F(ApiTrajectory, TheServedLogIsTheFilesSamplesAndItsToolPath) {
   expect_same_samples(traj, rows_of(cli.out), 6, "served ur5");
   EXPECT_EQ(traj["source"], path("ur5.csv"));
   EXPECT_TRUE(traj["joints"][0]["acceleration_limit"].is_null());  // unknown for a file
-  EXPECT_NEAR(traj["joints"][0]["velocity_limit"].get<double>(), 3.15 * 180 / std::numbers::pi, 1e-9);
+  EXPECT_NEAR(traj["joints"][0]["velocity_limit"].get<double>(), 3.15 * 180 / std::numbers::pi,
+              1e-9);
 
   // In metres and radians, the file made in those units.
   const Units si{LengthUnit::m, AngleUnit::rad};
-  const testing_cli::Outcome si_cli = armkin("trajectory --length m --angle rad --to 0,0,0 --to 1,0.5,0.2");
+  const testing_cli::Outcome si_cli =
+      armkin("trajectory --length m --angle rad --to 0,0,0 --to 1,0.5,0.2");
   ASSERT_EQ(si_cli.code, 0) << si_cli.err;
   ViewerApi si_api = make_api({}, si);
   si_api.set_trajectory(read_trajectory_log(write("si.csv", si_cli.out), si_api.setup().model));
@@ -168,14 +172,18 @@ TEST_F(ApiTrajectory, TheServedLogIsTheFilesSamplesAndItsToolPath) {
 
 TEST_F(ApiTrajectory, BadRequestsGet400AndTheSampleCapHolds) {
   const ViewerApi api = make_api({});
-  EXPECT_NE(error_of(api.plan_trajectory("{}")).find("no waypoints: expected {\"to\": [[theta1 [deg]"),
+  EXPECT_NE(
+      error_of(api.plan_trajectory("{}")).find("no waypoints: expected {\"to\": [[theta1 [deg]"),
+      std::string::npos);
+  EXPECT_NE(error_of(api.plan_trajectory(R"({"to": [[0, 0]]})"))
+                .find("'to[0]' must be an array of 3 numbers"),
             std::string::npos);
-  EXPECT_NE(error_of(api.plan_trajectory(R"({"to": [[0, 0]]})")).find("'to[0]' must be an array of 3 numbers"),
+  EXPECT_NE(error_of(api.plan_trajectory(R"({"to": [[0, 0, "a"]]})"))
+                .find("to[0][2] (d [mm]): expected a number"),
             std::string::npos);
-  EXPECT_NE(error_of(api.plan_trajectory(R"({"to": [[0, 0, "a"]]})")).find("to[0][2] (d [mm]): expected a number"),
-            std::string::npos);
-  EXPECT_NE(error_of(api.plan_trajectory(R"({"to": 5})")).find("'to' must be an array of waypoints"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(api.plan_trajectory(R"({"to": 5})")).find("'to' must be an array of waypoints"),
+      std::string::npos);
   EXPECT_NE(error_of(api.plan_trajectory(R"({"to": [[0, 0, 0], [0, 120, 0]]})"))
                 .find("waypoint 1: joint 'theta2' = 120.0000 deg is outside its limits"),
             std::string::npos);
@@ -188,15 +196,19 @@ TEST_F(ApiTrajectory, BadRequestsGet400AndTheSampleCapHolds) {
   EXPECT_NE(error_of(api.plan_trajectory(R"({"to": [[0, 0, 0]], "acc": -1})"))
                 .find("'acc' of joint 'theta1' is -1, expected a value > 0"),
             std::string::npos);
-  EXPECT_NE(error_of(api.plan_trajectory(R"({"to": [[0, 0, 0]], "rate": 0})")).find("'rate' is 0 Hz"),
-            std::string::npos);
-  EXPECT_NE(error_of(api.plan_trajectory(R"({"to": [[0, 0, 0]], "speed": 1})")).find("unknown key 'speed'"),
+  EXPECT_NE(
+      error_of(api.plan_trajectory(R"({"to": [[0, 0, 0]], "rate": 0})")).find("'rate' is 0 Hz"),
+      std::string::npos);
+  EXPECT_NE(error_of(api.plan_trajectory(R"({"to": [[0, 0, 0]], "speed": 1})"))
+                .find("unknown key 'speed'"),
             std::string::npos);
   // 4.5 s at 1 MHz would be 4.5 million samples: refused before any is made.
   const std::string huge = error_of(
       api.plan_trajectory(R"({"to": [[0, 0, 0], [90, 30, 100], [-45, -20, 20]], "rate": 1e6})"));
-  EXPECT_NE(huge.find("more than the 20000 the viewer plays: lower 'rate'"), std::string::npos) << huge;
-  const json at_cap = ok_body(api.plan_trajectory(R"({"to": [[0, 0, 0], [90, 30, 100]], "rate": 10000})"));
+  EXPECT_NE(huge.find("more than the 20000 the viewer plays: lower 'rate'"), std::string::npos)
+      << huge;
+  const json at_cap =
+      ok_body(api.plan_trajectory(R"({"to": [[0, 0, 0], [90, 30, 100]], "rate": 10000})"));
   EXPECT_LE(at_cap["trajectory"]["samples"].get<size_t>(), kApiMaxTrajectorySamples);
   EXPECT_GT(at_cap["trajectory"]["samples"].get<size_t>(), 18000u);
   // The routes: GET and POST only.
@@ -210,7 +222,8 @@ TEST_F(ApiTrajectory, TheReaderKeepsAStopRowOutAndRefusesBadRowsByLine) {
   const ViewerApi api = make_api({});
   const Model& model = api.setup().model;
   // A Cartesian trajectory that stops: its last row has empty cells.
-  const testing_cli::Outcome stopped = armkin("trajectory --cartesian --start 0,0,0 --to 0,3000,310");
+  const testing_cli::Outcome stopped =
+      armkin("trajectory --cartesian --start 0,0,0 --to 0,3000,310");
   ASSERT_EQ(stopped.code, 1);
   const TrajectoryLog log = read_trajectory_log(write("stopped.csv", stopped.out), model);
   EXPECT_EQ(log.rows_without_values, 1);
@@ -221,7 +234,8 @@ TEST_F(ApiTrajectory, TheReaderKeepsAStopRowOutAndRefusesBadRowsByLine) {
     read_trajectory_log(write("stopped2.csv", stopped.out), model, 3);
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("stopped2.csv: line 5: more than 3 samples"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("stopped2.csv: line 5: more than 3 samples"),
+              std::string::npos)
         << e.what();
   }
 }
@@ -248,7 +262,8 @@ TEST(ServeTrajectory, ServesItsFileOverHttp) {
   EXPECT_NEAR(traj["duration"].get<double>(), 0.5, 1e-12);
   EXPECT_NEAR(traj["path"][1][0].get<double>(), -400.0, 1e-3);  // FK of theta1 = 90, d = 100
   EXPECT_NEAR(traj["path"][1][1].get<double>(), 0.0, 1e-3);
-  auto planned = client.Post("/api/trajectory", R"({"to": [[0, 0, 0], [10, 0, 0]]})", "application/json");
+  auto planned =
+      client.Post("/api/trajectory", R"({"to": [[0, 0, 0], [10, 0, 0]]})", "application/json");
   ASSERT_TRUE(planned);
   EXPECT_EQ(planned->status, 200) << planned->body;
   EXPECT_EQ(server.stop(SIGTERM), 0);

@@ -241,7 +241,8 @@ TEST_F(CliTrajectory, PlotLeavesOutTheStopRowAndRefusesABadRowByLine) {
   const std::string bad = write("bad.csv", text);
   r = armkin("plot " + quoted(bad));
   EXPECT_EQ(r.code, 2);
-  EXPECT_CONTAINS(r.err, "plot: " + bad + ": line 4, column 'theta2': expected a number, got 'abc'");
+  EXPECT_CONTAINS(r.err,
+                  "plot: " + bad + ": line 4, column 'theta2': expected a number, got 'abc'");
 }
 
 /// `armkin serve --trajectory FILE`: exit 2 with a message naming the file and line, and no URL
@@ -261,20 +262,23 @@ TEST_F(CliTrajectory, ServeRefusesABadTrajectoryFileBeforeListening) {
   };
   expect_refused("short.csv", header + "\n" + lines[1] + "\n0.5,1,2\n",
                  ": line 3: expected 18 cells as in the header, got 3");
-  expect_refused("nan.csv", header + "\n" + lines[1] + "\n" + lines[2].substr(0, lines[2].find(',')) +
-                                ",x" + lines[2].substr(lines[2].find(',', lines[2].find(',') + 1)) + "\n",
+  expect_refused("nan.csv",
+                 header + "\n" + lines[1] + "\n" + lines[2].substr(0, lines[2].find(',')) + ",x" +
+                     lines[2].substr(lines[2].find(',', lines[2].find(',') + 1)) + "\n",
                  ": line 3, column 'theta1': expected a number, got 'x'");
   expect_refused("backwards.csv", header + "\n" + lines[2] + "\n" + lines[1] + "\n",
                  ": line 3: t = 0 s comes before the previous sample's 0.01 s");
   expect_refused("noheader.csv", lines[1] + "\n", ": line 1: expected a header naming the columns");
   expect_refused("empty.csv", header + "\n", ": no samples");
   // Another model's file: the header names other joints.
-  expect_refused("other.csv", good.out, ": line 1: unknown column 'theta1': expected the columns t, shoulder_pan_joint",
+  expect_refused("other.csv", good.out,
+                 ": line 1: unknown column 'theta1': expected the columns t, shoulder_pan_joint",
                  "--urdf " + kUr5 + " --tip tool0");
   // A row with empty cells is a Cartesian stop: only the last row may be one.
   const std::string stop = "0.02" + std::string(9, ',') + ",,,,,,,,unreachable";
-  expect_refused("stop.csv", header + "\n" + lines[1] + "\n" + stop + "\n" + lines[2] + "\n",
-                 ": line 3, column 'theta1': expected a number, got an empty cell (only the last row");
+  expect_refused(
+      "stop.csv", header + "\n" + lines[1] + "\n" + stop + "\n" + lines[2] + "\n",
+      ": line 3, column 'theta1': expected a number, got an empty cell (only the last row");
   const Outcome missing = armkin("serve --port 0 --trajectory " + quoted(path("none.csv")));
   EXPECT_EQ(missing.code, 2);
   EXPECT_CONTAINS(missing.err, "serve: --trajectory: cannot open '" + path("none.csv") + "'");
