@@ -54,7 +54,6 @@ export class Player {
   async loadServed() {
     const { trajectory } = await getTrajectory();
     if (trajectory) this.show(trajectory);
-    else $('player-make').open = true;
   }
 
   /** Shows a trajectory (the JSON of /api/trajectory) and moves the robot to its start. */
@@ -63,8 +62,9 @@ export class Player {
     this.traj = traj;
     $('player').hidden = false;
     const file = traj.source.split('/').pop();
+    const stop = traj.rows_without_values > 0 ? ' (up to its stop)' : '';
     $('player-source').textContent = traj.source === 'request' ? `planned on this page, ${traj.samples} samples`
-      : `${file}, ${traj.samples} samples`;
+      : `${file}, ${traj.samples} samples${stop}`;
     $('player-source').title = traj.source;
     const slider = $('player-time');
     slider.min = traj.start;

@@ -83,7 +83,7 @@ export class TimePlot {
     g.strokeStyle = '#e3e7ec';
     g.fillStyle = '#5b6675';
     g.lineWidth = 1;
-    const ystep = tickStep(hi - lo, 4);
+    const ystep = tickStep(hi - lo, 5);
     g.textAlign = 'right';
     for (let v = Math.ceil(lo / ystep) * ystep; v <= hi; v += ystep) {
       g.beginPath();
