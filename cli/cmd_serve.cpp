@@ -261,7 +261,7 @@ int run_serve(const ServeOptions& o) {
   if (!o.trajectory.empty()) {
     const TrajectoryLog& log = *api.served_trajectory();
     note(fmt::format(
-        "playing {}: {} samples, {} s{}", log.name, log.size(), log.t.back() - log.t.front(),
+        "playing {}: {} samples, {:.3f} s{}", log.name, log.size(), log.t.back() - log.t.front(),
         log.rows_without_values > 0
             ? fmt::format(" ({} row(s) without values left out)", log.rows_without_values)
             : ""));

@@ -267,7 +267,7 @@ TEST(ServeTrajectory, ServesItsFileOverHttp) {
   ASSERT_TRUE(planned);
   EXPECT_EQ(planned->status, 200) << planned->body;
   EXPECT_EQ(server.stop(SIGTERM), 0);
-  EXPECT_NE(server.stderr_text().find("playing " + csv + ": 2 samples, 0.5 s"), std::string::npos)
+  EXPECT_NE(server.stderr_text().find("playing " + csv + ": 2 samples, 0.500 s"), std::string::npos)
       << server.stderr_text();
   std::filesystem::remove(csv);
 }
