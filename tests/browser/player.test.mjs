@@ -134,6 +134,7 @@ async function planOnThePage(page) {
   const mid = rows[Math.floor(rows.length / 2)];
   const q = await page.evaluate((t) => window.__armkinPlayer.at(t), mid[0]);
   check(near(q, mid.slice(1, 4), 1e-5), 'rrp: and its joint values', `${q} vs ${mid.slice(1, 4)}`);
+  if (shots) await page.screenshot({ path: path.join(shots, 'player-rrp-planned.png') });
   await page.fill('#player-rate', '1e9');
   await page.click('#player-plan');
   await page.waitForFunction(() => document.getElementById('player-message').dataset.status === 'error', null, { timeout: 10_000 });
