@@ -11,6 +11,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -216,6 +217,72 @@ TEST_F(ApiTrajectory, BadRequestsGet400AndTheSampleCapHolds) {
   EXPECT_EQ(put.status, 405);
   EXPECT_NE(put.body.find("takes GET or POST"), std::string::npos);
   EXPECT_EQ(api.handle("POST", "/api/trajectory", R"({"to": [[0, 0, 0]]})", {}).status, 200);
+}
+
+/// No null where a number belongs in a planned trajectory (a null stands for a NaN).
+void expect_no_null(const json& value, const std::string& where) {
+  if (value.is_array()) {
+    for (const json& item : value) expect_no_null(item, where);
+  } else {
+    EXPECT_FALSE(value.is_null()) << where;
+  }
+}
+
+TEST_F(ApiTrajectory, FuzzedPlanRequestsAlwaysAnswer200Or400WithJson) {
+  const ViewerApi api = make_api({});
+  std::mt19937 random(7);  // 400 bodies, ~0.2 s; raise the count to fuzz longer
+  const std::vector<std::string> keys = {"to",  "start", "rate", "profile", "duration",
+                                         "vel", "acc",   "jerk", "speed"};
+  const std::vector<std::string> values = {"[[0, 0, 0], [90, 30, 100]]",
+                                           "[[0, 0, 0]]",
+                                           "[[1e308, 0, 0]]",
+                                           "[[0, 0, 0], [0, 0, 0]]",
+                                           "[[-180, -90, 0], [180, 90, 300]]",
+                                           "[[0, 0]]",
+                                           "[]",
+                                           "[[]]",
+                                           "[0, 0, 0]",
+                                           "[10, 5, 50]",
+                                           "0",
+                                           "-1",
+                                           "1e-300",
+                                           "1e308",
+                                           "50",
+                                           "100",
+                                           "2.5",
+                                           "\"jerk\"",
+                                           "\"trapezoid\"",
+                                           "\"quintic\"",
+                                           "\"x\"",
+                                           "null",
+                                           "true",
+                                           "{}",
+                                           "[1, 2]",
+                                           "[[[0]]]",
+                                           "\"1\""};
+  int planned = 0;
+  for (int n = 0; n < 400; ++n) {
+    std::string body = "{\"to\": " + values[random() % 5];
+    if (random() % 4 == 0) body = "{";
+    const int count = static_cast<int>(random() % 5);
+    for (int k = 0; k < count; ++k) {
+      if (body.size() > 1) body += ", ";
+      body += "\"" + keys[random() % keys.size()] + "\": " + values[random() % values.size()];
+    }
+    body += "}";
+    const ApiResponse r = api.plan_trajectory(body);
+    ASSERT_TRUE(r.status == 200 || r.status == 400) << body << " -> " << r.body;
+    const json answer = json::parse(r.body);
+    if (r.status == 400) {
+      EXPECT_FALSE(answer.value("error", std::string()).empty()) << body;
+      continue;
+    }
+    ++planned;
+    const json& traj = answer["trajectory"];
+    EXPECT_LE(traj["samples"].get<size_t>(), kApiMaxTrajectorySamples) << body;
+    for (const char* key : {"t", "q", "qd", "qdd", "path"}) expect_no_null(traj[key], body);
+  }
+  EXPECT_GT(planned, 40);  // the valid plans checked, among the refusals
 }
 
 TEST_F(ApiTrajectory, TheReaderKeepsAStopRowOutAndRefusesBadRowsByLine) {
