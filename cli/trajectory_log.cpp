@@ -39,8 +39,16 @@ TrajectoryLog read_trajectory_log(const std::string& path, const Model& model,
   for (const char* suffix : {"", "_vel", "_acc"}) {
     for (const std::string& name : log.joints) columns.push_back(name + suffix);
   }
-  NumericCsvReader reader(*input.stream, columns,
-                          {"x", "y", "z", "qx", "qy", "qz", "qw", "status"});
+  // A log of armkin simulate names the speeds qd_<joint>, the accelerations qdd_<joint>, and
+  // adds tau_<joint>: it reads too.
+  std::vector<std::string> aliases(1 + log.joints.size());
+  std::vector<std::string> skipped = {"x", "y", "z", "qx", "qy", "qz", "qw", "status"};
+  for (const char* prefix : {"qd_", "qdd_"}) {
+    for (const std::string& name : log.joints) aliases.push_back(prefix + name);
+  }
+  for (const std::string& name : log.joints) skipped.push_back("tau_" + name);
+  NumericCsvReader reader(*input.stream, columns, std::move(skipped));
+  reader.set_aliases(std::move(aliases));
   const size_t dof = log.joints.size();
   NumericRow row;
   std::string without_values;  // the error of the last row with empty cells, until one follows

@@ -30,7 +30,8 @@ struct TrajectoryLog {
 };
 
 /// Reads the trajectory CSV at `path` ('-': stdin) whose columns are those of `model` (the tool
-/// pose and status columns are allowed and skipped: the pose follows from q). A row with
+/// pose and status columns are allowed and skipped: the pose follows from q); a log of armkin
+/// simulate (qd_<joint>, qdd_<joint>, tau_<joint>) reads as well. A row with
 /// empty cells (the stop row of a Cartesian trajectory) is left out, and counted, when it is the
 /// last. Throws Error naming the file and the line for a missing header, an unknown, missing or
 /// duplicate column, a bad number, a time before the previous sample's, a row with empty cells

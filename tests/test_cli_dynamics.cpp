@@ -235,7 +235,13 @@ TEST_F(CliDynamics, TorquesAlongATrajectoryAndASimulationLog) {
   r = armkin("simulate --robot puma560 --q0 0 45 180 0 45 0 --duration 0.05 --every 10");
   ASSERT_EQ(r.code, 0) << r.err;
   const size_t logged = lines_of(r.out).size();
-  r = armkin("dynamics --robot puma560 --csv " + quoted(write("fall.csv", r.out)));
+  const std::string fall = write("fall.csv", r.out);
+  // The log plots like a trajectory (qd_<joint>, qdd_<joint> for <joint>_vel, <joint>_acc).
+  const std::string svg = path("fall.svg");
+  const Outcome plot = armkin("plot --robot puma560 " + quoted(fall) + " -o " + quoted(svg));
+  ASSERT_EQ(plot.code, 0) << plot.err;
+  EXPECT_CONTAINS(slurp(svg), "<svg");
+  r = armkin("dynamics --robot puma560 --csv " + quoted(fall));
   ASSERT_EQ(r.code, 0) << r.err;
   const auto zero = lines_of(r.out);
   ASSERT_EQ(zero.size(), logged);

@@ -53,10 +53,20 @@ void bind_results(py::module_& m) {
       .def_readonly("position_error", &IkSolution::position_error, "m")
       .def_readonly("orientation_error", &IkSolution::orientation_error,
                     "rad; 0 for position-only targets")
+      .def_readonly("limit_joint", &IkSolution::limit_joint,
+                    "q index of the joint farthest outside its limits; -1 when none is")
+      .def_readonly("limit_excess", &IkSolution::limit_excess,
+                    "how far that joint lies outside its limits, rad or m; 0 when valid")
+      .def_readonly("singular", &IkSolution::singular,
+                    "a free joint took the seed's value (closed forms at a singularity)")
       .def("__repr__", [](const IkSolution& s) {
-        return fmt::format("IkSolution(q=[{}], valid={}, position_error={:.3g})",
+        return fmt::format("IkSolution(q=[{}], valid={}, position_error={:.3g}{}{})",
                            fmt::join(s.q.data(), s.q.data() + s.q.size(), ", "),
-                           s.valid ? "True" : "False", s.position_error);
+                           s.valid ? "True" : "False", s.position_error,
+                           s.limit_joint >= 0 ? fmt::format(", limit_joint={}, limit_excess={:.6g}",
+                                                            s.limit_joint, s.limit_excess)
+                                              : std::string(),
+                           s.singular ? ", singular=True" : "");
       });
 
   py::class_<IkResult>(m, "IkResult", "Status and solutions of an IK solve, valid ones first")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import armkin
-from conftest import random_configurations, rng
+from conftest import ROBOTS_DIR, random_configurations, rng
 
 
 def test_ik_status_mirrors_cpp():
@@ -58,6 +58,21 @@ def test_outside_limits():
     result = robot.ik(armkin.robots.rrp().fk([-1.0, -0.3, 0.1]).position)
     assert result.status == armkin.IkStatus.outside_limits
     assert not result.solutions[0].valid and "outside the joint limits" in result.message
+    # Which joint lies outside, and by how much: theta1 = -1 rad against [0, 0.5] is 1 rad out.
+    worst = result.solutions[0]
+    assert worst.limit_joint in (0, 1) and worst.limit_excess > 0.29
+    assert "limit_joint=" in repr(worst)
+    within = armkin.robots.rrp().ik(armkin.robots.rrp().fk([-1.0, -0.3, 0.1]).position)
+    assert within.solutions[0].limit_joint == -1 and within.solutions[0].limit_excess == 0
+
+
+def test_singular_solutions_say_so():
+    result = armkin.robots.rrp().ik([0.0, 0.0, 0.8])  # on the base axis: theta1 is free
+    assert result.status == armkin.IkStatus.singular
+    assert all(s.singular for s in result.solutions)
+    ur5 = armkin.load_urdf(ROBOTS_DIR / "ur5.urdf", tip="tool0")
+    pose = ur5.fk(np.radians([10, -70, 80, 20, 0, 30]))  # wrist straight: q4, q6 share an axis
+    assert any(s.singular for s in ur5.ik(pose, all=True).solutions)
 
 
 def test_numeric_ik_of_poses_on_every_builtin():

@@ -26,6 +26,9 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kAcceptResidual = 1e-9;
 /// Below this |sin| the free pair of a singular wrist is one joint (the first takes the seed).
 constexpr double kSingular = 1e-9;
+/// The same test on a joint angle that subproblem 4 gave: near 0 it comes from a square root
+/// (cos q = 1 - e), so rounding of 1e-16 in the target puts it ~1e-8 away from the singularity.
+constexpr double kSingularFromRoot = 1e-7;
 /// Two base solutions closer than this (rad, every joint) are one.
 constexpr double kSame = 1e-9;
 /// Most copies of one joint kept (limits up to +-4 pi give 4).
@@ -185,7 +188,7 @@ void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G
       const Mat3 R5 = rot(s.h[4], x[4]);
       const Vec3 pv = R5.transpose() * h2;
       bool singular = false;
-      if (s.h[5].cross(pv).norm() < kSingular) {
+      if (s.h[5].cross(pv).norm() < kSingularFromRoot) {
         x[5] = seed[5];  // h2 along axis 6: q6 turns with q2 + q3 + q4
         singular = true;
       } else {
