@@ -1,6 +1,6 @@
 // Fuzz target "api": the JSON API of `armkin serve` (cli/api.hpp) over the RRP arm (closed-form
 // IK) and the UR5 (no IK solver), in mm/deg and m/rad: a request chosen by the first bytes, its
-// body or query string from the rest.
+// body or query string from the rest (a trajectory plan's body too).
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
@@ -95,14 +95,15 @@ void check_response(const cli::ApiResponse& response, std::string_view what) {
 void fuzz_api(const std::uint8_t* data, std::size_t size) {
   FuzzInput in(data, size);
   const cli::ViewerApi& api = apis()[static_cast<size_t>(in.integer(0, 3))];
-  const int kind = in.integer(0, 4);
+  const int kind = in.integer(0, 5);
   const std::string_view rest = in.rest();
   switch (kind) {
     case 0: check_response(api.model(), "model"); break;
     case 1: check_response(api.fk(rest), "fk"); break;
     case 2: check_response(api.ik(rest), "ik"); break;
     case 3: check_response(api.workspace(parse_query(rest)), "workspace"); break;
-    default: {
+    case 5: check_response(api.plan_trajectory(rest), "plan_trajectory"); break;
+    default: {  // 4
       // "METHOD PATH?QUERY\nBODY"
       const size_t space = rest.find(' ');
       const size_t newline = rest.find('\n');
