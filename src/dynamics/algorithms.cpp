@@ -5,10 +5,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "../detail/axis_rotation.hpp"
 #include "../detail/dynamics_plan.hpp"
+#include "../detail/sincos.hpp"
 #include "armkin/error.hpp"
 #include "armkin/kinematics.hpp"
 
@@ -35,36 +37,65 @@ void check_vector(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& x
   }
 }
 
-/// data.R_parent_body and data.p_parent_body of every body for q.
+/// data.R_parent_body and data.p_parent_body of every body for q. The sines and cosines come 8
+/// at a time from the vectorised sincos_batch (a block on the stack, zero-padded).
 void place_bodies(const DynamicsPlan& plan, DynamicsData& data,
                   const Eigen::Ref<const Eigen::VectorXd>& q) {
-  for (size_t b = 0; b < plan.bodies.size(); ++b) {
-    const DynamicsBody& body = plan.bodies[b];
-    const double value = body.gain * q[body.q_index] + body.offset;
-    if (body.prismatic) {
-      data.R_parent_body[b] = body.R_parent_joint;
-      data.p_parent_body[b] = body.p_parent_joint + body.R_parent_joint * (body.axis * value);
-    } else if (body.axis_index >= 0) {
-      // R0 Rot(axis k, value): columns a and b of R0 mixed, column k kept.
-      const int k = body.axis_index, ka = (k + 1) % 3, kb = (k + 2) % 3;
-      const double s = body.axis_sign * std::sin(value), c = std::cos(value);
-      const Matrix3d& R0 = body.R_parent_joint;
-      Matrix3d& R = data.R_parent_body[b];
-      R.col(k) = R0.col(k);
-      R.col(ka) = c * R0.col(ka) + s * R0.col(kb);
-      R.col(kb) = c * R0.col(kb) - s * R0.col(ka);
-      data.p_parent_body[b] = body.p_parent_joint;
-    } else {
-      data.R_parent_body[b].noalias() =
-          body.R_parent_joint * detail::axis_rotation(body.axis, std::sin(value), std::cos(value));
-      data.p_parent_body[b] = body.p_parent_joint;
+  constexpr size_t kBlock = 8;
+  alignas(64) double values[kBlock], sin[kBlock], cos[kBlock];
+  const size_t n_bodies = plan.bodies.size();
+  for (size_t first = 0; first < n_bodies; first += kBlock) {
+    const size_t count = std::min(kBlock, n_bodies - first);
+    for (size_t i = 0; i < kBlock; ++i) {
+      const DynamicsBody* body = i < count ? &plan.bodies[first + i] : nullptr;
+      values[i] = body ? body->gain * q[body->q_index] + body->offset : 0.0;
+    }
+    detail::sincos_batch(values, sin, cos, static_cast<int>(kBlock));
+    for (size_t i = 0; i < count; ++i) {
+      const size_t b = first + i;
+      const DynamicsBody& body = plan.bodies[b];
+      if (body.prismatic) {
+        data.R_parent_body[b] = body.R_parent_joint;
+        data.p_parent_body[b] = body.p_parent_joint + body.R_parent_joint * (body.axis * values[i]);
+      } else if (body.axis_index >= 0) {
+        // R0 Rot(axis k, value): columns a and b of R0 mixed, column k kept.
+        const int k = body.axis_index, ka = (k + 1) % 3, kb = (k + 2) % 3;
+        const double s = body.axis_sign * sin[i], c = cos[i];
+        const Matrix3d& R0 = body.R_parent_joint;
+        Matrix3d& R = data.R_parent_body[b];
+        R.col(k) = R0.col(k);
+        R.col(ka) = c * R0.col(ka) + s * R0.col(kb);
+        R.col(kb) = c * R0.col(kb) - s * R0.col(ka);
+        data.p_parent_body[b] = body.p_parent_joint;
+      } else {
+        data.R_parent_body[b].noalias() =
+            body.R_parent_joint * detail::axis_rotation(body.axis, sin[i], cos[i]);
+        data.p_parent_body[b] = body.p_parent_joint;
+      }
     }
   }
 }
 
+/// axis . x, a component pick when the joint axis is a coordinate axis (most URDF arms).
+inline double along_axis(const DynamicsBody& body, const Vector3d& x) {
+  return body.axis_index >= 0 ? body.axis_sign * x[body.axis_index] : body.axis.dot(x);
+}
+
+/// axis x x, by components when the joint axis is a coordinate axis.
+inline Vector3d axis_cross(const DynamicsBody& body, const Vector3d& x) {
+  if (body.axis_index < 0) return body.axis.cross(x);
+  // e_k x x: component k+1 is -x[k+2], component k+2 is x[k+1] (indices mod 3).
+  const int k = body.axis_index, ka = k == 2 ? 0 : k + 1, kb = k == 0 ? 2 : k - 1;
+  Vector3d r;
+  r[k] = 0.0;
+  r[ka] = -body.axis_sign * x[kb];
+  r[kb] = body.axis_sign * x[ka];
+  return r;
+}
+
 /// The joint's share of a body force (n, f): its torque (revolute) or force (prismatic).
 inline double joint_force(const DynamicsBody& body, const Vector3d& n, const Vector3d& f) {
-  return body.prismatic ? body.axis.dot(f) : body.axis.dot(n);
+  return along_axis(body, body.prismatic ? f : n);
 }
 
 /// Recursive Newton-Euler into data.tau; qd or qdd may be data.zeros. With `gravity` false,
@@ -140,12 +171,6 @@ void rnea(const Model& model, DynamicsData& data, const Eigen::Ref<const Eigen::
   }
 }
 
-inline Matrix3d skew(const Vector3d& x) {
-  Matrix3d S;
-  S << 0, -x.z(), x.y(), x.z(), 0, -x.x(), -x.y(), x.x(), 0;
-  return S;
-}
-
 /// Composite rigid body algorithm into data.M (placements already in data).
 void crba(const DynamicsPlan& plan, DynamicsData& data) {
   const size_t n_bodies = plan.bodies.size();
@@ -154,8 +179,9 @@ void crba(const DynamicsPlan& plan, DynamicsData& data) {
     data.Ic_h[b] = plan.bodies[b].h;
     data.Ic_rot[b] = plan.bodies[b].I_origin;
   }
-  // Composite inertias, child into parent: about the parent origin,
-  // I' = R I R^T - ([h'][p] + [p][h'] + m [p][p]) with h' = R h, and h_parent += h' + m p.
+  // Composite inertias, child into parent: about the parent origin, with h' = R h,
+  // I' = R I R^T - ([h'][p] + [p][h'] + m [p][p]) and h_parent += h' + m p. As [a][b] =
+  // b a^T - (a . b) 1, the bracket is p g^T + g p^T - 2 (p . g) 1 with g = h' + m p / 2.
   for (size_t b = n_bodies; b-- > 0;) {
     const int parent = plan.bodies[b].parent;
     if (parent < 0) continue;
@@ -164,9 +190,13 @@ void crba(const DynamicsPlan& plan, DynamicsData& data) {
     const Vector3d& p = data.p_parent_body[b];
     const double m = data.Ic_mass[b];
     const Vector3d h = R * data.Ic_h[b];
-    const Matrix3d P = skew(p), H = skew(h);
-    data.Ic_rot[pb].noalias() += R * data.Ic_rot[b] * R.transpose();
-    data.Ic_rot[pb].noalias() -= H * P + P * H + m * P * P;
+    const Vector3d g = h + 0.5 * m * p;
+    Matrix3d RI;
+    RI.noalias() = R * data.Ic_rot[b];
+    Matrix3d& I_parent = data.Ic_rot[pb];
+    I_parent.noalias() += RI * R.transpose();
+    I_parent.noalias() -= p * g.transpose() + g * p.transpose();
+    I_parent.diagonal().array() += 2.0 * p.dot(g);
     data.Ic_h[pb] += h + m * p;
     data.Ic_mass[pb] += m;
   }
@@ -177,11 +207,12 @@ void crba(const DynamicsPlan& plan, DynamicsData& data) {
     // F = Ic S: the force that accelerates the composite body by the joint's unit motion.
     Vector3d n, f;
     if (body.prismatic) {
-      n = data.Ic_h[i].cross(s);
+      n = -axis_cross(body, data.Ic_h[i]);
       f = data.Ic_mass[i] * s;
     } else {
-      n = data.Ic_rot[i] * s;
-      f = s.cross(data.Ic_h[i]);
+      n = body.axis_index >= 0 ? Vector3d(body.axis_sign * data.Ic_rot[i].col(body.axis_index))
+                               : Vector3d(data.Ic_rot[i] * s);
+      f = axis_cross(body, data.Ic_h[i]);
     }
     const int qi = body.q_index;
     data.M(qi, qi) += body.gain * body.gain * joint_force(body, n, f);
