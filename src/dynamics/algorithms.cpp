@@ -171,58 +171,75 @@ void rnea(const Model& model, DynamicsData& data, const Eigen::Ref<const Eigen::
   }
 }
 
-/// Composite rigid body algorithm into data.M (placements already in data).
+/// Composite rigid body algorithm into data.M (placements already in data), in root axes about
+/// the root origin: each body's inertia and joint motion are moved there once, the composites are
+/// then plain sums, and each entry M_ji = S_j . (Ic_i S_i) is a 6-term dot product (no force
+/// carried up the chain body by body).
 void crba(const DynamicsPlan& plan, DynamicsData& data) {
   const size_t n_bodies = plan.bodies.size();
+  // Root to tip: pose in the root, the joint motion S, the body's inertia about the root origin.
+  // Shifting an inertia (m, h, I) by p: h' = h + m p and I' = I - ([h][p] + [p][h] + m [p][p]);
+  // as [a][b] = b a^T - (a . b) 1, the bracket is p g^T + g p^T - 2 (p . g) 1, g = h + m p / 2.
   for (size_t b = 0; b < n_bodies; ++b) {
-    data.Ic_mass[b] = plan.bodies[b].mass;
-    data.Ic_h[b] = plan.bodies[b].h;
-    data.Ic_rot[b] = plan.bodies[b].I_origin;
+    const DynamicsBody& body = plan.bodies[b];
+    Matrix3d& R = data.R_root_body[b];
+    Vector3d& p = data.p_root_body[b];
+    if (body.parent < 0) {
+      R = data.R_parent_body[b];
+      p = data.p_parent_body[b];
+    } else {
+      const auto pb = static_cast<size_t>(body.parent);
+      R.noalias() = data.R_root_body[pb] * data.R_parent_body[b];
+      p = data.p_root_body[pb] + data.R_root_body[pb] * data.p_parent_body[b];
+    }
+    const Vector3d axis_root = body.axis_index >= 0
+                                   ? Vector3d(body.axis_sign * R.col(body.axis_index))
+                                   : Vector3d(R * body.axis);
+    if (body.prismatic) {
+      data.S_w_root[b].setZero();
+      data.S_v_root[b] = axis_root;
+    } else {
+      data.S_w_root[b] = axis_root;
+      data.S_v_root[b] = p.cross(axis_root);
+    }
+    const double m = body.mass;
+    const Vector3d h = R * body.h;  // about the body origin, root axes
+    const Vector3d g = h + 0.5 * m * p;
+    Matrix3d RI;
+    RI.noalias() = R * body.I_origin;
+    Matrix3d& I = data.Ic_rot[b];
+    I.noalias() = RI * R.transpose();
+    I.noalias() -= p * g.transpose() + g * p.transpose();
+    I.diagonal().array() += 2.0 * p.dot(g);
+    data.Ic_h[b] = h + m * p;
+    data.Ic_mass[b] = m;
   }
-  // Composite inertias, child into parent: about the parent origin, with h' = R h,
-  // I' = R I R^T - ([h'][p] + [p][h'] + m [p][p]) and h_parent += h' + m p. As [a][b] =
-  // b a^T - (a . b) 1, the bracket is p g^T + g p^T - 2 (p . g) 1 with g = h' + m p / 2.
+  // Tip to root: composite inertias, all about the same point in the same axes.
   for (size_t b = n_bodies; b-- > 0;) {
     const int parent = plan.bodies[b].parent;
     if (parent < 0) continue;
     const auto pb = static_cast<size_t>(parent);
-    const Matrix3d& R = data.R_parent_body[b];
-    const Vector3d& p = data.p_parent_body[b];
-    const double m = data.Ic_mass[b];
-    const Vector3d h = R * data.Ic_h[b];
-    const Vector3d g = h + 0.5 * m * p;
-    Matrix3d RI;
-    RI.noalias() = R * data.Ic_rot[b];
-    Matrix3d& I_parent = data.Ic_rot[pb];
-    I_parent.noalias() += RI * R.transpose();
-    I_parent.noalias() -= p * g.transpose() + g * p.transpose();
-    I_parent.diagonal().array() += 2.0 * p.dot(g);
-    data.Ic_h[pb] += h + m * p;
-    data.Ic_mass[pb] += m;
+    data.Ic_rot[pb] += data.Ic_rot[b];
+    data.Ic_h[pb] += data.Ic_h[b];
+    data.Ic_mass[pb] += data.Ic_mass[b];
   }
   data.M.setZero();
   for (size_t i = 0; i < n_bodies; ++i) {
     const DynamicsBody& body = plan.bodies[i];
-    const Vector3d& s = body.axis;
-    // F = Ic S: the force that accelerates the composite body by the joint's unit motion.
-    Vector3d n, f;
-    if (body.prismatic) {
-      n = -axis_cross(body, data.Ic_h[i]);
-      f = data.Ic_mass[i] * s;
-    } else {
-      n = body.axis_index >= 0 ? Vector3d(body.axis_sign * data.Ic_rot[i].col(body.axis_index))
-                               : Vector3d(data.Ic_rot[i] * s);
-      f = axis_cross(body, data.Ic_h[i]);
-    }
+    const Vector3d& sw = data.S_w_root[i];
+    const Vector3d& sv = data.S_v_root[i];
+    const Vector3d& h = data.Ic_h[i];
+    // F = Ic S (n = I w + h x v, f = m v - h x w): the force that accelerates the composite body
+    // by the joint's unit motion; its share along joint j's motion is S_j . F.
+    const Vector3d n = data.Ic_rot[i] * sw + h.cross(sv);
+    const Vector3d f = data.Ic_mass[i] * sv - h.cross(sw);
     const int qi = body.q_index;
-    data.M(qi, qi) += body.gain * body.gain * joint_force(body, n, f);
-    for (size_t j = i; plan.bodies[j].parent >= 0;) {
-      const Vector3d Rf = data.R_parent_body[j] * f;
-      n = data.R_parent_body[j] * n + data.p_parent_body[j].cross(Rf);
-      f = Rf;
-      j = static_cast<size_t>(plan.bodies[j].parent);
-      const DynamicsBody& other = plan.bodies[j];
-      const double value = body.gain * other.gain * joint_force(other, n, f);
+    data.M(qi, qi) += body.gain * body.gain * (sw.dot(n) + sv.dot(f));
+    for (int j = body.parent; j >= 0; j = plan.bodies[static_cast<size_t>(j)].parent) {
+      const auto jb = static_cast<size_t>(j);
+      const DynamicsBody& other = plan.bodies[jb];
+      const double value =
+          body.gain * other.gain * (data.S_w_root[jb].dot(n) + data.S_v_root[jb].dot(f));
       data.M(qi, other.q_index) += value;
       data.M(other.q_index, qi) += value;
     }

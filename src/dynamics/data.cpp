@@ -16,7 +16,8 @@ DynamicsData::DynamicsData(const Model& model) {
   for (auto* rotations : {&R_parent_body, &R_root_body, &Ic_rot}) {
     rotations->assign(n_bodies, Eigen::Matrix3d::Identity());
   }
-  for (auto* vectors : {&p_parent_body, &w, &v, &dw, &dv, &n, &f, &Ic_h}) {
+  for (auto* vectors :
+       {&p_parent_body, &w, &v, &dw, &dv, &n, &f, &Ic_h, &p_root_body, &S_w_root, &S_v_root}) {
     vectors->assign(n_bodies, Eigen::Vector3d::Zero());
   }
   Ic_mass.assign(n_bodies, 0.0);

@@ -27,10 +27,14 @@ struct DynamicsData {
 
   // Per body (moving joint), in body axes: placement in the parent body, spatial velocity,
   // acceleration and force (angular part, linear part), composite inertia (mass, first moment,
-  // rotational inertia about the body origin), rotation in the root frame.
+  // rotational inertia about the body origin; the mass matrix keeps them about the root origin in
+  // root axes), rotation in the root frame.
   std::vector<Eigen::Matrix3d> R_parent_body, R_root_body, Ic_rot;
   std::vector<Eigen::Vector3d> p_parent_body, w, v, dw, dv, n, f, Ic_h;
   std::vector<double> Ic_mass;
+  // Per body, in root axes (the mass matrix works there): the body origin (m) and the joint's
+  // unit motion about the root origin, angular (1/s per unit rate) and linear (m/s per unit).
+  std::vector<Eigen::Vector3d> p_root_body, S_w_root, S_v_root;
   const void* model_id = nullptr;  ///< the plan it was built for (a cheap identity check)
 };
 
