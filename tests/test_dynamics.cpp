@@ -22,8 +22,26 @@ namespace {
 
 using testing::error_of;
 
+/// Inline URDF whose joint axes are no coordinate axes (revolute, prismatic, revolute), with
+/// tilted origins and off-diagonal inertias: the algorithms' general-axis paths.
+const char* const kObliqueUrdf = R"(<robot name="oblique">
+  <link name="base"/>
+  <link name="a"><inertial><origin xyz="0.1 0.05 0.2" rpy="0.3 -0.2 0.1"/><mass value="3"/>
+    <inertia ixx="0.05" ixy="0.004" ixz="-0.002" iyy="0.04" iyz="0.003" izz="0.03"/></inertial></link>
+  <link name="b"><inertial><origin xyz="0 0.1 0.05"/><mass value="2"/>
+    <inertia ixx="0.02" ixy="0" ixz="0.001" iyy="0.03" iyz="0" izz="0.01"/></inertial></link>
+  <link name="c"><inertial><origin xyz="0.05 0 0.1" rpy="0 0.4 0"/><mass value="1"/>
+    <inertia ixx="0.004" ixy="0.0005" ixz="0" iyy="0.005" iyz="0" izz="0.006"/></inertial></link>
+  <joint name="r1" type="revolute"><parent link="base"/><child link="a"/><origin xyz="0 0 0.3" rpy="0.2 0 0"/>
+    <axis xyz="0.6 0 0.8"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="p2" type="prismatic"><parent link="a"/><child link="b"/><origin xyz="0.3 0 0.1" rpy="0 0.5 0.2"/>
+    <axis xyz="0 0.6 0.8"/><limit lower="-0.2" upper="0.2" effort="1" velocity="1"/></joint>
+  <joint name="r3" type="revolute"><parent link="b"/><child link="c"/><origin xyz="0 0.2 0"/>
+    <axis xyz="0.57735 0.57735 0.57735"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+</robot>)";
+
 /// Models with inertias of every source: built in (RRP with its prismatic boom, PUMA 560) and
-/// URDF (UR5, Panda, iiwa14, PR2's prismatic torso).
+/// URDF (UR5, Panda, iiwa14, PR2's prismatic torso, the oblique axes above).
 std::vector<Model> dynamics_models() {
   std::vector<Model> models = {make_builtin_robot("rrp"), make_builtin_robot("puma560")};
   models.push_back(load_urdf_file(testing::robot_file("ur5.urdf"), {"base_link", "tool0"}));
@@ -32,6 +50,7 @@ std::vector<Model> dynamics_models() {
   models.push_back(load_urdf_file(testing::robot_file("iiwa14.urdf"), {"base", "iiwa_link_7"}));
   models.push_back(
       load_urdf_file(testing::robot_file("pr2.urdf"), {"base_link", "r_gripper_tool_frame"}));
+  models.push_back(load_urdf_string(kObliqueUrdf, {"base", "c"}));
   return models;
 }
 

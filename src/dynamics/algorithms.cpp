@@ -38,7 +38,8 @@ void check_vector(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& x
 }
 
 /// data.R_parent_body and data.p_parent_body of every body for q. The sines and cosines come 8
-/// at a time from the vectorised sincos_batch (a block on the stack, zero-padded).
+/// at a time from the kinematics' branch-free sincos_batch (a block on the stack, zero-padded),
+/// not from libm's sin and cos (a quarter of the mass matrix's time when they did).
 void place_bodies(const DynamicsPlan& plan, DynamicsData& data,
                   const Eigen::Ref<const Eigen::VectorXd>& q) {
   constexpr size_t kBlock = 8;
@@ -79,18 +80,6 @@ void place_bodies(const DynamicsPlan& plan, DynamicsData& data,
 /// axis . x, a component pick when the joint axis is a coordinate axis (most URDF arms).
 inline double along_axis(const DynamicsBody& body, const Vector3d& x) {
   return body.axis_index >= 0 ? body.axis_sign * x[body.axis_index] : body.axis.dot(x);
-}
-
-/// axis x x, by components when the joint axis is a coordinate axis.
-inline Vector3d axis_cross(const DynamicsBody& body, const Vector3d& x) {
-  if (body.axis_index < 0) return body.axis.cross(x);
-  // e_k x x: component k+1 is -x[k+2], component k+2 is x[k+1] (indices mod 3).
-  const int k = body.axis_index, ka = k == 2 ? 0 : k + 1, kb = k == 0 ? 2 : k - 1;
-  Vector3d r;
-  r[k] = 0.0;
-  r[ka] = -body.axis_sign * x[kb];
-  r[kb] = body.axis_sign * x[ka];
-  return r;
 }
 
 /// The joint's share of a body force (n, f): its torque (revolute) or force (prismatic).
