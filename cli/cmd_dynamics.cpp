@@ -19,6 +19,7 @@ struct DynamicsCommandOptions {
   DynamicsOptions dynamics;
   std::vector<std::string> q, qd, qdd;
   std::string csv;
+  std::vector<double> wrench;
   bool mass_matrix = false;
 };
 
@@ -35,6 +36,7 @@ int run_single(const DynamicsCommandOptions& o, const Model& model, const Units&
   const Eigen::VectorXd qdd = joint_vector(model, o.qdd, units, "dynamics --qdd");
   DynamicsData data(model);
   data.gravity_root = gravity_of(o.dynamics);
+  data.wrench_tool_root = wrench_of(o.wrench);
   const Eigen::VectorXd gravity = gravity_torques(model, data, q);
   const Eigen::VectorXd tau = inverse_dynamics(model, data, q, qd, qdd);
   const Eigen::MatrixXd M = mass_matrix(model, data, q);
@@ -103,6 +105,7 @@ int run_batch(const DynamicsCommandOptions& o, const Model& model, const Units& 
   reader.set_aliases(std::move(aliases));
   DynamicsData data(model);
   data.gravity_root = gravity_of(o.dynamics);
+  data.wrench_tool_root = wrench_of(o.wrench);
   Eigen::VectorXd q(dof), qd(dof), qdd(dof);
   print_line(fmt::format("{},status", fmt::join(joint_columns(model, "tau_"), ",")));
   const std::string empty_cells(static_cast<size_t>(dof), ',');
@@ -161,6 +164,7 @@ Subcommand add_dynamics_command(CLI::App& parent) {
                               "below)");
   csv->type_name("FILE");
   add_dynamics_options(*app, o->dynamics);
+  add_wrench_option(*app, o->wrench);
   add_common_options(*app, o->common);
   csv->excludes(app->get_option("q"));
   csv->excludes(app->get_option("--json"));
@@ -168,6 +172,8 @@ Subcommand add_dynamics_command(CLI::App& parent) {
       "Torques in N m (revolute) and N (prismatic), SI whatever the display units; gravity\n"
       "0 0 -9.81 m/s^2 in the root frame unless --gravity. Without --qd and --qdd, tau is the\n"
       "gravity torque. Give the joint values first: --qd, --qdd and --payload take several.\n"
+      "--wrench: a force and moment that act on the tool (a push, a contact); the torques\n"
+      "returned hold it (tau = ID(q, qd, qdd) - J^T w).\n"
       "Links fixed to a chain link count with it; see docs/dynamics.md.\n"
       "Batch (--csv FILE): columns q (the joints), optionally qd_<joint> and qdd_<joint> for\n"
       "every joint (a header names them; without one, dof or 3 dof cells per row). Output:\n"

@@ -19,6 +19,24 @@ void add_dynamics_options(CLI::App& app, DynamicsOptions& options) {
       ->type_name("GX GY GZ");
 }
 
+void add_wrench_option(CLI::App& app, std::vector<double>& wrench) {
+  app.add_option("--wrench", wrench,
+                 "what the environment applies to the tool: force FX FY FZ (N) and moment TX TY "
+                 "TZ (N m) about the tool origin, root axes (default none)")
+      ->expected(6)
+      ->type_name("F T");
+}
+
+Eigen::Matrix<double, 6, 1> wrench_of(const std::vector<double>& wrench) {
+  Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
+  if (wrench.empty()) return w;
+  for (int i = 0; i < 6; ++i) w[i] = wrench[static_cast<size_t>(i)];
+  if (!w.allFinite()) {
+    throw Error("--wrench: expected six finite numbers (force N, moment N m, root axes)");
+  }
+  return w;
+}
+
 Model dynamics_model(const Model& model, const DynamicsOptions& options, const Units& units) {
   if (!model.has_inertias()) {
     throw Error(

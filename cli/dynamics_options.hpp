@@ -20,6 +20,13 @@ struct DynamicsOptions {
 /// Adds --payload and --gravity to a subcommand.
 void add_dynamics_options(CLI::App& app, DynamicsOptions& options);
 
+/// Adds --wrench (the values into `wrench`: FX FY FZ TX TY TZ) to a subcommand.
+void add_wrench_option(CLI::App& app, std::vector<double>& wrench);
+
+/// The --wrench values as [f; n] (N, N m, root axes; zero without the option); throws Error
+/// when one is not finite.
+Eigen::Matrix<double, 6, 1> wrench_of(const std::vector<double>& wrench);
+
 /// The model with the --payload at its tool (unchanged without one). Throws Error when the
 /// model has no inertia at all (dynamics need <inertial>) or the payload is bad.
 Model dynamics_model(const Model& model, const DynamicsOptions& options, const Units& units);

@@ -114,13 +114,32 @@ TEST_F(CliDynamics, BuiltinPumaPayloadAndModelsWithoutMasses) {
   Inertia payload;
   payload.mass = 2;
   payload.com = {0, 0, 0.1};
-  const Model loaded = with_payload(make_builtin_robot("puma560"), payload);
+  const Model puma = make_builtin_robot("puma560");
+  const Model loaded = with_payload(puma, payload);
   DynamicsData data(loaded);
   Eigen::VectorXd q(6);
   q << 0, 45, 180, 0, 45, 0;
   EXPECT_LT(
       (json_vector(json::parse(r.out)["tau"]) - gravity_torques(loaded, data, q * kDeg)).norm(),
       1e-12);
+  // The same payload as the wrench its weight puts on the tool: --wrench F (N) T (N m), root
+  // axes, moment about the tool origin.
+  Data kin(puma);
+  forward_kinematics(puma, kin, q * kDeg);
+  const Eigen::Vector3d force(0, 0, -2 * 9.81);
+  const Eigen::Vector3d moment =
+      (kin.T_root_frame[static_cast<size_t>(puma.tool_frame())].linear() * payload.com)
+          .cross(force);
+  r = armkin(fmt::format(
+      "dynamics --json --robot puma560 0 45 180 0 45 0 --wrench {} {} {} {} {} {}", num(force.x()),
+      num(force.y()), num(force.z()), num(moment.x()), num(moment.y()), num(moment.z())));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_LT(
+      (json_vector(json::parse(r.out)["tau"]) - gravity_torques(loaded, data, q * kDeg)).norm(),
+      1e-9);
+  r = armkin("dynamics --robot puma560 0 0 0 0 0 0 --wrench 1 2 nan 0 0 0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "--wrench");
   // No inertias: a DH file and a URDF without <inertial>.
   r = armkin("dynamics --dh " + quoted(kRobots + "ur5.dh") + " 0 0 0 0 0 0");
   EXPECT_EQ(r.code, 2);

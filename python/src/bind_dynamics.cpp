@@ -6,6 +6,7 @@
 #include <string>
 
 #include "armkin/dynamics/algorithms.hpp"
+#include "armkin/dynamics/payload.hpp"
 #include "armkin/dynamics/simulation.hpp"
 #include "arrays.hpp"
 #include "bindings.hpp"
@@ -55,7 +56,7 @@ Eigen::VectorXd row_of(const StateArg& s, py::ssize_t i) {
 /// argument. Rows: a row with a non-finite value comes out NaN and the batch goes on.
 template <typename F>
 py::array_t<double> per_state(const Robot& robot, std::vector<StateArg> args, Vec3OrNone gravity,
-                              std::string_view what, F&& f) {
+                              std::string_view what, F&& f, Vec6OrNone wrench = {py::none()}) {
   const Model& model = robot.model();
   for (const auto& a : args) {
     if (a.batched != args[0].batched || a.n != args[0].n) {
@@ -66,6 +67,8 @@ py::array_t<double> per_state(const Robot& robot, std::vector<StateArg> args, Ve
   DynamicsData data(model);
   if (!gravity.is_none())
     data.gravity_root = vector_arg(gravity, 3, fmt::format("{} gravity", what));
+  if (!wrench.is_none())
+    data.wrench_tool_root = vector_arg(wrench, 6, fmt::format("{} wrench", what));
   std::vector<Eigen::VectorXd> rows(args.size());
   if (!args[0].batched) {
     for (size_t k = 0; k < args.size(); ++k) rows[k] = row_of(args[k], 0);
@@ -100,34 +103,65 @@ void bind_dynamics(py::module_& m) {
   robot
       .def(
           "inverse_dynamics",
-          [](const Robot& r, QOrRows q, QOrRows qd, QOrRows qdd, Vec3OrNone gravity) {
+          [](const Robot& r, QOrRows q, QOrRows qd, QOrRows qdd, Vec3OrNone gravity,
+             Vec6OrNone wrench) {
             const Model& model = r.model();
             constexpr const char* what = "Robot.inverse_dynamics";
-            return per_state(r,
-                             {state_arg(model, q, what, "q"), state_arg(model, qd, what, "qd"),
-                              state_arg(model, qdd, what, "qdd")},
-                             gravity, what,
-                             [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
-                               return inverse_dynamics(model, d, a[0], a[1], a[2]);
-                             });
+            return per_state(
+                r,
+                {state_arg(model, q, what, "q"), state_arg(model, qd, what, "qd"),
+                 state_arg(model, qdd, what, "qdd")},
+                gravity, what,
+                [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
+                  return inverse_dynamics(model, d, a[0], a[1], a[2]);
+                },
+                wrench);
           },
           py::arg("q"), py::arg("qd"), py::arg("qdd"), py::arg("gravity") = py::none(),
+          py::arg("wrench") = py::none(),
           "joint torques (N m, N) for q (rad, m), qd (rad/s, m/s), qdd (rad/s^2, m/s^2): (dof,) "
           "each, or (N, dof) rows; gravity (3,) m/s^2 in the root frame, (0, 0, -9.81) by "
-          "default. A row with a NaN or inf gives a NaN row")
+          "default; wrench (6,) [force N, moment N m] that the environment applies to the tool, "
+          "root axes, about the tool origin (none by default). A row with a NaN or inf gives a "
+          "NaN row")
       .def(
           "gravity_torques",
-          [](const Robot& r, QOrRows q, Vec3OrNone gravity) {
+          [](const Robot& r, QOrRows q, Vec3OrNone gravity, Vec6OrNone wrench) {
             const Model& model = r.model();
-            return per_state(r, {state_arg(model, q, "Robot.gravity_torques", "q")}, gravity,
-                             "Robot.gravity_torques",
-                             [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
-                               return gravity_torques(model, d, a[0]);
-                             });
+            return per_state(
+                r, {state_arg(model, q, "Robot.gravity_torques", "q")}, gravity,
+                "Robot.gravity_torques",
+                [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
+                  return gravity_torques(model, d, a[0]);
+                },
+                wrench);
           },
-          py::arg("q"), py::arg("gravity") = py::none(),
-          "torques (N m, N) that hold the arm still at q (rad, m) against gravity: (dof,) or "
-          "(N, dof); gravity (3,) m/s^2 in the root frame")
+          py::arg("q"), py::arg("gravity") = py::none(), py::arg("wrench") = py::none(),
+          "torques (N m, N) that hold the arm still at q (rad, m) against gravity (and a tool "
+          "wrench, as in inverse_dynamics): (dof,) or (N, dof); gravity (3,) m/s^2 in the root "
+          "frame")
+      .def(
+          "with_payload",
+          [](const Robot& r, double mass, Vec3OrNone com, Mat3OrNone inertia) {
+            const std::string what = "Robot.with_payload";
+            Inertia payload;
+            payload.mass = mass;
+            if (!com.is_none()) payload.com = vector_arg(com, 3, what + " com");
+            if (!inertia.is_none()) {
+              const RealArray a = real_array(inertia, what + " inertia");
+              require_shape(a, {3, 3}, "(3, 3)", what + " inertia");
+              for (py::ssize_t i = 0; i < 3; ++i) {
+                for (py::ssize_t j = 0; j < 3; ++j) payload.I_com(i, j) = a.at(i, j);
+              }
+            }
+            return Robot(with_payload(r.model(), payload, r.tool_frame()), r.tool_frame(),
+                         r.ik_options());
+          },
+          py::arg("mass"), py::arg("com") = py::none(), py::arg("inertia") = py::none(),
+          "a copy of the robot carrying a payload fixed to its tool frame: mass (kg), centre com "
+          "(3,) m in the tool frame (default its origin), inertia (3, 3) kg m^2 about the centre "
+          "in tool axes (default 0: a point mass); raises Error for a negative or non-finite mass "
+          "or a tensor that is not finite and symmetric")
       .def(
           "coriolis_torques",
           [](const Robot& r, QOrRows q, QOrRows qd) {
@@ -143,20 +177,24 @@ void bind_dynamics(py::module_& m) {
           "Coriolis and centrifugal torques C(q, qd) qd (N m, N): (dof,) or (N, dof)")
       .def(
           "forward_dynamics",
-          [](const Robot& r, QOrRows q, QOrRows qd, QOrRows tau, Vec3OrNone gravity) {
+          [](const Robot& r, QOrRows q, QOrRows qd, QOrRows tau, Vec3OrNone gravity,
+             Vec6OrNone wrench) {
             const Model& model = r.model();
             constexpr const char* what = "Robot.forward_dynamics";
-            return per_state(r,
-                             {state_arg(model, q, what, "q"), state_arg(model, qd, what, "qd"),
-                              state_arg(model, tau, what, "tau")},
-                             gravity, what,
-                             [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
-                               return forward_dynamics(model, d, a[0], a[1], a[2]);
-                             });
+            return per_state(
+                r,
+                {state_arg(model, q, what, "q"), state_arg(model, qd, what, "qd"),
+                 state_arg(model, tau, what, "tau")},
+                gravity, what,
+                [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
+                  return forward_dynamics(model, d, a[0], a[1], a[2]);
+                },
+                wrench);
           },
           py::arg("q"), py::arg("qd"), py::arg("tau"), py::arg("gravity") = py::none(),
-          "joint accelerations (rad/s^2, m/s^2) at q, qd under torques tau (N m, N): (dof,) or "
-          "(N, dof)")
+          py::arg("wrench") = py::none(),
+          "joint accelerations (rad/s^2, m/s^2) at q, qd under torques tau (N m, N) and a tool "
+          "wrench (as in inverse_dynamics): (dof,) or (N, dof)")
       .def(
           "mass_matrix",
           [](const Robot& r, QOrRows q) {

@@ -39,6 +39,7 @@ using Vec3 = Typed<"numpy.ndarray[numpy.float64[3]]">;
 using Vec3OrNone = Typed<"numpy.ndarray[numpy.float64[3]] | None">;
 using Vec4OrNone = Typed<"numpy.ndarray[numpy.float64[4]] | None">;
 using Vec6 = Typed<"numpy.ndarray[numpy.float64[6]]">;
+using Vec6OrNone = Typed<"numpy.ndarray[numpy.float64[6]] | None">;
 using Mat3 = Typed<"numpy.ndarray[numpy.float64[3, 3]]">;
 using Mat3OrNone = Typed<"numpy.ndarray[numpy.float64[3, 3]] | None">;
 using Mat4OrNone = Typed<"numpy.ndarray[numpy.float64[4, 4]] | None">;

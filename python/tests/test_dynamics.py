@@ -100,3 +100,32 @@ def test_bad_input_is_an_error(robot):
     bare = armkin.load_urdf(ROBOTS_DIR / "abb_irb2400.urdf")
     with pytest.raises(armkin.Error, match="not positive definite"):
         bare.forward_dynamics(np.zeros(6), np.zeros(6), np.zeros(6))
+
+
+def test_payload_and_tool_wrench(robot):
+    """A point payload under gravity is the wrench it puts on the tool; a wrench w costs J^T w."""
+    q = random_configurations(robot, 3, rng(11))
+    mass, com = 2.5, np.array([0.01, -0.02, 0.1])
+    loaded = robot.with_payload(mass, com=com)
+    assert loaded.dof == robot.dof
+    for qk in q:
+        pose = robot.fk(qk)
+        force = mass * np.array([0.0, 0.0, -9.81])
+        wrench = np.concatenate([force, np.cross(pose.rotation @ com, force)])
+        expected = robot.gravity_torques(qk, wrench=wrench)
+        np.testing.assert_allclose(loaded.gravity_torques(qk), expected, atol=1e-10)
+        J = robot.jacobian(qk)
+        np.testing.assert_allclose(expected, robot.gravity_torques(qk) - J.T @ wrench, atol=1e-10)
+        # Forward dynamics under the same wrench undoes inverse dynamics.
+        qd = np.full(robot.dof, 0.3)
+        tau = robot.inverse_dynamics(qk, qd, np.zeros(robot.dof), wrench=wrench)
+        np.testing.assert_allclose(
+            robot.forward_dynamics(qk, qd, tau, wrench=wrench), np.zeros(robot.dof), atol=1e-8)
+    # Batched rows take the wrench too.
+    np.testing.assert_allclose(loaded.gravity_torques(q)[0], loaded.gravity_torques(q[0]), atol=0)
+    with pytest.raises(armkin.Error, match="wrench"):
+        robot.gravity_torques(q[0], wrench=[1.0, 2.0])
+    with pytest.raises(armkin.Error):
+        robot.with_payload(-1.0)
+    with pytest.raises(armkin.Error, match="inertia"):
+        robot.with_payload(1.0, inertia=np.ones((2, 2)))
