@@ -25,6 +25,7 @@ struct SimulateOptions {
   double duration = 1.0, dt = 1e-3, damping = 0.0, kp = 100.0, kd = 20.0;
   std::string integrator = "rk4", controller = "computed-torque";
   std::string torque_csv, track_csv;
+  std::vector<double> wrench;
   bool no_stops = false;
   int every = 1;
 };
@@ -70,6 +71,7 @@ int run_simulate(const SimulateOptions& o) {
   options.damping = o.damping;
   options.joint_stops = !o.no_stops;
   options.gravity_root = gravity_of(o.dynamics);
+  options.wrench_tool_root = wrench_of(o.wrench);
   options.integrator = o.integrator == "euler" ? Integrator::semi_implicit_euler : Integrator::rk4;
   TorqueLaw law = zero_torque();
   if (!o.torque_csv.empty()) {
@@ -139,6 +141,7 @@ Subcommand add_simulate_command(CLI::App& parent) {
   app->add_option("--kd", o->kd, "for --track: speed gain (default 20)")->type_name("KD");
   app->add_option("--every", o->every, "log every Nth step (default 1)")->type_name("N");
   add_dynamics_options(*app, o->dynamics);
+  add_wrench_option(*app, o->wrench);
   add_common_options(*app, o->common);
   app->footer(
       "Without --torque or --track no torque acts: the arm falls. Output: a header, then\n"
@@ -146,6 +149,7 @@ Subcommand add_simulate_command(CLI::App& parent) {
       "step (joint values in --angle/--length units, per second and per second^2; torques in\n"
       "N m and N; the tool pose in the root frame). Joint limits are inelastic stops: the\n"
       "value is held at the limit and its speed into the limit set to zero after each step.\n"
+      "--wrench acts on the tool throughout (the controllers of --track do not know it).\n"
       "See docs/dynamics.md.\n" +
       help_footer());
   return {app, [o] { return run_simulate(*o); }};

@@ -216,6 +216,22 @@ TEST_F(CliDynamics, SimulateTracksATrajectoryAndAppliesATorqueCsv) {
   ASSERT_EQ(r.code, 0) << r.err;
   const std::vector<double> held = numbers_of(lines_of(r.out).back());
   for (int i = 0; i < 7; ++i) EXPECT_NEAR(held[1 + i], q[i], 1e-6) << i;
+  // Held against a tool wrench too: the torques g(q) - J^T w with --wrench w in the simulation.
+  data.wrench_tool_root << 5, -3, 20, 0.5, 0, -0.2;
+  const Eigen::VectorXd gw = gravity_torques(panda, data, q * kDeg);
+  std::string pushed = "t";
+  for (const auto& name : panda.dof_names()) pushed += ",tau_" + name;
+  for (const double t : {0.0, 1.0}) {
+    pushed += "\n" + num(t);
+    for (int i = 0; i < 7; ++i) pushed += "," + num(gw[i]);
+  }
+  r = armkin("simulate " + kPanda +
+             " --q0 0 -30 0 -120 0 90 45 --duration 0.2 --every 200 --wrench 5 -3 20 0.5 0 -0.2 "
+             "--torque " +
+             quoted(write("pushed.csv", pushed + "\n")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<double> still = numbers_of(lines_of(r.out).back());
+  for (int i = 0; i < 7; ++i) EXPECT_NEAR(still[1 + i], q[i], 1e-6) << i;
   // A bad torque file is an error naming its line.
   r = armkin("simulate " + kPanda + " --torque " + quoted(write("bad.csv", "0,1,2\n")));
   EXPECT_EQ(r.code, 2);

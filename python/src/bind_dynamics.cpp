@@ -250,8 +250,8 @@ void bind_dynamics(py::module_& m) {
       .def(
           "simulate",
           [](const Robot& r, QArg q0, QArgOrNone qd0, double duration, double dt,
-             TorqueArg torque_arg, const std::string& integrator, bool stops,
-             double damping) -> SimulationResult {
+             TorqueArg torque_arg, const std::string& integrator, bool stops, double damping,
+             Vec6OrNone wrench) -> SimulationResult {
             const py::object torque = torque_arg.obj;
             const Model& model = r.model();
             const Eigen::VectorXd q = vector_arg(q0, model.dof(), "Robot.simulate q0");
@@ -269,6 +269,8 @@ void bind_dynamics(py::module_& m) {
                 integrator == "rk4" ? Integrator::rk4 : Integrator::semi_implicit_euler;
             options.joint_stops = stops;
             options.damping = damping;
+            if (!wrench.is_none())
+              options.wrench_tool_root = vector_arg(wrench, 6, "Robot.simulate wrench");
             TorqueLaw law = zero_torque();
             if (!torque.is_none()) {
               law = [&model, torque](double t, const Eigen::VectorXd& qs,
@@ -300,10 +302,11 @@ void bind_dynamics(py::module_& m) {
           },
           py::arg("q0"), py::arg("qd0") = py::none(), py::arg("duration") = 1.0,
           py::arg("dt") = 1e-3, py::arg("torque") = py::none(), py::arg("integrator") = "rk4",
-          py::arg("stops") = true, py::arg("damping") = 0.0,
+          py::arg("stops") = true, py::arg("damping") = 0.0, py::arg("wrench") = py::none(),
           "forward dynamics integrated from (q0, qd0) under torque(t, q, qd) -> (dof,) (none: the "
-          "arm falls); a dict of arrays t (T,), q, qd, qdd, tau (T, dof). Joint limits are stops "
-          "unless stops=False");
+          "arm falls) and a constant tool wrench (6,) [N, N m], root axes, as in "
+          "inverse_dynamics; a dict of arrays t (T,), q, qd, qdd, tau (T, dof). Joint limits are "
+          "stops unless stops=False");
 }
 
 }  // namespace armkin::python

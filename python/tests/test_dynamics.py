@@ -129,3 +129,15 @@ def test_payload_and_tool_wrench(robot):
         robot.with_payload(-1.0)
     with pytest.raises(armkin.Error, match="inertia"):
         robot.with_payload(1.0, inertia=np.ones((2, 2)))
+
+
+def test_a_simulation_held_against_a_tool_wrench_stays_put():
+    robot = armkin.load_urdf(ROBOTS_DIR / "panda.urdf", base="panda_link0", tip="panda_hand_tcp")
+    q0 = np.radians([0, -30, 0, -120, 0, 90, 45])
+    wrench = np.array([5.0, -3.0, 20.0, 0.5, 0.0, -0.2])
+    hold = robot.gravity_torques(q0, wrench=wrench)
+    log = robot.simulate(q0, duration=0.2, torque=lambda t, q, qd: hold, wrench=wrench)
+    np.testing.assert_allclose(log["q"][-1], q0, atol=1e-9)
+    # Without the wrench in the simulation the same torques move the arm.
+    moved = robot.simulate(q0, duration=0.2, torque=lambda t, q, qd: hold)
+    assert np.abs(moved["q"][-1] - q0).max() > 1e-3

@@ -116,6 +116,7 @@ class Stepper {
   Stepper(const Model& model, const TorqueLaw& law, const SimulationOptions& options)
       : model_(model), law_(law), options_(options), data_(model), tau_(model.dof()) {
     data_.gravity_root = options.gravity_root;
+    data_.wrench_tool_root = options.wrench_tool_root;
   }
 
   /// qdd at (t, q, qd); the law's torque is left in tau().
@@ -174,10 +175,10 @@ void simulate(const Model& model, const Eigen::VectorXd& q0, const Eigen::Vector
                     options.dt_s, options.duration_s));
   }
   if (!(options.damping >= 0) || !std::isfinite(options.damping) ||
-      !options.gravity_root.allFinite()) {
+      !options.gravity_root.allFinite() || !options.wrench_tool_root.allFinite()) {
     throw Error(
         fmt::format("simulation: damping {}: expected a finite value >= 0 (and a finite "
-                    "gravity)",
+                    "gravity and tool wrench)",
                     options.damping));
   }
   const double steps_real = std::round(options.duration_s / options.dt_s);

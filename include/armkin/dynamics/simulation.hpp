@@ -69,6 +69,9 @@ struct SimulationOptions {
   bool joint_stops = true;  ///< limits as inelastic stops: the value is held at the limit and
                             ///< the speed into the stop set to zero after each step
   Eigen::Vector3d gravity_root{0.0, 0.0, -9.81};  ///< m/s^2, root frame
+  /// A constant wrench the environment applies to the tool, [f; n] (N, N m about the tool
+  /// origin, root axes), as DynamicsData::wrench_tool_root. Zero by default.
+  Eigen::Matrix<double, 6, 1> wrench_tool_root = Eigen::Matrix<double, 6, 1>::Zero();
 };
 
 /// One logged instant: the state, the torque applied and the acceleration it gave.
