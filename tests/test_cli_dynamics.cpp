@@ -44,6 +44,17 @@ std::vector<double> numbers_of(const std::string& line) {
   return values;
 }
 
+/// A torque CSV for simulate --torque: `tau` (N m, N) held from t = 0 to 1 s.
+std::string constant_torque_csv(const Model& model, const Eigen::VectorXd& tau) {
+  std::string csv = "t";
+  for (const auto& name : model.dof_names()) csv += ",tau_" + name;
+  for (const double t : {0.0, 1.0}) {
+    csv += "\n" + num(t);
+    for (Eigen::Index i = 0; i < tau.size(); ++i) csv += "," + num(tau[i]);
+  }
+  return csv + "\n";
+}
+
 TEST_F(CliDynamics, GravityAndMotionTorquesMatchTheLibrary) {
   const Model ur5 = load_urdf_file(kRobots + "ur5.urdf", {"", "tool0"});
   DynamicsData data(ur5);
@@ -204,31 +215,19 @@ TEST_F(CliDynamics, SimulateTracksATrajectoryAndAppliesATorqueCsv) {
   Eigen::VectorXd q(7);
   q << 0, -30, 0, -120, 0, 90, 45;
   const Eigen::VectorXd g = gravity_torques(panda, data, q * kDeg);
-  std::string torque = "t";
-  for (const auto& name : panda.dof_names()) torque += ",tau_" + name;
-  for (const double t : {0.0, 1.0}) {
-    torque += "\n" + num(t);
-    for (int i = 0; i < 7; ++i) torque += "," + num(g[i]);
-  }
   r = armkin("simulate " + kPanda +
              " --q0 0 -30 0 -120 0 90 45 --duration 0.2 --every 200 --torque " +
-             quoted(write("tau.csv", torque + "\n")));
+             quoted(write("tau.csv", constant_torque_csv(panda, g))));
   ASSERT_EQ(r.code, 0) << r.err;
   const std::vector<double> held = numbers_of(lines_of(r.out).back());
   for (int i = 0; i < 7; ++i) EXPECT_NEAR(held[1 + i], q[i], 1e-6) << i;
   // Held against a tool wrench too: the torques g(q) - J^T w with --wrench w in the simulation.
   data.wrench_tool_root << 5, -3, 20, 0.5, 0, -0.2;
   const Eigen::VectorXd gw = gravity_torques(panda, data, q * kDeg);
-  std::string pushed = "t";
-  for (const auto& name : panda.dof_names()) pushed += ",tau_" + name;
-  for (const double t : {0.0, 1.0}) {
-    pushed += "\n" + num(t);
-    for (int i = 0; i < 7; ++i) pushed += "," + num(gw[i]);
-  }
   r = armkin("simulate " + kPanda +
              " --q0 0 -30 0 -120 0 90 45 --duration 0.2 --every 200 --wrench 5 -3 20 0.5 0 -0.2 "
              "--torque " +
-             quoted(write("pushed.csv", pushed + "\n")));
+             quoted(write("pushed.csv", constant_torque_csv(panda, gw))));
   ASSERT_EQ(r.code, 0) << r.err;
   const std::vector<double> still = numbers_of(lines_of(r.out).back());
   for (int i = 0; i < 7; ++i) EXPECT_NEAR(still[1 + i], q[i], 1e-6) << i;

@@ -56,7 +56,7 @@ Eigen::VectorXd row_of(const StateArg& s, py::ssize_t i) {
 /// argument. Rows: a row with a non-finite value comes out NaN and the batch goes on.
 template <typename F>
 py::array_t<double> per_state(const Robot& robot, std::vector<StateArg> args, Vec3OrNone gravity,
-                              std::string_view what, F&& f, Vec6OrNone wrench = {py::none()}) {
+                              Vec6OrNone wrench, std::string_view what, F&& f) {
   const Model& model = robot.model();
   for (const auto& a : args) {
     if (a.batched != args[0].batched || a.n != args[0].n) {
@@ -107,15 +107,13 @@ void bind_dynamics(py::module_& m) {
              Vec6OrNone wrench) {
             const Model& model = r.model();
             constexpr const char* what = "Robot.inverse_dynamics";
-            return per_state(
-                r,
-                {state_arg(model, q, what, "q"), state_arg(model, qd, what, "qd"),
-                 state_arg(model, qdd, what, "qdd")},
-                gravity, what,
-                [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
-                  return inverse_dynamics(model, d, a[0], a[1], a[2]);
-                },
-                wrench);
+            return per_state(r,
+                             {state_arg(model, q, what, "q"), state_arg(model, qd, what, "qd"),
+                              state_arg(model, qdd, what, "qdd")},
+                             gravity, wrench, what,
+                             [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
+                               return inverse_dynamics(model, d, a[0], a[1], a[2]);
+                             });
           },
           py::arg("q"), py::arg("qd"), py::arg("qdd"), py::arg("gravity") = py::none(),
           py::arg("wrench") = py::none(),
@@ -128,13 +126,11 @@ void bind_dynamics(py::module_& m) {
           "gravity_torques",
           [](const Robot& r, QOrRows q, Vec3OrNone gravity, Vec6OrNone wrench) {
             const Model& model = r.model();
-            return per_state(
-                r, {state_arg(model, q, "Robot.gravity_torques", "q")}, gravity,
-                "Robot.gravity_torques",
-                [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
-                  return gravity_torques(model, d, a[0]);
-                },
-                wrench);
+            return per_state(r, {state_arg(model, q, "Robot.gravity_torques", "q")}, gravity,
+                             wrench, "Robot.gravity_torques",
+                             [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
+                               return gravity_torques(model, d, a[0]);
+                             });
           },
           py::arg("q"), py::arg("gravity") = py::none(), py::arg("wrench") = py::none(),
           "torques (N m, N) that hold the arm still at q (rad, m) against gravity (and a tool "
@@ -168,7 +164,7 @@ void bind_dynamics(py::module_& m) {
             const Model& model = r.model();
             constexpr const char* what = "Robot.coriolis_torques";
             return per_state(r, {state_arg(model, q, what, "q"), state_arg(model, qd, what, "qd")},
-                             {py::none()}, what,
+                             {py::none()}, {py::none()}, what,
                              [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
                                return coriolis_torques(model, d, a[0], a[1]);
                              });
@@ -181,15 +177,13 @@ void bind_dynamics(py::module_& m) {
              Vec6OrNone wrench) {
             const Model& model = r.model();
             constexpr const char* what = "Robot.forward_dynamics";
-            return per_state(
-                r,
-                {state_arg(model, q, what, "q"), state_arg(model, qd, what, "qd"),
-                 state_arg(model, tau, what, "tau")},
-                gravity, what,
-                [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
-                  return forward_dynamics(model, d, a[0], a[1], a[2]);
-                },
-                wrench);
+            return per_state(r,
+                             {state_arg(model, q, what, "q"), state_arg(model, qd, what, "qd"),
+                              state_arg(model, tau, what, "tau")},
+                             gravity, wrench, what,
+                             [&](DynamicsData& d, const std::vector<Eigen::VectorXd>& a) {
+                               return forward_dynamics(model, d, a[0], a[1], a[2]);
+                             });
           },
           py::arg("q"), py::arg("qd"), py::arg("tau"), py::arg("gravity") = py::none(),
           py::arg("wrench") = py::none(),
