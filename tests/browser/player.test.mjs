@@ -146,7 +146,9 @@ await checkModel('rrp', [], ['--to', '0,0,0', '--to', '90,30,100', '--to', '-45,
 await checkModel('puma560.dh', ['--dh', path.join(data, 'puma560.dh')],
   ['--to', '0,0,0,0,0,0', '--to', '120,60,-120,60,60,120', '--rate', '50']);
 await checkModel('ur5.urdf', ['--urdf', path.join(data, 'ur5.urdf'), '--tip', 'tool0'],
-  ['--to', '0,-90,90,-90,-90,0', '--to', '120,-45,30,-120,-30,90', '--to', '0,-90,90,-90,-90,0', '--rate', '50']);
+  // 60 deg/s (4.6 s in all, not the URDF's 1.9 s): on a loaded machine the pause click can land
+  // more than a second after the play click, and the playhead must not reach the end first.
+  ['--to', '0,-90,90,-90,-90,0', '--to', '120,-45,30,-120,-30,90', '--to', '0,-90,90,-90,-90,0', '--rate', '50', '--vel', '60']);
 
 await browser.close();
 clearTimeout(watchdog);
