@@ -65,7 +65,9 @@ set(ARMKIN_SOURCES
   src/dynamics/inertia.cpp
   src/dynamics/payload.cpp
   src/dynamics/simulation.cpp
+  src/ik/analytic/branch_residuals.cpp
   src/ik/analytic/detect.cpp
+  src/ik/analytic/solution_set.cpp
   src/ik/analytic/solve.cpp
   src/ik/analytic/subproblems.cpp
   src/ik/numeric.cpp

@@ -1,5 +1,6 @@
 // The analytic 6R solvers against the numerical solver and KDL's LMA on the same targets, one
-// run: all solutions of one pose target (AnalyticIk into a reused result), the numerical solver's
+// run: all solutions of one pose target (AnalyticIk into a reused result), the nearest one alone
+// (solve_nearest), the numerical solver's
 // first solution, KDL LMA's solution, and the detection of the family per model.
 // build-bench/bench/compare_analytic --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
@@ -85,6 +86,22 @@ void register_arm(const Arm& arm) {
         }
         st.counters["solutions"] =
             static_cast<double>(solutions) / static_cast<double>(st.iterations());
+      });
+  benchmark::RegisterBenchmark(
+      ("analytic_nearest/" + arm.name).c_str(), [s, tip](benchmark::State& st) {
+        const armkin::AnalyticDetection d = armkin::detect_analytic(s->model, tip);
+        if (!d.structure) {
+          st.SkipWithError(d.reason.c_str());
+          return;
+        }
+        const armkin::AnalyticIk ik(s->model, *d.structure);
+        armkin::IkResult result;
+        for (int k = 0; k < kTargets; ++k) ik.solve_nearest(s->targets[k], nullptr, result);
+        std::size_t i = 0;
+        for (auto _ : st) {
+          ik.solve_nearest(s->targets[i++ % kTargets], nullptr, result);
+          benchmark::DoNotOptimize(result.solutions.data());
+        }
       });
   benchmark::RegisterBenchmark(
       ("numeric_first/" + arm.name).c_str(), [s, tip](benchmark::State& st) {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -441,6 +442,80 @@ TEST(AnalyticIkDegenerate, ShoulderSingularTakesTheSeedForJoint1) {
   EXPECT_LT((data.T_root_frame.back().translation() - T_axis.translation()).norm(), 1e-10);
 }
 
+TEST(AnalyticIkNearest, IsTheFirstSolutionOfTheFullSetOnEveryArm) {
+  // solve_nearest finds solve()'s first solution without listing the others: the same values,
+  // flags and status, with no seed (mid-limits), a seed near the configuration, a random seed,
+  // and for unreachable targets.
+  const int count = testing::test_count(300);
+  for (const Arm& arm : six_axis_arms()) {
+    const AnalyticDetection d = detect_analytic(arm.model, arm.tip);
+    ASSERT_TRUE(d.structure.has_value()) << arm.name;
+    const AnalyticIk ik(arm.model, *d.structure);
+    Data data(arm.model);
+    std::mt19937_64 rng(testing::test_seed());
+    IkResult all, nearest;
+    for (int n = 0; n < count; ++n) {
+      const Eigen::VectorXd q = testing::random_configuration(arm.model, rng);
+      forward_kinematics(arm.model, data, q);
+      Eigen::Isometry3d T = data.T_root_frame[static_cast<size_t>(arm.tip)];
+      if (n % 50 == 49) T.translation() *= 10.0;  // out of reach
+      Eigen::VectorXd near = q;
+      for (Eigen::Index i = 0; i < near.size(); ++i) near[i] += 0.1 * (n % 3 == 0 ? 1 : -1);
+      const Eigen::VectorXd far = testing::random_configuration(arm.model, rng);
+      const std::array<const Eigen::VectorXd*, 3> seeds = {nullptr, &near, &far};
+      for (const Eigen::VectorXd* seed : seeds) {
+        ik.solve(T, seed, all);
+        ik.solve_nearest(T, seed, nearest);
+        ASSERT_EQ(nearest.status, all.status) << arm.name << " " << n;
+        ASSERT_EQ(nearest.message, all.message) << arm.name << " " << n;
+        ASSERT_EQ(nearest.solutions.size(), std::min<std::size_t>(all.solutions.size(), 1));
+        if (all.solutions.empty()) continue;
+        const IkSolution &a = all.solutions.front(), &b = nearest.solutions.front();
+        ASSERT_EQ(a.q, b.q) << arm.name << " " << n;
+        EXPECT_EQ(a.valid, b.valid);
+        EXPECT_EQ(a.singular, b.singular);
+        EXPECT_EQ(a.limit_joint, b.limit_joint);
+        EXPECT_EQ(a.limit_excess, b.limit_excess);
+        EXPECT_EQ(a.position_error, b.position_error);
+      }
+    }
+  }
+}
+
+TEST(AnalyticIkNearest, BatchesAndPathsGetThePreferredSolution) {
+  // IkSolver's preferred-solution entry points (solve_preferred, the q/status batch) answer
+  // solutions.front() of solve(), on a URDF arm and a built-in one.
+  for (const char* name : {"ur5.urdf", "builtin puma560"}) {
+    const Model m = std::string(name).rfind("builtin", 0) == 0
+                        ? make_builtin_robot("puma560")
+                        : load_urdf_file(robot_file(name), {.base = "", .tip = "tool0"});
+    IkSolver solver(m, m.tool_frame());
+    ASSERT_EQ(solver.method(), IkMethod::analytic) << name;
+    Data data(m);
+    std::mt19937_64 rng(11);
+    std::vector<IkTarget> targets;
+    for (int n = 0; n < 64; ++n) {
+      forward_kinematics(m, data, testing::random_configuration(m, rng));
+      targets.push_back(IkTarget::pose(data.T_root_frame.back()));
+    }
+    std::vector<double> q(targets.size() * static_cast<std::size_t>(m.dof()));
+    std::vector<IkStatus> status(targets.size());
+    solver.solve(targets, q, status);
+    for (std::size_t n = 0; n < targets.size(); ++n) {
+      const IkResult full = solver.solve(targets[n]);
+      EXPECT_EQ(status[n], full.status) << name;
+      for (int j = 0; j < m.dof(); ++j) {
+        ASSERT_EQ(q[n * static_cast<std::size_t>(m.dof()) + static_cast<std::size_t>(j)],
+                  full.solutions.front().q[j])
+            << name << " target " << n;
+      }
+      const IkResult& one = solver.solve_preferred(targets[n]);
+      ASSERT_EQ(one.solutions.size(), 1u);
+      EXPECT_EQ(one.solutions.front().q, full.solutions.front().q);
+    }
+  }
+}
+
 TEST(AnalyticIkAllocations, AWarmSolveAllocatesNothing) {
   if (!testing::counts_allocations()) GTEST_SKIP() << "allocations are not counted in this build";
   for (const char* file : {"ur5.urdf", "kuka_kr210.urdf"}) {
@@ -458,6 +533,9 @@ TEST(AnalyticIkAllocations, AWarmSolveAllocatesNothing) {
     const long before = testing::thread_allocations();
     for (int i = 0; i < 100; ++i) ik.solve(T, nullptr, result);
     EXPECT_EQ(testing::thread_allocations() - before, 0) << file;
+    const long before_nearest = testing::thread_allocations();
+    for (int i = 0; i < 100; ++i) ik.solve_nearest(T, nullptr, result);
+    EXPECT_EQ(testing::thread_allocations() - before_nearest, 0) << file << " (nearest)";
   }
 }
 

@@ -194,7 +194,7 @@ const IkResult& IkSolver::solve_into(Worker& w, const IkTarget& target,
                                      const Eigen::VectorXd* seed) {
   // The closed forms into the worker's result, reusing its storage (no allocation once warm).
   if (analytic_ && (target.weights.array() == 1.0).all() && !target.position_only) {
-    analytic_->solve(target.T_root_tip, seed, w.result);
+    analytic_->solve_nearest(target.T_root_tip, seed, w.result);
   } else {
     w.result = solve_with(w, target, seed, false);
   }
@@ -206,6 +206,13 @@ IkResult IkSolver::solve(const IkTarget& target, const std::optional<Eigen::Vect
       seed ? std::span<const double>(seed->data(), seed->size()) : std::span<const double>();
   if (seed && seed->size() != model_.dof()) check_seeds(0, s, "IK seed");
   return solve_with(worker(0), target, seed ? &*seed : nullptr, false);
+}
+
+const IkResult& IkSolver::solve_preferred(const IkTarget& target, const Eigen::VectorXd* seed) {
+  if (seed != nullptr && seed->size() != model_.dof()) {
+    check_seeds(0, std::span<const double>(seed->data(), seed->size()), "IK seed");
+  }
+  return solve_into(worker(0), target, seed);
 }
 
 IkResult IkSolver::solve_all(const IkTarget& target, const std::optional<Eigen::VectorXd>& seed) {

@@ -167,7 +167,7 @@ class Planner {
              Stop& stop) {
     const IkTarget target =
         o_.position_only ? IkTarget::position(T.translation()) : IkTarget::pose(T);
-    const IkResult r = ik_.solve(target, seed);
+    const IkResult& r = ik_.solve(target, seed);
     if (r.ok()) {
       q = r.solutions.front().q;
       return true;

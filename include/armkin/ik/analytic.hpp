@@ -64,6 +64,11 @@ class AnalyticIk {
   void solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed,
              IkResult& result) const;
   IkResult solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed = nullptr) const;
+  /// The first solution of solve()'s order alone (the same values, found without listing the
+  /// other copies and branches): valid and nearest the seed when there is one. Statuses and
+  /// unreachable answers as solve(). For paths and batches that follow one branch.
+  void solve_nearest(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed,
+                     IkResult& result) const;
 
   AnalyticFamily family() const { return s_.family; }
   const AnalyticStructure& structure() const { return s_; }
@@ -73,6 +78,9 @@ class AnalyticIk {
   Eigen::Isometry3d tip_pose(const double* x) const;
 
  private:
+  void solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed,
+                  IkResult& result, bool all) const;
+
   AnalyticStructure s_;
   int dof_ = 0;
   Eigen::VectorXd default_q_;  ///< model q for the joints off the chain, and the default seed

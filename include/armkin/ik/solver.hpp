@@ -67,6 +67,12 @@ class IkSolver {
   /// The solver's answer for one target: every branch of a closed form, the first solution the
   /// numerical solver finds. Throws Error for a seed of the wrong size or method() none.
   IkResult solve(const IkTarget& target, const std::optional<Eigen::VectorXd>& seed = {});
+  /// solve()'s preferred solution as solutions.front(), into storage the solver reuses (valid
+  /// until its next call): a 6R closed form computes that one alone, with the same values,
+  /// without listing the other branches and copies (AnalyticIk::solve_nearest); the other
+  /// solvers answer as solve(). For paths and batches that follow one branch: once warm, a
+  /// closed-form call allocates nothing. Throws as solve().
+  const IkResult& solve_preferred(const IkTarget& target, const Eigen::VectorXd* seed = nullptr);
   /// Every solution: the closed form's, or the distinct ones the numerical solver collects within
   /// its budget (NumericIkOptions::all_solutions). Throws as solve().
   IkResult solve_all(const IkTarget& target, const std::optional<Eigen::VectorXd>& seed = {});

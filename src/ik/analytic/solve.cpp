@@ -10,7 +10,11 @@
 #include <utility>
 #include <vector>
 
+#include "../../detail/fast_round.hpp"
 #include "armkin/ik/analytic.hpp"
+#include "branch_residuals.hpp"
+#include "scalar_math.hpp"
+#include "solution_set.hpp"
 #include "subproblems.hpp"
 
 namespace armkin {
@@ -31,19 +35,24 @@ constexpr double kSingular = 1e-9;
 constexpr double kSingularFromRoot = 1e-7;
 /// Two base solutions closer than this (rad, every joint) are one.
 constexpr double kSame = 1e-9;
-/// Most copies of one joint kept (limits up to +-4 pi give 4).
-constexpr int kMaxCopies = 4;
 /// Most branches of one target (2 x 2 x 2, plus the singular ones).
-constexpr int kMaxBranches = 16;
+constexpr int kMaxBranches = detail::kMaxResidualBranches;
 
-/// Rotation of angle t about the unit axis k (Rodrigues).
-Mat3 rot(const Vec3& k, double t) {
-  const double s = std::sin(t), c = std::cos(t), v = 1.0 - c;
+/// Rotation about the unit axis k by the angle whose sine and cosine are s and c (Rodrigues).
+Mat3 rot(const Vec3& k, double s, double c) {
+  const double v = 1.0 - c;
   Mat3 R;
   R << c + k.x() * k.x() * v, k.x() * k.y() * v - k.z() * s, k.x() * k.z() * v + k.y() * s,
       k.y() * k.x() * v + k.z() * s, c + k.y() * k.y() * v, k.y() * k.z() * v - k.x() * s,
       k.z() * k.x() * v - k.y() * s, k.z() * k.y() * v + k.x() * s, c + k.z() * k.z() * v;
   return R;
+}
+
+/// Rotation of angle t about the unit axis k.
+Mat3 rot(const Vec3& k, double t) {
+  double s, c;
+  detail::sincos_fast(t, s, c);
+  return rot(k, s, c);
 }
 
 /// A unit vector perpendicular to the unit vector k.
@@ -52,9 +61,13 @@ Vec3 perpendicular(const Vec3& k) {
   return k.cross(a).normalized();
 }
 
+/// a in (-pi, pi]. The values come from atan2 and a few Newton steps, so one rounded multiple
+/// of 2 pi is exact enough (std::remainder, exact for any size, cost a quarter of a solve).
 double wrap(double a) {
-  a = std::remainder(a, kTwoPi);
-  return a <= -std::numbers::pi ? a + kTwoPi : a;
+  a -= kTwoPi * detail::round_even(a * (1.0 / kTwoPi));
+  if (a <= -std::numbers::pi) a += kTwoPi;
+  if (a > std::numbers::pi) a -= kTwoPi;
+  return a;
 }
 
 struct Branch {
@@ -303,6 +316,16 @@ IkResult AnalyticIk::solve(const Eigen::Isometry3d& T_root_tip, const Eigen::Vec
 
 void AnalyticIk::solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed,
                        IkResult& result) const {
+  solve_impl(T_root_tip, seed, result, true);
+}
+
+void AnalyticIk::solve_nearest(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed,
+                               IkResult& result) const {
+  solve_impl(T_root_tip, seed, result, false);
+}
+
+void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed,
+                            IkResult& result, bool all) const {
   result.iterations = 0;
   result.restarts = 0;
   result.distance_outside = 0.0;
@@ -326,28 +349,36 @@ void AnalyticIk::solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorX
     solve_three_parallel(s_, G, ref, br);
   }
 
-  // Polish, keep the true solutions, drop repeats.
-  Branch kept[kMaxBranches];
-  double kept_pos[kMaxBranches], kept_ori[kMaxBranches];
+  // Check every branch on the exact model; polish those the closed form left off (an ideal
+  // geometry within the detection tolerance, or rounding near a singularity); keep the true
+  // solutions, drop repeats.
+  double pos[kMaxBranches], ori[kMaxBranches], xs[kMaxBranches][6];
+  for (int b = 0; b < br.count; ++b) std::copy(br.b[b].x, br.b[b].x + 6, xs[b]);
+  detail::branch_residuals({s_.h, s_.p, s_.M}, xs, br.count, T_root_tip, pos, ori);
+  detail::PolishedBranch kept[kMaxBranches];
   int n_kept = 0;
   double best_miss = std::numeric_limits<double>::infinity();
   for (int b = 0; b < br.count; ++b) {
     double* x = br.b[b].x;
-    double pos = 0.0, ori = 0.0;
-    polish(s_, x, T_root_tip, pos, ori);
-    best_miss = std::min(best_miss, pos);
-    if (!(pos <= kAcceptResidual && ori <= kAcceptResidual)) continue;
+    if (!(pos[b] * pos[b] + ori[b] * ori[b] <= 1e-26)) polish(s_, x, T_root_tip, pos[b], ori[b]);
+    best_miss = std::min(best_miss, pos[b]);
+    if (!(pos[b] <= kAcceptResidual && ori[b] <= kAcceptResidual)) continue;
     for (double& v : std::span(x, 6)) v = wrap(v);
     bool repeat = false;
     for (int k = 0; k < n_kept && !repeat; ++k) {
       double d = 0.0;
-      for (int i = 0; i < 6; ++i) d = std::max(d, std::abs(wrap(kept[k].x[i] - x[i])));
+      for (int i = 0; i < 6; ++i) {  // both in (-pi, pi]: the gap around the circle
+        const double gap = std::abs(kept[k].x[i] - x[i]);
+        d = std::max(d, std::min(gap, kTwoPi - gap));
+      }
       repeat = d < kSame;
     }
     if (repeat) continue;
-    kept_pos[n_kept] = pos;
-    kept_ori[n_kept] = ori;
-    kept[n_kept++] = br.b[b];
+    detail::PolishedBranch& k = kept[n_kept++];
+    std::copy(x, x + 6, k.x);
+    k.position_error = pos[b];
+    k.orientation_error = ori[b];
+    k.singular = br.b[b].singular;
   }
 
   if (n_kept == 0) {
@@ -369,99 +400,15 @@ void AnalyticIk::solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorX
     return;
   }
 
-  // Every +-2 pi copy within the limits; a joint with none keeps its closest copy (invalid).
-  std::size_t n = 0;
-  auto next_solution = [&]() -> IkSolution& {
-    if (n == result.solutions.size()) result.solutions.emplace_back();
-    IkSolution& out = result.solutions[n++];
-    out.q.resize(dof_);
-    out.q = seed != nullptr ? *seed : default_q_;
-    return out;
-  };
-  for (int k = 0; k < n_kept; ++k) {
-    double copies[6][kMaxCopies];
-    int counts[6];
-    int worst_joint = -1;
-    double worst_excess = 0.0;
-    for (int i = 0; i < 6; ++i) {
-      const double v = kept[k].x[i], lo = s_.lower[i], hi = s_.upper[i];
-      int c = 0;
-      if (!std::isfinite(lo) || !std::isfinite(hi)) {
-        copies[i][c++] = v + kTwoPi * std::round((ref[i] - v) / kTwoPi);  // nearest the reference
-      } else {
-        for (double m = std::ceil((lo - v) / kTwoPi); v + kTwoPi * m <= hi && c < kMaxCopies; ++m) {
-          copies[i][c++] = v + kTwoPi * m;
-        }
-      }
-      if (c == 0) {  // none in limits: the copy nearest the interval
-        const double below = v + kTwoPi * std::floor((lo - v) / kTwoPi);
-        const double above = below + kTwoPi;
-        const double excess_below = lo - below, excess_above = above - hi;
-        copies[i][c++] = excess_below <= excess_above ? below : above;
-        const double excess = std::min(excess_below, excess_above);
-        if (excess > worst_excess) worst_excess = excess, worst_joint = i;
-      }
-      counts[i] = c;
-    }
-    int index[6] = {0, 0, 0, 0, 0, 0};
-    while (true) {
-      IkSolution& sol = next_solution();
-      for (int i = 0; i < 6; ++i) sol.q[s_.q_index[i]] = copies[i][index[i]];
-      sol.valid = worst_joint < 0;
-      sol.limit_joint = worst_joint < 0 ? -1 : s_.q_index[worst_joint];
-      sol.limit_excess = worst_excess;
-      sol.singular = kept[k].singular;
-      // A 2 pi copy reaches the same pose: the polished branch's residuals.
-      sol.position_error = kept_pos[k];
-      sol.orientation_error = kept_ori[k];
-      int j = 0;
-      while (j < 6 && ++index[j] == counts[j]) index[j++] = 0;
-      if (j == 6) break;
-    }
-  }
-  result.solutions.resize(n);
-
-  // Valid first, then nearest the reference, then lexicographic: a total, deterministic order.
-  // Keys computed once; the order applied by swaps (no copy of a solution's storage). The key
-  // scratch is per thread and grows to the largest solve seen (no allocation once warm).
-  struct Key {
-    bool invalid;
-    double distance;
-    int index;
-  };
-  thread_local std::vector<Key> keys;
-  keys.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const IkSolution& sol = result.solutions[i];
-    double d = 0.0;
-    for (int j = 0; j < 6; ++j) {
-      const double dj = sol.q[s_.q_index[j]] - ref[j];
-      d += dj * dj;
-    }
-    keys[i] = {!sol.valid, d, static_cast<int>(i)};
-  }
-  std::sort(keys.begin(), keys.end(), [&](const Key& a, const Key& b) {
-    if (a.invalid != b.invalid) return b.invalid;
-    if (a.distance != b.distance) return a.distance < b.distance;
-    const IkSolution& sa = result.solutions[static_cast<std::size_t>(a.index)];
-    const IkSolution& sb = result.solutions[static_cast<std::size_t>(b.index)];
-    for (int j = 0; j < 6; ++j) {
-      const double va = sa.q[s_.q_index[j]], vb = sb.q[s_.q_index[j]];
-      if (va != vb) return va < vb;
-    }
-    return a.index < b.index;
-  });
-  // Position i takes solution keys[i].index: follow each cycle of the permutation.
-  for (std::size_t i = 0; i < n; ++i) {
-    if (keys[i].index < 0) continue;
-    std::size_t j = i;
-    while (true) {
-      const std::size_t from = static_cast<std::size_t>(keys[j].index);
-      keys[j].index = -1;
-      if (from == i) break;
-      std::swap(result.solutions[j], result.solutions[from]);
-      j = from;
-    }
+  // Every +-2 pi copy within the limits (a joint with none keeps its closest copy, invalid),
+  // valid first, then nearest the reference; or the first of them only.
+  const detail::ChainJoints joints{s_.lower, s_.upper, s_.q_index};
+  const Eigen::VectorXd& base = seed != nullptr ? *seed : default_q_;
+  const std::span<const detail::PolishedBranch> branches(kept, static_cast<std::size_t>(n_kept));
+  if (all) {
+    detail::write_all_solutions(branches, joints, ref, base, result.solutions);
+  } else {
+    detail::write_nearest_solution(branches, joints, ref, base, result.solutions);
   }
   const IkSolution& best = result.solutions.front();
   auto limit_name = [&](int q_index) -> const std::string& {

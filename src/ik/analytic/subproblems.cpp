@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "scalar_math.hpp"
+
 namespace armkin::detail {
 
 Angles subproblem1(const Eigen::Vector3d& k, const Eigen::Vector3d& p, const Eigen::Vector3d& q,
@@ -14,9 +16,9 @@ Angles subproblem1(const Eigen::Vector3d& k, const Eigen::Vector3d& p, const Eig
   const Eigen::Vector3d q_perp = q - k.dot(q) * k;
   const double np = p_perp.norm(), nq = q_perp.norm();
   if (np <= 1e-14 * std::max(1.0, p.norm())) return out;  // p on the axis: theta is free
-  out.theta[0] = std::atan2(k.dot(p_perp.cross(q_perp)), p_perp.dot(q_perp));
+  out.theta[0] = atan2_fast(k.dot(p_perp.cross(q_perp)), p_perp.dot(q_perp));
   out.count = 1;
-  out.gap = std::hypot(np - nq, k.dot(p) - k.dot(q));
+  out.gap = hypot_fast(np - nq, k.dot(p) - k.dot(q));
   out.exact = out.gap <= tolerance * std::max(1.0, std::max(np, nq));
   return out;
 }
@@ -28,9 +30,9 @@ Angles subproblem4(const Eigen::Vector3d& h, const Eigen::Vector3d& k, const Eig
   const double A = -h.dot(k.cross(kxp));  // h^T (p - (k^T p) k)
   const double B = h.dot(kxp);
   const double C = h.dot(k) * k.dot(p);
-  const double r = std::hypot(A, B);
+  const double r = hypot_fast(A, B);
   Angles out;
-  const double phi = std::atan2(B, A);
+  const double phi = atan2_fast(B, A);
   const double rhs = d - C;
   if (r <= 1e-9) {  // h^T R p does not depend on theta (to 1e-9: Newton polishes the rest)
     out.count = 0;

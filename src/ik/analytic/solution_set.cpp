@@ -1,0 +1,177 @@
+#include "solution_set.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+#include "../../detail/fast_round.hpp"
+
+namespace armkin::detail {
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+/// Most copies of one joint kept (limits up to +-4 pi give 4).
+constexpr int kMaxCopies = 4;
+
+/// The copies v + 2 pi m of one joint value within its limits, ascending; when none is, the one
+/// nearest the interval and by how much it misses (excess > 0). A continuous joint: the copy
+/// nearest the reference.
+struct JointCopies {
+  double v[kMaxCopies] = {};
+  int count = 0;
+  double excess = 0.0;
+};
+
+JointCopies joint_copies(double v, double lo, double hi, double ref) {
+  JointCopies c;
+  if (!std::isfinite(lo) || !std::isfinite(hi)) {
+    c.v[c.count++] = v + kTwoPi * round_even((ref - v) / kTwoPi);
+    return c;
+  }
+  for (double m = ceil_fast((lo - v) / kTwoPi); v + kTwoPi * m <= hi && c.count < kMaxCopies; ++m) {
+    c.v[c.count++] = v + kTwoPi * m;
+  }
+  if (c.count == 0) {
+    const double below = v + kTwoPi * floor_fast((lo - v) / kTwoPi);
+    const double above = below + kTwoPi;
+    const double excess_below = lo - below, excess_above = above - hi;
+    c.v[c.count++] = excess_below <= excess_above ? below : above;
+    c.excess = std::min(excess_below, excess_above);
+  }
+  return c;
+}
+
+/// The copies of each joint of one branch, and the joint farthest outside its limits.
+struct BranchCopies {
+  JointCopies joint[6];
+  int worst = -1;  ///< chain index; -1: every joint has a copy within its limits
+  double worst_excess = 0.0;
+};
+
+BranchCopies branch_copies(const PolishedBranch& b, const ChainJoints& joints, const double* ref) {
+  BranchCopies c;
+  for (int i = 0; i < 6; ++i) {
+    c.joint[i] = joint_copies(b.x[i], joints.lower[i], joints.upper[i], ref[i]);
+    if (c.joint[i].excess > c.worst_excess) c.worst_excess = c.joint[i].excess, c.worst = i;
+  }
+  return c;
+}
+
+double distance2(const double* q, const double* ref) {
+  double d = 0.0;
+  for (int j = 0; j < 6; ++j) d += (q[j] - ref[j]) * (q[j] - ref[j]);
+  return d;
+}
+
+/// Sort key of the order: invalid after valid, then the squared distance (non-negative, so its
+/// bits order as integers); the invalid flag in the sign bit.
+std::uint64_t rank(bool valid, double distance2) {
+  return std::bit_cast<std::uint64_t>(distance2) | (valid ? 0u : std::uint64_t{1} << 63);
+}
+
+bool lexicographic_less(const double* a, const double* b) {
+  for (int j = 0; j < 6; ++j) {
+    if (a[j] != b[j]) return a[j] < b[j];
+  }
+  return false;
+}
+
+void fill(IkSolution& sol, const double* q, const PolishedBranch& b, const BranchCopies& c,
+          const ChainJoints& joints, const Eigen::VectorXd& base) {
+  sol.q = base;
+  for (int i = 0; i < 6; ++i) sol.q[joints.q_index[i]] = q[i];
+  sol.valid = c.worst < 0;
+  sol.limit_joint = c.worst < 0 ? -1 : joints.q_index[c.worst];
+  sol.limit_excess = c.worst_excess;
+  sol.singular = b.singular;
+  // A 2 pi copy reaches the same pose: the polished branch's residuals.
+  sol.position_error = b.position_error;
+  sol.orientation_error = b.orientation_error;
+}
+
+}  // namespace
+
+void write_all_solutions(std::span<const PolishedBranch> branches, const ChainJoints& joints,
+                         const double* ref, const Eigen::VectorXd& base,
+                         std::vector<IkSolution>& out) {
+  struct Entry {
+    double q[6];
+    int branch;
+  };
+  struct Key {
+    std::uint64_t rank;
+    std::uint32_t index;
+  };
+  // Per-thread scratch, grown to the largest solve seen (no allocation once warm).
+  thread_local std::vector<Entry> entries;
+  thread_local std::vector<Key> keys;
+  thread_local std::vector<BranchCopies> copies;
+  entries.clear();
+  keys.clear();
+  copies.resize(branches.size());
+  for (std::size_t b = 0; b < branches.size(); ++b) {
+    const BranchCopies& c = copies[b] = branch_copies(branches[b], joints, ref);
+    int index[6] = {0, 0, 0, 0, 0, 0};
+    while (true) {  // every combination, joint 0 fastest
+      Entry e;
+      e.branch = static_cast<int>(b);
+      for (int i = 0; i < 6; ++i) e.q[i] = c.joint[i].v[index[i]];
+      keys.push_back(
+          {rank(c.worst < 0, distance2(e.q, ref)), static_cast<std::uint32_t>(entries.size())});
+      entries.push_back(e);
+      int j = 0;
+      while (j < 6 && ++index[j] == c.joint[j].count) index[j++] = 0;
+      if (j == 6) break;
+    }
+  }
+  std::sort(keys.begin(), keys.end(), [&](const Key& a, const Key& b) {
+    if (a.rank != b.rank) return a.rank < b.rank;
+    const double* qa = entries[a.index].q;
+    const double* qb = entries[b.index].q;
+    if (lexicographic_less(qa, qb)) return true;
+    if (lexicographic_less(qb, qa)) return false;
+    return a.index < b.index;
+  });
+  out.resize(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const Entry& e = entries[keys[i].index];
+    const auto b = static_cast<std::size_t>(e.branch);
+    fill(out[i], e.q, branches[b], copies[b], joints, base);
+  }
+}
+
+void write_nearest_solution(std::span<const PolishedBranch> branches, const ChainJoints& joints,
+                            const double* ref, const Eigen::VectorXd& base,
+                            std::vector<IkSolution>& out) {
+  // The distance is a sum over joints: each joint's nearest copy makes the branch's nearest
+  // combination (ties to the smaller value, as the lexicographic order has it).
+  double best_q[6] = {};
+  std::uint64_t best_rank = ~std::uint64_t{0};
+  std::size_t best = 0;
+  for (std::size_t b = 0; b < branches.size(); ++b) {
+    const BranchCopies c = branch_copies(branches[b], joints, ref);
+    double q[6];
+    for (int i = 0; i < 6; ++i) {
+      const JointCopies& jc = c.joint[i];
+      q[i] = jc.v[0];
+      for (int k = 1; k < jc.count; ++k) {
+        if (std::abs(jc.v[k] - ref[i]) < std::abs(q[i] - ref[i])) q[i] = jc.v[k];
+      }
+    }
+    const std::uint64_t r = rank(c.worst < 0, distance2(q, ref));
+    if (b == 0 || r < best_rank || (r == best_rank && lexicographic_less(q, best_q))) {
+      best_rank = r;
+      best = b;
+      std::copy(q, q + 6, best_q);
+    }
+  }
+  out.resize(branches.empty() ? 0 : 1);
+  if (!branches.empty()) {
+    fill(out[0], best_q, branches[best], branch_copies(branches[best], joints, ref), joints, base);
+  }
+}
+
+}  // namespace armkin::detail
