@@ -43,3 +43,21 @@ if(TARGET armkin_kdl_oracle)
                                                  benchmark::benchmark benchmark::benchmark_main)
   target_compile_options(compare_analytic PRIVATE ${ARMKIN_WARNINGS})
 endif()
+
+# compare_ruckig: the jerk-limited plan against Ruckig's, one run. Ruckig is an optional peer,
+# built from a source tree the user fetched (-DARMKIN_RUCKIG_DIR=<checkout>), never vendored.
+set(ARMKIN_RUCKIG_DIR "" CACHE PATH "Ruckig source tree for bench/compare_ruckig (optional)")
+if(ARMKIN_RUCKIG_DIR)
+  file(GLOB ARMKIN_RUCKIG_SOURCES ${ARMKIN_RUCKIG_DIR}/src/ruckig/*.cpp)
+  list(FILTER ARMKIN_RUCKIG_SOURCES EXCLUDE REGEX "cloud_client")
+  if(NOT ARMKIN_RUCKIG_SOURCES)
+    message(FATAL_ERROR "ARMKIN_RUCKIG_DIR=${ARMKIN_RUCKIG_DIR} has no src/ruckig/*.cpp")
+  endif()
+  add_library(armkin_ruckig_peer STATIC ${ARMKIN_RUCKIG_SOURCES})
+  target_include_directories(armkin_ruckig_peer SYSTEM PUBLIC ${ARMKIN_RUCKIG_DIR}/include)
+  target_compile_features(armkin_ruckig_peer PUBLIC cxx_std_20)
+  add_executable(compare_ruckig compare_ruckig.cpp)
+  target_link_libraries(compare_ruckig PRIVATE armkin::armkin armkin_ruckig_peer
+                                               benchmark::benchmark benchmark::benchmark_main)
+  target_compile_options(compare_ruckig PRIVATE ${ARMKIN_WARNINGS})
+endif()

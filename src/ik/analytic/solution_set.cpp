@@ -20,18 +20,22 @@ constexpr int kMaxCopies = 4;
 /// nearest the interval and by how much it misses (excess > 0). A continuous joint: the copy
 /// nearest the reference.
 struct JointCopies {
-  double v[kMaxCopies] = {};
-  int count = 0;
-  double excess = 0.0;
+  double v[kMaxCopies];
+  int count;
+  double excess;
 };
 
-JointCopies joint_copies(double v, double lo, double hi, double ref) {
-  JointCopies c;
+/// Filled in place: built on the stack and copied out, its 8-byte stores stall the 16-byte
+/// loads of the copy (store forwarding fails; it was a seventh of a Cartesian path's time).
+void joint_copies(double v, double lo, double hi, double ref, JointCopies& c) {
+  c.count = 0;
+  c.excess = 0.0;
   if (!std::isfinite(lo) || !std::isfinite(hi)) {
     c.v[c.count++] = v + kTwoPi * round_even((ref - v) / kTwoPi);
-    return c;
+    return;
   }
-  for (double m = ceil_fast((lo - v) / kTwoPi); v + kTwoPi * m <= hi && c.count < kMaxCopies; ++m) {
+  for (double m = ceil_fast((lo - v) / kTwoPi); v + kTwoPi * m <= hi && c.count < kMaxCopies;
+       ++m) {
     c.v[c.count++] = v + kTwoPi * m;
   }
   if (c.count == 0) {
@@ -41,7 +45,6 @@ JointCopies joint_copies(double v, double lo, double hi, double ref) {
     c.v[c.count++] = excess_below <= excess_above ? below : above;
     c.excess = std::min(excess_below, excess_above);
   }
-  return c;
 }
 
 /// The copies of each joint of one branch, and the joint farthest outside its limits.
@@ -51,13 +54,14 @@ struct BranchCopies {
   double worst_excess = 0.0;
 };
 
-BranchCopies branch_copies(const PolishedBranch& b, const ChainJoints& joints, const double* ref) {
-  BranchCopies c;
+void branch_copies(const PolishedBranch& b, const ChainJoints& joints, const double* ref,
+                   BranchCopies& c) {
+  c.worst = -1;
+  c.worst_excess = 0.0;
   for (int i = 0; i < 6; ++i) {
-    c.joint[i] = joint_copies(b.x[i], joints.lower[i], joints.upper[i], ref[i]);
+    joint_copies(b.x[i], joints.lower[i], joints.upper[i], ref[i], c.joint[i]);
     if (c.joint[i].excess > c.worst_excess) c.worst_excess = c.joint[i].excess, c.worst = i;
   }
-  return c;
 }
 
 double distance2(const double* q, const double* ref) {
@@ -113,7 +117,8 @@ void write_all_solutions(std::span<const PolishedBranch> branches, const ChainJo
   keys.clear();
   copies.resize(branches.size());
   for (std::size_t b = 0; b < branches.size(); ++b) {
-    const BranchCopies& c = copies[b] = branch_copies(branches[b], joints, ref);
+    BranchCopies& c = copies[b];
+    branch_copies(branches[b], joints, ref, c);
     int index[6] = {0, 0, 0, 0, 0, 0};
     while (true) {  // every combination, joint 0 fastest
       Entry e;
@@ -152,7 +157,8 @@ void write_nearest_solution(std::span<const PolishedBranch> branches, const Chai
   std::uint64_t best_rank = ~std::uint64_t{0};
   std::size_t best = 0;
   for (std::size_t b = 0; b < branches.size(); ++b) {
-    const BranchCopies c = branch_copies(branches[b], joints, ref);
+    BranchCopies c;
+    branch_copies(branches[b], joints, ref, c);
     double q[6];
     for (int i = 0; i < 6; ++i) {
       const JointCopies& jc = c.joint[i];
@@ -170,7 +176,9 @@ void write_nearest_solution(std::span<const PolishedBranch> branches, const Chai
   }
   out.resize(branches.empty() ? 0 : 1);
   if (!branches.empty()) {
-    fill(out[0], best_q, branches[best], branch_copies(branches[best], joints, ref), joints, base);
+    BranchCopies c;
+    branch_copies(branches[best], joints, ref, c);
+    fill(out[0], best_q, branches[best], c, joints, base);
   }
 }
 
