@@ -42,6 +42,25 @@ if(TARGET armkin_kdl_oracle)
   target_link_libraries(compare_analytic PRIVATE armkin::armkin armkin_kdl_oracle
                                                  benchmark::benchmark benchmark::benchmark_main)
   target_compile_options(compare_analytic PRIVATE ${ARMKIN_WARNINGS})
+  # EAIK's C++ solver in the same run, an optional peer built from a source tree the user fetched
+  # with its ik-geo submodule (git clone --recursive; -DARMKIN_EAIK_DIR=<checkout>), not vendored.
+  set(ARMKIN_EAIK_DIR "" CACHE PATH "EAIK source tree for bench/compare_analytic (optional)")
+  if(ARMKIN_EAIK_DIR)
+    file(GLOB ARMKIN_EAIK_SOURCES ${ARMKIN_EAIK_DIR}/CPP/src/*.cpp ${ARMKIN_EAIK_DIR}/CPP/src/IK/*.cpp
+         ${ARMKIN_EAIK_DIR}/CPP/src/IK/utils/*.cpp ${ARMKIN_EAIK_DIR}/CPP/src/utils/*.cpp
+         ${ARMKIN_EAIK_DIR}/CPP/external/ik-geo/cpp/subproblems/*.cpp)
+    if(NOT ARMKIN_EAIK_SOURCES)
+      message(FATAL_ERROR "ARMKIN_EAIK_DIR=${ARMKIN_EAIK_DIR} has no CPP/src/*.cpp")
+    endif()
+    add_library(armkin_eaik_peer STATIC ${ARMKIN_EAIK_SOURCES})
+    set(eaik ${ARMKIN_EAIK_DIR}/CPP)
+    target_include_directories(armkin_eaik_peer SYSTEM PUBLIC ${eaik}/src ${eaik}/src/utils
+                               ${eaik}/src/IK ${eaik}/src/IK/utils ${eaik}/external/ik-geo/cpp/subproblems)
+    target_link_libraries(armkin_eaik_peer PUBLIC Eigen3::Eigen)
+    target_compile_options(armkin_eaik_peer PRIVATE -w)
+    target_link_libraries(compare_analytic PRIVATE armkin_eaik_peer)
+    target_compile_definitions(compare_analytic PRIVATE ARMKIN_HAVE_EAIK=1)
+  endif()
 endif()
 
 # compare_ruckig: the jerk-limited plan against Ruckig's, one run. Ruckig is an optional peer,

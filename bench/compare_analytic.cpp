@@ -7,6 +7,7 @@
 
 #include <kdl/chainiksolverpos_lma.hpp>
 #include <kdl_parser/kdl_parser.hpp>
+#include <limits>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -18,6 +19,10 @@
 #include "armkin/ik/numeric.hpp"
 #include "armkin/io/urdf.hpp"
 #include "armkin/kinematics.hpp"
+
+#ifdef ARMKIN_HAVE_EAIK
+#include <EAIK.h>
+#endif
 
 namespace {
 
@@ -113,6 +118,49 @@ void register_arm(const Arm& arm) {
           benchmark::DoNotOptimize(result.solutions.data());
         }
       });
+#ifdef ARMKIN_HAVE_EAIK
+  // EAIK's C++ solver on the same chain: H (axes) and P (offsets from joint to joint) of the
+  // detected structure at q = 0, in the root frame; R6T the tip's rotation at q = 0.
+  benchmark::RegisterBenchmark(("eaik/" + arm.name).c_str(), [s, tip](benchmark::State& st) {
+    const armkin::AnalyticDetection d = armkin::detect_analytic(s->model, tip);
+    if (!d.structure) {
+      st.SkipWithError(d.reason.c_str());
+      return;
+    }
+    const armkin::AnalyticStructure& a = *d.structure;
+    Eigen::MatrixXd H(3, 6), P(3, 7);
+    for (int i = 0; i < 6; ++i) {
+      H.col(i) = a.h[i];
+      P.col(i) = i == 0 ? a.p[0] : Eigen::Vector3d(a.p[i] - a.p[i - 1]);
+    }
+    P.col(6) = a.M.translation() - a.p[5];
+    const EAIK::Robot robot(H, P, a.M.linear());
+    // Check the conversion: some EAIK solution of the first target reaches it (FK of armkin).
+    armkin::Data data(s->model);
+    double best = std::numeric_limits<double>::infinity();
+    for (const std::vector<double>& q : robot.calculate_IK(s->targets[0].matrix()).Q) {
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(s->model.dof());
+      for (int i = 0; i < 6; ++i) x[a.q_index[i]] = q[static_cast<std::size_t>(i)];
+      armkin::forward_kinematics(s->model, data, x);
+      best = std::min(best, (data.T_root_frame[static_cast<std::size_t>(tip)].translation() -
+                             s->targets[0].translation())
+                                .norm());
+    }
+    if (!(best < 1e-6)) {
+      st.SkipWithError("EAIK's solutions miss the target: the H-P conversion is wrong");
+      return;
+    }
+    std::size_t i = 0, solutions = 0;
+    for (auto _ : st) {
+      const IKS::IK_Solution r = robot.calculate_IK(s->targets[i++ % kTargets].matrix());
+      solutions += r.Q.size();
+      benchmark::DoNotOptimize(r.Q.data());
+    }
+    st.counters["solutions"] =
+        static_cast<double>(solutions) / static_cast<double>(st.iterations());
+    st.SetLabel(robot.get_kinematic_family());
+  });
+#endif
   benchmark::RegisterBenchmark(("kdl_lma/" + arm.name).c_str(), [s](benchmark::State& st) {
     KDL::ChainIkSolverPos_LMA ik(s->chain);
     KDL::JntArray q0(s->chain.getNrOfJoints()), q(s->chain.getNrOfJoints());

@@ -16,9 +16,29 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 /// Most copies of one joint kept (limits up to +-4 pi give 4).
 constexpr int kMaxCopies = 4;
 
-/// The copies v + 2 pi m of one joint value within its limits, ascending; when none is, the one
-/// nearest the interval and by how much it misses (excess > 0). A continuous joint: the copy
-/// nearest the reference.
+/// Calls copy(c) for each copy c = v + 2 pi m of one joint value within its limits, ascending;
+/// when none is, for the one nearest the interval, and returns by how much it misses (> 0; else
+/// 0). A continuous joint: the copy nearest the reference only.
+template <class Copy>
+double for_each_copy(double v, double lo, double hi, double ref, Copy&& copy) {
+  if (!std::isfinite(lo) || !std::isfinite(hi)) {
+    copy(v + kTwoPi * round_even((ref - v) / kTwoPi));
+    return 0.0;
+  }
+  int count = 0;
+  for (double m = ceil_fast((lo - v) / kTwoPi); v + kTwoPi * m <= hi && count < kMaxCopies;
+       ++m, ++count) {
+    copy(v + kTwoPi * m);
+  }
+  if (count > 0) return 0.0;
+  const double below = v + kTwoPi * floor_fast((lo - v) / kTwoPi);
+  const double above = below + kTwoPi;
+  const double excess_below = lo - below, excess_above = above - hi;
+  copy(excess_below <= excess_above ? below : above);
+  return std::min(excess_below, excess_above);
+}
+
+/// The copies of one joint value (for_each_copy's, in its order) and their excess.
 struct JointCopies {
   double v[kMaxCopies];
   int count;
@@ -29,22 +49,7 @@ struct JointCopies {
 /// loads of the copy (store forwarding fails; it was a seventh of a Cartesian path's time).
 void joint_copies(double v, double lo, double hi, double ref, JointCopies& c) {
   c.count = 0;
-  c.excess = 0.0;
-  if (!std::isfinite(lo) || !std::isfinite(hi)) {
-    c.v[c.count++] = v + kTwoPi * round_even((ref - v) / kTwoPi);
-    return;
-  }
-  for (double m = ceil_fast((lo - v) / kTwoPi); v + kTwoPi * m <= hi && c.count < kMaxCopies;
-       ++m) {
-    c.v[c.count++] = v + kTwoPi * m;
-  }
-  if (c.count == 0) {
-    const double below = v + kTwoPi * floor_fast((lo - v) / kTwoPi);
-    const double above = below + kTwoPi;
-    const double excess_below = lo - below, excess_above = above - hi;
-    c.v[c.count++] = excess_below <= excess_above ? below : above;
-    c.excess = std::min(excess_below, excess_above);
-  }
+  c.excess = for_each_copy(v, lo, hi, ref, [&](double copy) { c.v[c.count++] = copy; });
 }
 
 /// The copies of each joint of one branch, and the joint farthest outside its limits.
@@ -157,17 +162,20 @@ void write_nearest_solution(std::span<const PolishedBranch> branches, const Chai
   std::uint64_t best_rank = ~std::uint64_t{0};
   std::size_t best = 0;
   for (std::size_t b = 0; b < branches.size(); ++b) {
-    BranchCopies c;
-    branch_copies(branches[b], joints, ref, c);
     double q[6];
+    bool valid = true;
     for (int i = 0; i < 6; ++i) {
-      const JointCopies& jc = c.joint[i];
-      q[i] = jc.v[0];
-      for (int k = 1; k < jc.count; ++k) {
-        if (std::abs(jc.v[k] - ref[i]) < std::abs(q[i] - ref[i])) q[i] = jc.v[k];
-      }
+      bool first = true;
+      const double excess = for_each_copy(
+          branches[b].x[i], joints.lower[i], joints.upper[i], ref[i], [&](double copy) {
+            if (first || std::abs(copy - ref[i]) < std::abs(q[i] - ref[i])) {
+              q[i] = copy;
+            }
+            first = false;
+          });
+      valid = valid && excess == 0.0;
     }
-    const std::uint64_t r = rank(c.worst < 0, distance2(q, ref));
+    const std::uint64_t r = rank(valid, distance2(q, ref));
     if (b == 0 || r < best_rank || (r == best_rank && lexicographic_less(q, best_q))) {
       best_rank = r;
       best = b;
