@@ -516,6 +516,51 @@ TEST(AnalyticIkNearest, BatchesAndPathsGetThePreferredSolution) {
   }
 }
 
+TEST(AnalyticIkTracking, FollowsTheSeedsBranchAndFallsBackWhenFar) {
+  // A seed near a solution: the tracked branch is the nearest solution (same distance to the
+  // seed) and reaches the target; a seed far from every solution: solve_nearest's answer.
+  const int count = testing::test_count(300);
+  for (const Arm& arm : six_axis_arms()) {
+    const AnalyticDetection d = detect_analytic(arm.model, arm.tip);
+    ASSERT_TRUE(d.structure.has_value()) << arm.name;
+    const AnalyticIk ik(arm.model, *d.structure);
+    Data data(arm.model);
+    std::mt19937_64 rng(testing::test_seed() + 3);
+    std::normal_distribution<double> step(0.0, 0.02);
+    IkResult tracked, nearest;
+    for (int n = 0; n < count; ++n) {
+      const Eigen::VectorXd q = testing::random_configuration(arm.model, rng);
+      forward_kinematics(arm.model, data, q);
+      const Eigen::Isometry3d T = data.T_root_frame[static_cast<size_t>(arm.tip)];
+      Eigen::VectorXd seed = q;
+      for (Eigen::Index i = 0; i < seed.size(); ++i) seed[i] += step(rng);
+      ik.solve_tracking(T, seed, tracked);
+      ik.solve_nearest(T, &seed, nearest);
+      ASSERT_EQ(tracked.status, nearest.status) << arm.name << " " << n;
+      ASSERT_EQ(tracked.solutions.size(), 1u) << arm.name << " " << n;
+      const Eigen::VectorXd& a = tracked.solutions.front().q;
+      const Eigen::VectorXd& b = nearest.solutions.front().q;
+      EXPECT_NEAR((a - seed).squaredNorm(), (b - seed).squaredNorm(), 1e-9) << arm.name << n;
+      EXPECT_LE((a - seed).cwiseAbs().maxCoeff(), AnalyticIk::kTrackGap) << arm.name << " " << n;
+      forward_kinematics(arm.model, data, a);
+      const Eigen::Isometry3d& Ta = data.T_root_frame[static_cast<size_t>(arm.tip)];
+      ASSERT_LT((Ta.translation() - T.translation()).norm(), 1e-10) << arm.name << " " << n;
+      ASSERT_LT(rotation_distance(Ta.linear(), T.linear()), 1e-10) << arm.name << " " << n;
+      // Far: 2 rad off on joint 2 (no solution lies within 0.5 rad of it on every joint).
+      Eigen::VectorXd far = q;
+      far[d.structure->q_index[1]] += 2.0;
+      ik.solve_tracking(T, far, tracked);
+      ik.solve_nearest(T, &far, nearest);
+      ASSERT_EQ(tracked.status, nearest.status);
+      if (!nearest.solutions.empty()) {
+        const bool near_enough =
+            (nearest.solutions.front().q - far).cwiseAbs().maxCoeff() <= AnalyticIk::kTrackGap;
+        if (!near_enough) EXPECT_EQ(tracked.solutions.front().q, nearest.solutions.front().q);
+      }
+    }
+  }
+}
+
 TEST(AnalyticIkAllocations, AWarmSolveAllocatesNothing) {
   if (!testing::counts_allocations()) GTEST_SKIP() << "allocations are not counted in this build";
   for (const char* file : {"ur5.urdf", "kuka_kr210.urdf"}) {
@@ -536,6 +581,11 @@ TEST(AnalyticIkAllocations, AWarmSolveAllocatesNothing) {
     const long before_nearest = testing::thread_allocations();
     for (int i = 0; i < 100; ++i) ik.solve_nearest(T, nullptr, result);
     EXPECT_EQ(testing::thread_allocations() - before_nearest, 0) << file << " (nearest)";
+    const Eigen::VectorXd seed = result.solutions.front().q;
+    ik.solve_tracking(T, seed, result);
+    const long before_tracking = testing::thread_allocations();
+    for (int i = 0; i < 100; ++i) ik.solve_tracking(T, seed, result);
+    EXPECT_EQ(testing::thread_allocations() - before_tracking, 0) << file << " (tracking)";
   }
 }
 

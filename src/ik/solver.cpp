@@ -215,6 +215,18 @@ const IkResult& IkSolver::solve_preferred(const IkTarget& target, const Eigen::V
   return solve_into(worker(0), target, seed);
 }
 
+const IkResult& IkSolver::solve_tracking(const IkTarget& target, const Eigen::VectorXd& seed) {
+  if (!analytic_ || target.position_only || !(target.weights.array() == 1.0).all()) {
+    return solve_preferred(target, &seed);
+  }
+  if (seed.size() != model_.dof()) {
+    check_seeds(0, std::span<const double>(seed.data(), seed.size()), "IK seed");
+  }
+  Worker& w = worker(0);
+  analytic_->solve_tracking(target.T_root_tip, seed, w.result);
+  return w.result;
+}
+
 IkResult IkSolver::solve_all(const IkTarget& target, const std::optional<Eigen::VectorXd>& seed) {
   const std::span<const double> s =
       seed ? std::span<const double>(seed->data(), seed->size()) : std::span<const double>();

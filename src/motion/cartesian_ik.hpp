@@ -23,10 +23,10 @@ class CartesianIk {
           return o;
         }()) {}
 
-  /// The solution of `target` nearest the seed's branch (rad, m) first: a closed form gives
-  /// the one nearest the seed, the numerical solver starts from it. Valid until the next call.
+  /// The solution of `target` on the seed's branch (rad, m) first: a closed form follows the
+  /// seed's branch, the numerical solver starts from it. Valid until the next call.
   const IkResult& solve(const IkTarget& target, const Eigen::VectorXd& seed) {
-    return ik_.solve_preferred(target, &seed);
+    return ik_.solve_tracking(target, seed);
   }
 
  private:

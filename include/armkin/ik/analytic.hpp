@@ -69,6 +69,14 @@ class AnalyticIk {
   /// unreachable answers as solve(). For paths and batches that follow one branch.
   void solve_nearest(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed,
                      IkResult& result) const;
+  /// The solution on the seed's branch, for paths: the closed form follows, at each of its steps,
+  /// the root nearest the seed's joint value (one branch instead of up to 8). When that branch
+  /// misses the target, or lies more than kTrackGap from the seed on some joint (a seed far from
+  /// every solution, or branches that meet near a singularity), the answer is solve_nearest's.
+  void solve_tracking(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd& seed,
+                      IkResult& result) const;
+  /// Largest joint distance (rad) from the seed that solve_tracking accepts from its branch.
+  static constexpr double kTrackGap = 0.5;
 
   AnalyticFamily family() const { return s_.family; }
   const AnalyticStructure& structure() const { return s_; }
@@ -78,8 +86,9 @@ class AnalyticIk {
   Eigen::Isometry3d tip_pose(const double* x) const;
 
  private:
+  enum class Answer { all, nearest, tracking };
   void solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed,
-                  IkResult& result, bool all) const;
+                  IkResult& result, Answer answer) const;
 
   AnalyticStructure s_;
   int dof_ = 0;

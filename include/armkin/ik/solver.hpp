@@ -73,6 +73,10 @@ class IkSolver {
   /// solvers answer as solve(). For paths and batches that follow one branch: once warm, a
   /// closed-form call allocates nothing. Throws as solve().
   const IkResult& solve_preferred(const IkTarget& target, const Eigen::VectorXd* seed = nullptr);
+  /// For paths: the solution on the seed's branch as solutions.front(), in reused storage like
+  /// solve_preferred. A 6R closed form follows the seed root by root (AnalyticIk::solve_tracking:
+  /// one branch, not all of them); the other solvers answer as solve_preferred.
+  const IkResult& solve_tracking(const IkTarget& target, const Eigen::VectorXd& seed);
   /// Every solution: the closed form's, or the distinct ones the numerical solver collects within
   /// its budget (NumericIkOptions::all_solutions). Throws as solve().
   IkResult solve_all(const IkTarget& target, const std::optional<Eigen::VectorXd>& seed = {});

@@ -82,6 +82,7 @@ struct Branches {
   double position_gap = std::numeric_limits<double>::infinity();
   double orientation_gap = std::numeric_limits<double>::infinity();
   bool shoulder_free = false;  ///< the target on axis 1: joint 1 took the seed's value
+  bool track = false;          ///< follow only the roots nearest the reference (solve_tracking)
   void add(const double* x, bool singular) {
     if (count == kMaxBranches) return;
     std::copy(x, x + 6, b[count].x);
@@ -89,6 +90,30 @@ struct Branches {
     ++count;
   }
 };
+
+/// |a - b| around the circle, for a, b within a few turns.
+double circle_gap(double a, double b) {
+  return std::abs(wrap(a - b));
+}
+
+/// Tracking follows one root of a subproblem only when the other lies farther from the seed by
+/// more than this (rad); else both (near a singularity the two meet, and the seed's noise could
+/// pick the wrong one): the nearest of the branches followed is the answer.
+constexpr double kTrackMargin = 0.2;
+
+/// The roots [begin, end) of a subproblem to follow: all, or when tracking the one whose joint
+/// value sign * theta lies clearly nearest the reference value.
+struct Roots {
+  int begin, end;
+};
+Roots pick(double gap0, double gap1, int count, bool track) {
+  if (!track || count < 2 || std::abs(gap0 - gap1) <= kTrackMargin) return {0, count};
+  return gap1 < gap0 ? Roots{1, 2} : Roots{0, 1};
+}
+Roots follow(const Angles& a, double sign, double ref, bool track) {
+  return pick(circle_gap(sign * a.theta[0], ref), circle_gap(sign * a.theta[1], ref), a.count,
+              track);
+}
 
 /// Joint 1's angles (as -theta of subproblem 4); when the target lies on axis 1 every angle
 /// solves it: joint 1 takes the seed's value (gap -1 marks it).
@@ -102,8 +127,9 @@ Angles first_joint(Angles a, const double* seed) {
 }
 
 /// Wrist: q4, q5, q6 with R(h4, q4) R(h5, q5) R(h6, q6) = Rw; x[0..2] set already.
-void solve_wrist(const AnalyticStructure& s, const Mat3& Rw, double seed4, double* x,
+void solve_wrist(const AnalyticStructure& s, const Mat3& Rw, const double* seed, double* x,
                  Branches& out) {
+  const double seed4 = seed[3];
   const Vec3& h4 = s.h[3];
   const Vec3& h5 = s.h[4];
   const Vec3& h6 = s.h[5];
@@ -132,7 +158,11 @@ void solve_wrist(const AnalyticStructure& s, const Mat3& Rw, double seed4, doubl
     out.orientation_gap = std::min(out.orientation_gap, a.gap);
     return;
   }
-  for (int i = 0; i < a.count; ++i) {
+  auto gap = [&](int i) {
+    return std::max(circle_gap(-a.first.theta[i], seed[3]), circle_gap(a.second.theta[i], seed[4]));
+  };
+  const Roots pair = out.track && a.count == 2 ? pick(gap(0), gap(1), 2, true) : Roots{0, a.count};
+  for (int i = pair.begin; i < pair.end; ++i) {
     x[3] = -a.first.theta[i];
     x[4] = a.second.theta[i];
     finish(false);
@@ -150,7 +180,8 @@ void solve_spherical(const AnalyticStructure& s, const Eigen::Isometry3d& G, con
   }
   out.shoulder_free = a1.gap < 0.0;
   double x[6];
-  for (int i1 = 0; i1 < a1.count; ++i1) {
+  const Roots r1 = follow(a1, -1.0, seed[0], out.track);
+  for (int i1 = r1.begin; i1 < r1.end; ++i1) {
     x[0] = -a1.theta[i1];
     const Mat3 R1 = rot(s.h[0], x[0]);
     const Vec3 v = s.p[0] + R1.transpose() * (Wt - s.p[0]);
@@ -160,14 +191,15 @@ void solve_spherical(const AnalyticStructure& s, const Eigen::Isometry3d& G, con
       out.position_gap = std::min(out.position_gap, a3.gap);
       continue;
     }
-    for (int i3 = 0; i3 < a3.count; ++i3) {
+    const Roots r3 = follow(a3, 1.0, seed[2], out.track);
+    for (int i3 = r3.begin; i3 < r3.end; ++i3) {
       x[2] = a3.theta[i3];
       const Mat3 R3 = rot(s.h[2], x[2]);
       const Vec3 r3W = s.p[2] + R3 * (s.centre - s.p[2]);
       const Angles a2 = detail::subproblem1(s.h[1], r3W - s.p[1], v - s.p[1]);
       x[1] = a2.count ? a2.theta[0] : seed[1];
       const Mat3 R123 = R1 * rot(s.h[1], x[1]) * R3;
-      solve_wrist(s, R123.transpose() * G.linear(), seed[3], x, out);
+      solve_wrist(s, R123.transpose() * G.linear(), seed, x, out);
     }
   }
 }
@@ -187,7 +219,8 @@ void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G
   const double s4 = s.h[3].dot(h2) > 0.0 ? 1.0 : -1.0;
   const Vec3 u2 = perpendicular(h2);
   double x[6];
-  for (int i1 = 0; i1 < a1.count; ++i1) {
+  const Roots r1 = follow(a1, -1.0, seed[0], out.track);
+  for (int i1 = r1.begin; i1 < r1.end; ++i1) {
     x[0] = -a1.theta[i1];
     const Mat3 R1 = rot(s.h[0], x[0]);
     const Vec3 g2 = GR.transpose() * (R1 * h2);
@@ -196,7 +229,8 @@ void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G
       out.orientation_gap = std::min(out.orientation_gap, a5.gap);
       continue;
     }
-    for (int i5 = 0; i5 < a5.count; ++i5) {
+    const Roots r5 = follow(a5, 1.0, seed[4], out.track);
+    for (int i5 = r5.begin; i5 < r5.end; ++i5) {
       x[4] = a5.theta[i5];
       const Mat3 R5 = rot(s.h[4], x[4]);
       const Vec3 pv = R5.transpose() * h2;
@@ -222,7 +256,8 @@ void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G
         out.position_gap = std::min(out.position_gap, a3.gap);
         continue;
       }
-      for (int i3 = 0; i3 < a3.count; ++i3) {
+      const Roots r3 = follow(a3, 1.0, seed[2], out.track);
+      for (int i3 = r3.begin; i3 < r3.end; ++i3) {
         x[2] = a3.theta[i3];
         const Vec3 r3p4 = s.p[2] + rot(s.h[2], x[2]) * (s.p[3] - s.p[2]);
         const Angles a2 = detail::subproblem1(h2, r3p4 - s.p[1], Y - s.p[1]);
@@ -316,16 +351,32 @@ IkResult AnalyticIk::solve(const Eigen::Isometry3d& T_root_tip, const Eigen::Vec
 
 void AnalyticIk::solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed,
                        IkResult& result) const {
-  solve_impl(T_root_tip, seed, result, true);
+  solve_impl(T_root_tip, seed, result, Answer::all);
 }
 
 void AnalyticIk::solve_nearest(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed,
                                IkResult& result) const {
-  solve_impl(T_root_tip, seed, result, false);
+  solve_impl(T_root_tip, seed, result, Answer::nearest);
+}
+
+void AnalyticIk::solve_tracking(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd& seed,
+                                IkResult& result) const {
+  solve_impl(T_root_tip, &seed, result, Answer::tracking);
+  if (result.solutions.empty()) {
+    solve_impl(T_root_tip, &seed, result, Answer::nearest);
+    return;
+  }
+  const Eigen::VectorXd& q = result.solutions.front().q;
+  for (int i = 0; i < 6; ++i) {
+    if (std::abs(q[s_.q_index[i]] - seed[s_.q_index[i]]) > kTrackGap) {
+      solve_impl(T_root_tip, &seed, result, Answer::nearest);
+      return;
+    }
+  }
 }
 
 void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed,
-                            IkResult& result, bool all) const {
+                            IkResult& result, Answer answer) const {
   result.iterations = 0;
   result.restarts = 0;
   result.distance_outside = 0.0;
@@ -343,6 +394,7 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
   }
   const Eigen::Isometry3d G = T_root_tip * s_.M.inverse(Eigen::Isometry);
   Branches br;
+  br.track = answer == Answer::tracking;
   if (s_.family == AnalyticFamily::spherical_wrist) {
     solve_spherical(s_, G, ref, br);
   } else {
@@ -405,7 +457,7 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
   const detail::ChainJoints joints{s_.lower, s_.upper, s_.q_index};
   const Eigen::VectorXd& base = seed != nullptr ? *seed : default_q_;
   const std::span<const detail::PolishedBranch> branches(kept, static_cast<std::size_t>(n_kept));
-  if (all) {
+  if (answer == Answer::all) {
     detail::write_all_solutions(branches, joints, ref, base, result.solutions);
   } else {
     detail::write_nearest_solution(branches, joints, ref, base, result.solutions);
