@@ -96,6 +96,7 @@ set(ARMKIN_SOURCES
   src/message_text.cpp
   src/model.cpp
   src/motion/cartesian_path.cpp
+  src/motion/path_geometry.cpp
   src/motion/joint_trajectory.cpp
   src/motion/limits.cpp
   src/motion/profile.cpp

@@ -7,13 +7,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "armkin/data.hpp"
 #include "armkin/error.hpp"
 #include "armkin/kinematics.hpp"
 #include "armkin/manipulability.hpp"
-#include "armkin/motion/joint_trajectory.hpp"
 #include "cartesian_ik.hpp"
+#include "path_geometry.hpp"
 
 namespace armkin {
 
@@ -41,20 +42,30 @@ void check_options(const CartesianOptions& o) {
   positive(o.max_angular_speed, "max_angular_speed", "rad/s");
   positive(o.max_angular_acceleration, "max_angular_acceleration", "rad/s^2");
   positive(o.rate_hz, "rate_hz", "Hz");
+  if (!(o.blend_radius_m >= 0.0) || !std::isfinite(o.blend_radius_m)) {
+    throw Error(fmt::format("cartesian path: blend_radius_m is {}, expected a finite value >= 0 m",
+                            o.blend_radius_m));
+  }
   if (!(o.max_slowdown >= 1.0)) {
     throw Error(
         fmt::format("cartesian path: max_slowdown is {}, expected a value >= 1", o.max_slowdown));
   }
 }
 
-/// A pose on the segment A -> B at path parameter s in [0, 1].
-Eigen::Isometry3d interpolate(const Eigen::Isometry3d& A, const Eigen::Isometry3d& B,
-                              const Eigen::Quaterniond& qA, const Eigen::Quaterniond& qB,
-                              double s) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = A.translation() + s * (B.translation() - A.translation());
-  T.linear() = qA.slerp(s, qB).toRotationMatrix();
-  return T;
+/// Sample times at rate_hz over `duration` s: 0, 1/rate, ... and the duration last.
+void sample_times(double duration, double rate_hz, std::vector<double>& t) {
+  const double count = std::floor(duration * rate_hz);
+  if (count > 1e8) {
+    throw Error(fmt::format("cartesian path: {:.6g} s at {} Hz is {:.3g} samples, more than 1e8",
+                            duration, rate_hz, count));
+  }
+  t.clear();
+  for (long k = 0;; ++k) {
+    const double time = static_cast<double>(k) / rate_hz;
+    if (time >= duration - 1e-9 / rate_hz) break;
+    t.push_back(time);
+  }
+  t.push_back(duration);
 }
 
 /// Why a sample failed, and where.
@@ -76,50 +87,40 @@ class Planner {
         ik_(model, tool_frame),
         data_(model) {}
 
-  /// Samples of one segment from q_from (at pose A) to pose B: times (from 0), q per sample, the
-  /// path's poses. Stops at the first failing sample (stop set); samples up to it are kept.
-  void segment(const Eigen::Isometry3d& A, const Eigen::Isometry3d& B,
-               const Eigen::VectorXd& q_from, std::vector<double>& t, Eigen::MatrixXd& q,
-               std::vector<Eigen::Isometry3d>& poses, Stop& stop, int& stop_index) {
-    const Eigen::Quaterniond qA(A.linear()), qB(B.linear());
-    const double L = (B.translation() - A.translation()).norm();
-    const double angle = o_.position_only ? 0.0 : qA.angularDistance(qB);
-    // Limits on the path parameter s in [0, 1].
-    const double v_s =
-        std::min(L > 0 ? o_.max_speed / L : kInf, angle > 0 ? o_.max_angular_speed / angle : kInf);
-    const double a_s = std::min(L > 0 ? o_.max_acceleration / L : kInf,
-                                angle > 0 ? o_.max_angular_acceleration / angle : kInf);
-    if (!(L > 0.0) && !(angle > 0.0)) {  // the same pose again: no motion, one sample
+  /// Samples of one run from q_from (at the run's start): times (from 0), q per sample, the
+  /// path's poses, the path coordinate. Stops at the first failing sample (stop set); samples up
+  /// to it are kept.
+  void run(const detail::PathRun& path, const Eigen::VectorXd& q_from, std::vector<double>& t,
+           Eigen::MatrixXd& q, std::vector<Eigen::Isometry3d>& poses, std::vector<double>& u,
+           Stop& stop, int& stop_index) {
+    stop = {};
+    stop_index = -1;
+    timing_.reset();
+    if (path.pieces.empty()) {  // the same pose again: no motion, one sample
       t.assign(1, 0.0);
       q = q_from;
-      poses.assign(1, A);
-      stop = {};
-      stop_index = -1;
+      poses.assign(1, path.T_end);
+      u.assign(1, 0.0);
       return;
     }
     double slowdown = 1.0;
-    Eigen::VectorXd s(1), sd(1), sdd(1);
     for (int pass = 0; pass < kMaxPasses; ++pass) {
-      const std::vector<Eigen::VectorXd> s_points = {Eigen::VectorXd::Zero(1),
-                                                     Eigen::VectorXd::Ones(1)};
-      JointTrajectoryOptions to;
-      to.profile = TrajectoryProfile::trapezoid;
-      const JointTrajectory s_of_t = JointTrajectory::plan(
-          s_points,
-          JointMotionLimits::uniform(1, v_s / slowdown, a_s / (slowdown * slowdown), kInf), to);
-      t = s_of_t.sample_times(o_.rate_hz);
+      const detail::PathTiming timing(path, slowdown);
+      sample_times(timing.duration(), o_.rate_hz, t);
       const int n = static_cast<int>(t.size());
       q.resize(model_.dof(), n);
       poses.resize(static_cast<size_t>(n));
+      u.resize(static_cast<size_t>(n));
       q.col(0) = q_from;
-      poses[0] = A;
+      poses[0] = path.pose(0.0);
+      u[0] = 0.0;
       stop = {};
       stop_index = -1;
       double needed = 1.0;  // slow-down the joint speeds ask for
       int first_fast = -1;  // the first step too fast for a joint
       for (int k = 1; k < n; ++k) {
-        s_of_t.evaluate(t[k], s, sd, sdd);
-        poses[k] = interpolate(A, B, qA, qB, s[0]);
+        u[k] = timing.coordinate(t[k]);
+        poses[k] = path.pose(u[k]);
         prev_ = q.col(k - 1);
         const Eigen::VectorXd& prev = prev_;
         Eigen::VectorXd& next = next_;
@@ -134,8 +135,7 @@ class Planner {
         }
         const double ratio = speed_ratio(prev, next, t[k] - t[k - 1]);
         if (ratio > 1.0) {
-          const Eigen::Isometry3d& from_pose = poses[k - 1];
-          if (!continuous(from_pose, poses[k], prev, next, stop)) {
+          if (!continuous(path, u[k - 1], u[k], prev, next, stop)) {
             stop_index = k;
             stop.t = t[k];
             return;
@@ -145,7 +145,10 @@ class Planner {
         }
         q.col(k) = next;
       }
-      if (needed <= 1.0) return;
+      if (needed <= 1.0) {
+        timing_ = timing;
+        return;
+      }
       slowdown *= needed * (1.0 + 1e-3);
       if (slowdown > o_.max_slowdown || pass + 1 == kMaxPasses) {
         stop.status = CartesianStatus::singular;
@@ -160,6 +163,9 @@ class Planner {
       }
     }
   }
+
+  /// The time scaling of the last run that was followed to its end.
+  const std::optional<detail::PathTiming>& timing() const { return timing_; }
 
  private:
   /// IK of pose T seeded from `seed` into q; false (stop set) when it fails.
@@ -188,16 +194,15 @@ class Planner {
     return ratio;
   }
 
-  /// True when the joints move from qa to qb continuously along the path from Ta to Tb (no
+  /// True when the joints move from qa to qb continuously along the path from ua to ub (no
   /// sub-step carries most of the motion); else stop says why.
-  bool continuous(const Eigen::Isometry3d& Ta, const Eigen::Isometry3d& Tb,
-                  const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, Stop& stop) {
+  bool continuous(const detail::PathRun& path, double ua, double ub, const Eigen::VectorXd& qa,
+                  const Eigen::VectorXd& qb, Stop& stop) {
     const double total = (qb - qa).cwiseAbs().maxCoeff();
-    const Eigen::Quaterniond ra(Ta.linear()), rb(Tb.linear());
     Eigen::VectorXd prev = qa, next;
     for (int m = 1; m <= kContinuitySubsteps; ++m) {
       const double s = static_cast<double>(m) / kContinuitySubsteps;
-      if (!solve(interpolate(Ta, Tb, ra, rb, s), prev, next, stop)) return false;
+      if (!solve(path.pose(ua + s * (ub - ua)), prev, next, stop)) return false;
       if ((next - prev).cwiseAbs().maxCoeff() > kJumpShare * total) {
         forward_kinematics(model_, data_, prev);
         const Manipulability m_prev = manipulability(model_, data_, tool_);
@@ -229,6 +234,7 @@ class Planner {
   detail::CartesianIk ik_;
   Data data_;
   Eigen::VectorXd prev_, next_, seed_;  ///< joints of the previous and current sample, IK seed
+  std::optional<detail::PathTiming> timing_;
 };
 
 /// Joint speeds and accelerations by finite differences on the (non-uniform) sample times; at
@@ -283,7 +289,7 @@ std::string_view to_string(CartesianStatus status) {
 
 CartesianTrajectory plan_cartesian_path(const Model& model, int tool_frame,
                                         const Eigen::VectorXd& q_start,
-                                        std::span<const Eigen::Isometry3d> waypoints,
+                                        std::span<const CartesianWaypoint> waypoints,
                                         const JointMotionLimits& limits,
                                         const CartesianOptions& options) {
   check_options(options);
@@ -304,11 +310,6 @@ CartesianTrajectory plan_cartesian_path(const Model& model, int tool_frame,
     throw Error(fmt::format("cartesian path: expected {} joint speed limits > 0, got {}",
                             model.dof(), limits.velocity.size()));
   }
-  for (size_t k = 0; k < waypoints.size(); ++k) {
-    if (!waypoints[k].matrix().allFinite()) {
-      throw Error(fmt::format("cartesian path: pose {} is not finite", k));
-    }
-  }
   Data data(model);
   forward_kinematics(model, data, q_start);
   CartesianTrajectory out;
@@ -316,17 +317,18 @@ CartesianTrajectory plan_cartesian_path(const Model& model, int tool_frame,
   out.q = q_start;
   out.T_root_tool = {data.T_root_frame[static_cast<size_t>(tool_frame)]};
   out.waypoint_times = {0.0};
+  const std::vector<detail::PathRun> runs =
+      detail::build_path(out.T_root_tool[0], waypoints, options);
   std::vector<int> rest = {0};
   Planner planner(model, tool_frame, limits, options);
-  std::vector<double> t;
+  std::vector<double> t, u;
   Eigen::MatrixXd q;
   std::vector<Eigen::Isometry3d> poses;
-  for (size_t w = 0; w < waypoints.size(); ++w) {
-    const Eigen::Isometry3d A = out.T_root_tool.back();
+  for (const detail::PathRun& run : runs) {
     Stop stop;
     int stop_index = -1;
-    planner.segment(A, waypoints[w], out.q.col(out.size() - 1), t, q, poses, stop, stop_index);
-    // Append the samples after the first (the previous segment's last).
+    planner.run(run, out.q.col(out.size() - 1), t, q, poses, u, stop, stop_index);
+    // Append the samples after the first (the previous run's last).
     const int keep = stop_index < 0 ? static_cast<int>(t.size()) : stop_index;
     const double t0 = out.t.back();
     const int n0 = out.size();
@@ -336,7 +338,12 @@ CartesianTrajectory plan_cartesian_path(const Model& model, int tool_frame,
       out.q.col(n0 + k - 1) = q.col(k);
       out.T_root_tool.push_back(poses[k]);
     }
+    const int first = run.last_waypoint + 1 - static_cast<int>(run.waypoint_u.size());
     if (stop.status != CartesianStatus::ok) {
+      // The waypoint it was heading for: the first one of the run not yet passed.
+      const double u_stop = u[static_cast<size_t>(stop_index)];
+      int w = first;
+      while (w < run.last_waypoint && run.waypoint_u[static_cast<size_t>(w - first)] < u_stop) ++w;
       out.status = stop.status;
       out.stop_sample = out.size();
       out.stop_time = t0 + stop.t;
@@ -345,11 +352,27 @@ CartesianTrajectory plan_cartesian_path(const Model& model, int tool_frame,
                       out.stop_time, out.stop_sample, w, to_string(stop.status), stop.reason);
       break;
     }
+    // Blended corners: when the middle of their arc is passed.
+    for (size_t j = 0; j + 1 < run.waypoint_u.size(); ++j) {
+      out.waypoint_times.push_back(t0 + planner.timing()->time_at(run.waypoint_u[j]));
+    }
     out.waypoint_times.push_back(out.t.back());
     rest.push_back(out.size() - 1);
   }
   differentiate(out, rest);
   return out;
+}
+
+CartesianTrajectory plan_cartesian_path(const Model& model, int tool_frame,
+                                        const Eigen::VectorXd& q_start,
+                                        std::span<const Eigen::Isometry3d> T_root_tool_waypoints,
+                                        const JointMotionLimits& limits,
+                                        const CartesianOptions& options) {
+  std::vector<CartesianWaypoint> lines;
+  lines.reserve(T_root_tool_waypoints.size());
+  for (const Eigen::Isometry3d& T : T_root_tool_waypoints)
+    lines.push_back(CartesianWaypoint::line(T));
+  return plan_cartesian_path(model, tool_frame, q_start, lines, limits, options);
 }
 
 }  // namespace armkin

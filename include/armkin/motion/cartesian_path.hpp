@@ -1,7 +1,8 @@
 #pragma once
-// Cartesian trajectories: the tool along straight lines between poses (orientation by slerp),
-// time-scaled under tool speed and acceleration limits, with IK at every sample seeded from the
-// previous one, slowed down where a joint would exceed its speed limit.
+// Cartesian trajectories: the tool along straight lines and circular arcs between poses
+// (orientation by slerp), corners optionally blended with a radius, time-scaled under tool speed
+// and acceleration limits, with IK at every sample seeded from the previous one, slowed down where
+// a joint would exceed its speed limit.
 #include <Eigen/Geometry>
 #include <span>
 #include <string>
@@ -36,6 +37,31 @@ struct CartesianOptions {
   bool position_only = false;
   /// A segment that joint speed limits would slow by more than this factor counts as singular.
   double max_slowdown = 100.0;
+  /// m (>= 0): each corner between two lines is replaced by the circular arc tangent to both whose
+  /// tangent points lie min(R, half of each line) from the corner, and the tool does not stop
+  /// there; 0: every waypoint is reached, at rest.
+  double blend_radius_m = 0.0;
+};
+
+/// The shape of the tool's path to a waypoint.
+enum class CartesianSegment {
+  line,  ///< straight
+  arc,   ///< the circle through the previous position, the via point and the waypoint's position
+};
+
+/// A pose to reach and how to get there.
+struct CartesianWaypoint {
+  Eigen::Isometry3d T_root_tool = Eigen::Isometry3d::Identity();  ///< the pose (root frame, m)
+  CartesianSegment kind = CartesianSegment::line;
+  /// arc: a point (root frame, m) the tool passes between the previous pose and this one.
+  Eigen::Vector3d p_via_m = Eigen::Vector3d::Zero();
+
+  /// A straight line to T.
+  static CartesianWaypoint line(const Eigen::Isometry3d& T) { return {T}; }
+  /// An arc through p_via_m to T.
+  static CartesianWaypoint arc(const Eigen::Vector3d& p_via_m, const Eigen::Isometry3d& T) {
+    return {T, CartesianSegment::arc, p_via_m};
+  }
 };
 
 /// A sampled Cartesian trajectory: samples 0 .. size()-1 all reached. When status is not ok, it
@@ -47,7 +73,8 @@ struct CartesianTrajectory {
   Eigen::MatrixXd qd;     ///< joint speeds (finite differences; 0 at waypoints)
   Eigen::MatrixXd qdd;    ///< joint accelerations (finite differences)
   std::vector<Eigen::Isometry3d> T_root_tool;  ///< the path's pose at each sample (m)
-  std::vector<double> waypoint_times;          ///< s; front() = 0
+  /// s; front() = 0, then each waypoint's time (a blended corner's: the middle of its arc).
+  std::vector<double> waypoint_times;
   CartesianStatus status = CartesianStatus::ok;
   int stop_sample = -1;    ///< index of the sample that failed; -1 when ok
   double stop_time = 0.0;  ///< s, time of that sample
@@ -56,13 +83,23 @@ struct CartesianTrajectory {
   int size() const { return static_cast<int>(t.size()); }
 };
 
-/// The tool frame `tool_frame` from FK(q_start) through each pose of `T_root_tool_waypoints` (root
-/// frame, m) along straight lines, the orientation by slerp (ignored with position_only), each
-/// segment rest to rest under the tool limits (trapezoid in path length and angle), slowed down
-/// uniformly until no joint exceeds `limits.velocity` between samples. IK seeded from the previous
-/// sample (the RRP closed form or the numerical solver, as IkSolver picks). Throws Error for a
-/// q_start of the wrong size or outside the limits, a non-finite pose or bad options; stops (see
+/// The tool frame `tool_frame` from FK(q_start) through each waypoint (root frame, m) along lines
+/// or arcs, the orientation by slerp over each segment (ignored with position_only; across a blend
+/// from the pose where it starts to the pose where it ends). Between two stops (the start, the
+/// end, and every waypoint not blended) one time scaling under the tool limits: speed,
+/// acceleration along the path, v^2 / r <= max_acceleration on arcs, angular speed and
+/// acceleration; slowed down uniformly until no joint exceeds `limits.velocity` between samples.
+/// IK seeded from the previous sample (the closed form or the numerical solver, as IkSolver
+/// picks). Throws Error for a q_start of the wrong size or outside the limits, a non-finite pose,
+/// an arc whose three points span no circle (naming the waypoint) or bad options; stops (see
 /// CartesianTrajectory) where the path cannot be followed. Never returns a NaN.
+CartesianTrajectory plan_cartesian_path(const Model& model, int tool_frame,
+                                        const Eigen::VectorXd& q_start,
+                                        std::span<const CartesianWaypoint> waypoints,
+                                        const JointMotionLimits& limits,
+                                        const CartesianOptions& options = {});
+
+/// The same with straight lines to each pose of `T_root_tool_waypoints` (root frame, m).
 CartesianTrajectory plan_cartesian_path(const Model& model, int tool_frame,
                                         const Eigen::VectorXd& q_start,
                                         std::span<const Eigen::Isometry3d> T_root_tool_waypoints,
