@@ -35,6 +35,7 @@ set(ARMKIN_TEST_SOURCES
   test_kdl_oracle.cpp
   test_manipulability.cpp
   test_model.cpp
+  test_motion_arcs.cpp
   test_motion_cartesian.cpp
   test_motion_joint.cpp
   test_motion_properties.cpp

@@ -105,7 +105,8 @@ class Planner {
     }
     double slowdown = 1.0;
     for (int pass = 0; pass < kMaxPasses; ++pass) {
-      const detail::PathTiming timing(path, slowdown);
+      timing_.emplace(path, slowdown);
+      const detail::PathTiming& timing = *timing_;
       sample_times(timing.duration(), o_.rate_hz, t);
       const int n = static_cast<int>(t.size());
       q.resize(model_.dof(), n);
@@ -145,10 +146,7 @@ class Planner {
         }
         q.col(k) = next;
       }
-      if (needed <= 1.0) {
-        timing_ = timing;
-        return;
-      }
+      if (needed <= 1.0) return;
       slowdown *= needed * (1.0 + 1e-3);
       if (slowdown > o_.max_slowdown || pass + 1 == kMaxPasses) {
         stop.status = CartesianStatus::singular;
@@ -164,7 +162,7 @@ class Planner {
     }
   }
 
-  /// The time scaling of the last run that was followed to its end.
+  /// The time scaling of the last run's last pass.
   const std::optional<detail::PathTiming>& timing() const { return timing_; }
 
  private:
@@ -343,7 +341,11 @@ CartesianTrajectory plan_cartesian_path(const Model& model, int tool_frame,
       // The waypoint it was heading for: the first one of the run not yet passed.
       const double u_stop = u[static_cast<size_t>(stop_index)];
       int w = first;
-      while (w < run.last_waypoint && run.waypoint_u[static_cast<size_t>(w - first)] < u_stop) ++w;
+      while (w < run.last_waypoint && run.waypoint_u[static_cast<size_t>(w - first)] < u_stop) {
+        out.waypoint_times.push_back(
+            t0 + planner.timing()->time_at(run.waypoint_u[static_cast<size_t>(w - first)]));
+        ++w;
+      }
       out.status = stop.status;
       out.stop_sample = out.size();
       out.stop_time = t0 + stop.t;
