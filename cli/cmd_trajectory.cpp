@@ -1,11 +1,17 @@
-// armkin trajectory: a motion through joint-space waypoints, or of the tool along straight lines
-// (--cartesian), sampled at a rate and written as CSV (time, joints, speeds, accelerations, pose).
+// armkin trajectory: a motion through joint-space waypoints, or of the tool along lines and arcs
+// (--cartesian, --via, --blend), sampled at a rate and written as CSV (time, joints, speeds,
+// accelerations, pose).
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
+#include <map>
 #include <memory>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -36,7 +42,42 @@ struct TrajectoryOptions {
   std::string vel, acc, jerk;
   bool cartesian = false;
   double speed = 0.0, accel = 0.0, angular_speed = 0.0, angular_accel = 0.0;  // 0: default
+  std::vector<std::string> via;  ///< --via X,Y,Z: the next --to is an arc through it
+  double blend = 0.0;            ///< --blend R, length units
+  std::vector<int> via_of_to;    ///< per --to, the index of its --via; -1: a line
 };
+
+/// For each --to, the --via given just before it (its index; -1: none), from the order of the
+/// command line.
+std::vector<int> vias_of_to(const std::vector<CLI::Option*>& order, const CLI::Option* to,
+                            const CLI::Option* via, const TrajectoryOptions& o) {
+  std::vector<int> result;
+  int pending = -1, vias = 0;
+  for (const CLI::Option* option : order) {
+    if (option == via) {
+      if (pending >= 0) {
+        throw Error(
+            fmt::format("trajectory: --via {} follows --via {}: expected one --via per --to",
+                        o.via[static_cast<size_t>(vias)], o.via[static_cast<size_t>(pending)]));
+      }
+      pending = vias++;
+    } else if (option == to) {
+      result.push_back(pending);
+      pending = -1;
+    }
+  }
+  if (pending >= 0) {
+    throw Error(fmt::format(
+        "trajectory: --via {}: expected a --to after it (the end of the arc through it)",
+        o.via[static_cast<size_t>(pending)]));
+  }
+  if (!o.via.empty() &&
+      (result.size() != o.to.size() || static_cast<size_t>(vias) != o.via.size())) {
+    throw Error(
+        "trajectory: with --via, expected one value per option (--via X,Y,Z --to X,Y,Z ...)");
+  }
+  return result;
+}
 
 /// Splits "1,2,3" into its cells.
 std::vector<std::string> split_commas(const std::string& text) {
@@ -121,35 +162,55 @@ void print_sample(const Model& model, Data& data, int tool, const Units& units, 
   print_line(line);
 }
 
+/// The numbers of one --to value under `columns` (the first `required` of them needed).
+std::vector<double> to_row(const std::string& text, const std::vector<std::string>& columns,
+                           size_t required) {
+  const std::vector<std::string> cells = split_commas(text);
+  if (cells.size() != required && cells.size() != columns.size()) {
+    throw Error(fmt::format("trajectory: --to {}: expected {} values ({}), got {}", text,
+                            required == columns.size()
+                                ? fmt::format("{}", required)
+                                : fmt::format("{} or {}", required, columns.size()),
+                            fmt::join(columns, ", "), cells.size()));
+  }
+  std::vector<double> row;
+  for (size_t c = 0; c < cells.size(); ++c) {
+    row.push_back(
+        parse_number_argument(cells[c], fmt::format("trajectory: --to {}: {}", text, columns[c])));
+  }
+  return row;
+}
+
+/// The rows of numbers of a CSV `in` (named `name`) under `columns`, the first `required` needed,
+/// `ignored` columns skipped, with each row's line number.
+std::vector<NumericRow> csv_rows(std::istream& in, const std::string& name,
+                                 const std::vector<std::string>& columns, size_t required,
+                                 std::vector<std::string> ignored) {
+  CsvInput input;
+  input.name = name;
+  input.stream = &in;
+  ignored.insert(ignored.end(), {"status", "solution"});
+  NumericCsvReader reader(in, columns, required, ignored);
+  std::vector<NumericRow> rows;
+  NumericRow row;
+  while (read_csv_row(reader, row, input)) {
+    if (!row.ok()) throw Error(fmt::format("trajectory: {}: {}", name, row.error));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 /// Rows of numbers: each --to value, or each row of --csv under `columns` (the first `required`
 /// of them needed).
 std::vector<std::vector<double>> read_rows(const TrajectoryOptions& o,
                                            const std::vector<std::string>& columns,
                                            size_t required) {
   std::vector<std::vector<double>> rows;
-  for (const std::string& text : o.to) {
-    const std::vector<std::string> cells = split_commas(text);
-    if (cells.size() != required && cells.size() != columns.size()) {
-      throw Error(fmt::format("trajectory: --to {}: expected {} values ({}), got {}", text,
-                              required == columns.size()
-                                  ? fmt::format("{}", required)
-                                  : fmt::format("{} or {}", required, columns.size()),
-                              fmt::join(columns, ", "), cells.size()));
-    }
-    std::vector<double> row;
-    for (size_t c = 0; c < cells.size(); ++c) {
-      row.push_back(parse_number_argument(
-          cells[c], fmt::format("trajectory: --to {}: {}", text, columns[c])));
-    }
-    rows.push_back(std::move(row));
-  }
+  for (const std::string& text : o.to) rows.push_back(to_row(text, columns, required));
   if (!o.csv.empty()) {
     CsvInput input = open_csv_input(o.csv);
-    NumericCsvReader reader(*input.stream, columns, required, {"status", "solution"});
-    NumericRow row;
-    while (read_csv_row(reader, row, input)) {
-      if (!row.ok()) throw Error(fmt::format("trajectory: {}: {}", input.name, row.error));
-      rows.push_back(row.values);
+    for (NumericRow& row : csv_rows(*input.stream, input.name, columns, required, {})) {
+      rows.push_back(std::move(row.values));
     }
   }
   return rows;
@@ -186,6 +247,141 @@ int run_joint(const TrajectoryOptions& o, const RobotSetup& setup, const Units& 
   return kExitOk;
 }
 
+const std::vector<std::string> kPoseColumns = {"x", "y", "z", "qx", "qy", "qz", "qw"};
+const std::vector<std::string> kViaColumns = {"via_x", "via_y", "via_z"};
+
+/// The tool pose of a row x,y,z[,qx,qy,qz,qw] (display units; pose `index` in messages); sets
+/// position_only for a row of 3.
+Eigen::Isometry3d pose_of_row(const std::vector<double>& row, const Units& units, size_t index,
+                              bool& position_only) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(units.length_to_si(row[0]), units.length_to_si(row[1]),
+                                    units.length_to_si(row[2]));
+  if (row.size() == 7) {
+    const Eigen::Quaterniond r(row[6], row[3], row[4], row[5]);
+    if (!(r.norm() > 1e-12) || !std::isfinite(r.norm())) {
+      throw Error(
+          fmt::format("trajectory: pose {}: expected a non-zero quaternion qx, qy, qz, "
+                      "qw, got ({}, {}, {}, {})",
+                      index, row[3], row[4], row[5], row[6]));
+    }
+    T.linear() = r.normalized().toRotationMatrix();
+  } else {
+    position_only = true;
+  }
+  return T;
+}
+
+/// The point of --via `text` (X,Y,Z in length units), in m.
+Eigen::Vector3d via_point(const std::string& text, const Units& units) {
+  const std::vector<std::string> cells = split_commas(text);
+  if (cells.size() != 3) {
+    throw Error(fmt::format("trajectory: --via {}: expected 3 values (x, y, z), got {}", text,
+                            cells.size()));
+  }
+  Eigen::Vector3d p;
+  for (int c = 0; c < 3; ++c) {
+    p[c] = units.length_to_si(parse_number_argument(
+        cells[static_cast<size_t>(c)],
+        fmt::format("trajectory: --via {}: {}", text, kViaColumns[static_cast<size_t>(c)])));
+  }
+  return p;
+}
+
+/// The via points of a --cartesian CSV `text` (named `name`), m, by line number: the rows whose
+/// via_x, via_y, via_z cells are filled (arcs; empty cells: a line). None without those columns.
+std::map<int, Eigen::Vector3d> csv_vias(const std::string& text, const std::string& name,
+                                        const Units& units) {
+  std::istringstream in(text);
+  CsvReader reader(in);
+  CsvRecord record;
+  std::map<int, Eigen::Vector3d> vias;
+  if (!reader.next(record) || !is_csv_header(record)) return vias;
+  std::vector<int> cell(3, -1);
+  for (size_t i = 0; i < record.cells.size(); ++i) {
+    for (size_t c = 0; c < 3; ++c) {
+      const std::string& h = record.cells[i];
+      if (h.size() == kViaColumns[c].size() &&
+          std::equal(h.begin(), h.end(), kViaColumns[c].begin(),
+                     [](char a, char b) { return std::tolower(a) == std::tolower(b); })) {
+        cell[c] = static_cast<int>(i);
+      }
+    }
+  }
+  const int named =
+      static_cast<int>(std::count_if(cell.begin(), cell.end(), [](int i) { return i >= 0; }));
+  if (named == 0) return vias;
+  if (named < 3) {
+    throw Error(
+        fmt::format("trajectory: {}: line {}: expected the columns via_x, via_y, via_z "
+                    "together (an arc's via point), got {} of them",
+                    name, record.line, named));
+  }
+  while (reader.next(record)) {
+    std::vector<std::string> cells;
+    for (int i : cell) {
+      cells.push_back(
+          static_cast<size_t>(i) < record.cells.size() ? record.cells[static_cast<size_t>(i)] : "");
+    }
+    const auto filled =
+        std::count_if(cells.begin(), cells.end(), [](const std::string& c) { return !c.empty(); });
+    if (filled == 0) continue;
+    if (filled < 3) {
+      throw Error(
+          fmt::format("trajectory: {}: line {}: expected via_x, via_y, via_z all filled "
+                      "(an arc through that point) or all empty (a line)",
+                      name, record.line));
+    }
+    Eigen::Vector3d p;
+    for (size_t c = 0; c < 3; ++c) {
+      const std::optional<double> v = parse_csv_number(cells[c]);
+      if (!v) {
+        throw Error(fmt::format("trajectory: {}: line {}, column '{}': {}", name, record.line,
+                                kViaColumns[c], describe_bad_number(cells[c])));
+      }
+      p[static_cast<int>(c)] = units.length_to_si(*v);
+    }
+    vias[record.line] = p;
+  }
+  return vias;
+}
+
+/// The --cartesian waypoints of --to (each an arc when a --via came before it) and --csv (an arc
+/// where via_x, via_y, via_z are filled); sets position_only when a row has 3 values.
+std::vector<CartesianWaypoint> cartesian_waypoints(const TrajectoryOptions& o, const Units& units,
+                                                   bool& position_only) {
+  std::vector<CartesianWaypoint> waypoints;
+  for (size_t i = 0; i < o.to.size(); ++i) {
+    CartesianWaypoint w = CartesianWaypoint::line(
+        pose_of_row(to_row(o.to[i], kPoseColumns, 3), units, waypoints.size(), position_only));
+    const int via = i < o.via_of_to.size() ? o.via_of_to[i] : -1;
+    if (via >= 0) {
+      w.kind = CartesianSegment::arc;
+      w.p_via_m = via_point(o.via[static_cast<size_t>(via)], units);
+    }
+    waypoints.push_back(w);
+  }
+  if (!o.csv.empty()) {
+    // Read twice: the poses, then the via cells (empty for lines) by line.
+    CsvInput input = open_csv_input(o.csv);
+    const std::string text{std::istreambuf_iterator<char>(*input.stream),
+                           std::istreambuf_iterator<char>()};
+    std::istringstream in(text);
+    const std::vector<NumericRow> rows = csv_rows(in, input.name, kPoseColumns, 3, kViaColumns);
+    const std::map<int, Eigen::Vector3d> vias = csv_vias(text, input.name, units);
+    for (const NumericRow& row : rows) {
+      CartesianWaypoint w =
+          CartesianWaypoint::line(pose_of_row(row.values, units, waypoints.size(), position_only));
+      if (const auto it = vias.find(row.line); it != vias.end()) {
+        w.kind = CartesianSegment::arc;
+        w.p_via_m = it->second;
+      }
+      waypoints.push_back(w);
+    }
+  }
+  return waypoints;
+}
+
 int run_cartesian(const TrajectoryOptions& o, const RobotSetup& setup, const Units& units) {
   const Model& model = setup.model;
   if (o.start.empty()) {
@@ -196,26 +392,12 @@ int run_cartesian(const TrajectoryOptions& o, const RobotSetup& setup, const Uni
   }
   const Eigen::VectorXd q_start =
       parse_joint_values(model, split_commas(o.start), units, "trajectory: --start");
-  std::vector<Eigen::Isometry3d> poses;
-  bool position_only = false;
-  for (const std::vector<double>& row : read_rows(o, {"x", "y", "z", "qx", "qy", "qz", "qw"}, 3)) {
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.translation() = Eigen::Vector3d(units.length_to_si(row[0]), units.length_to_si(row[1]),
-                                      units.length_to_si(row[2]));
-    if (row.size() == 7) {
-      const Eigen::Quaterniond r(row[6], row[3], row[4], row[5]);
-      if (!(r.norm() > 1e-12) || !std::isfinite(r.norm())) {
-        throw Error(
-            fmt::format("trajectory: pose {}: expected a non-zero quaternion qx, qy, qz, "
-                        "qw, got ({}, {}, {}, {})",
-                        poses.size(), row[3], row[4], row[5], row[6]));
-      }
-      T.linear() = r.normalized().toRotationMatrix();
-    } else {
-      position_only = true;
-    }
-    poses.push_back(T);
+  if (!(o.blend >= 0.0) || !std::isfinite(o.blend)) {
+    throw Error(fmt::format("trajectory: --blend {}: expected a length >= 0 ({})", o.blend,
+                            units.length_name()));
   }
+  bool position_only = false;
+  const std::vector<CartesianWaypoint> poses = cartesian_waypoints(o, units, position_only);
   if (poses.empty()) {
     throw Error(
         "trajectory --cartesian: no poses: expected --to X,Y,Z[,QX,QY,QZ,QW] "
@@ -229,6 +411,7 @@ int run_cartesian(const TrajectoryOptions& o, const RobotSetup& setup, const Uni
   CartesianOptions options;
   options.rate_hz = o.rate;
   options.position_only = position_only;
+  options.blend_radius_m = units.length_to_si(o.blend);
   if (o.speed > 0.0) options.max_speed = units.length_to_si(o.speed);
   if (o.accel > 0.0) options.max_acceleration = units.length_to_si(o.accel);
   if (o.angular_speed > 0.0) options.max_angular_speed = units.angle_to_si(o.angular_speed);
@@ -255,6 +438,9 @@ int run_trajectory(const TrajectoryOptions& o) {
   if (o.to.empty() && o.csv.empty()) {
     throw Error("trajectory: no waypoints: expected --to VALUES (repeatable) or --csv FILE");
   }
+  if (!o.cartesian && (!o.via.empty() || o.blend != 0.0)) {
+    throw Error("trajectory: --via and --blend shape the tool's path: expected --cartesian");
+  }
   return o.cartesian ? run_cartesian(o, setup, units) : run_joint(o, setup, units);
 }
 
@@ -264,20 +450,22 @@ Subcommand add_trajectory_command(CLI::App& parent) {
   auto o = std::make_shared<TrajectoryOptions>();
   CLI::App* app = parent.add_subcommand(
       "trajectory",
-      "A motion over time through joint waypoints, or of the tool along straight "
-      "lines (--cartesian), as CSV samples");
+      "A motion over time through joint waypoints, or of the tool along lines and arcs "
+      "(--cartesian), as CSV samples");
   app->add_option("--start", o->start,
                   "joint values V1,V2,... to start from (default: the first waypoint); "
                   "required with --cartesian")
       ->type_name("Q");
-  app->add_option("--to", o->to,
-                  "a waypoint (repeatable): joint values V1,V2,... in q order, or with "
-                  "--cartesian a tool pose X,Y,Z[,QX,QY,QZ,QW]")
-      ->type_name("VALUES");
+  CLI::Option* to =
+      app->add_option(
+             "--to", o->to,
+             "a waypoint (repeatable): joint values V1,V2,... in q order, or with "
+             "--cartesian a tool pose X,Y,Z[,QX,QY,QZ,QW] (a line to it; an arc after --via)")
+          ->type_name("VALUES");
   app->add_option("--csv", o->csv,
                   "waypoints, one per row, from FILE ('-': stdin): joint values under a header "
                   "of joint names (as fk --csv reads them), or x,y,z[,qx,qy,qz,qw] with "
-                  "--cartesian")
+                  "--cartesian (optional via_x,via_y,via_z: an arc where filled)")
       ->type_name("FILE");
   app->add_option("--rate", o->rate, "samples per second (default 100)")->type_name("HZ");
   app->add_option("--profile", o->profile,
@@ -297,7 +485,7 @@ Subcommand add_trajectory_command(CLI::App& parent) {
   app->add_option("--jerk", o->jerk, "joint jerk limits, units/s^3 (default: 50 x the speed limit)")
       ->type_name("J");
   app->add_flag("--cartesian", o->cartesian,
-                "move the tool along straight lines between poses (IK at every sample)");
+                "move the tool along lines (or arcs: --via) between poses (IK at every sample)");
   app->add_option("--speed", o->speed, "--cartesian: tool speed, length units/s (default 0.25 m/s)")
       ->type_name("V");
   app->add_option("--accel", o->accel,
@@ -309,6 +497,15 @@ Subcommand add_trajectory_command(CLI::App& parent) {
   app->add_option("--angular-accel", o->angular_accel,
                   "--cartesian: tool rotation acceleration, angle units/s^2 (default 4 rad/s^2)")
       ->type_name("A");
+  CLI::Option* via = app->add_option("--via", o->via,
+                                     "--cartesian: the next --to is reached along the circular "
+                                     "arc through this point X,Y,Z (length units)")
+                         ->type_name("X,Y,Z");
+  app->add_option("--blend", o->blend,
+                  "--cartesian: round each corner between two lines with the arc tangent to both "
+                  "whose ends lie at most R (length units; less on lines shorter than 2R) from "
+                  "the corner; the tool passes without stopping (default 0: stops there)")
+      ->type_name("R");
   add_common_options(*app, o->common);
   app->footer(
       "Output (stdout): CSV, one row per sample: t (s), the joints (display units), <joint>_vel\n"
@@ -316,12 +513,19 @@ Subcommand add_trajectory_command(CLI::App& parent) {
       "status. Joint-space: every joint starts, stops at each waypoint and ends at rest, all\n"
       "arriving together; a waypoint outside the joint limits is an error (exit 2).\n"
       "--cartesian: rows x,y,z (position only: the orientation is free) or x,y,z,qx,qy,qz,qw;\n"
-      "speeds and accelerations by finite differences. Where the path leaves the workspace,\n"
-      "crosses a singularity or would change IK branch, the samples stop: a last row with the\n"
-      "time and the reason as status (unreachable, outside_limits, singular, branch_change), a\n"
-      "message on stderr naming time and sample, exit 1.\n" +
+      "a line to each, or an arc: --via X,Y,Z --to POSE (the circle through the previous\n"
+      "position, X,Y,Z and POSE), or in the CSV columns via_x,via_y,via_z (empty: a line).\n"
+      "The orientation by slerp. Each waypoint is reached at rest, unless --blend R rounds the\n"
+      "corners between two lines (within R of the corner, never stopping; on arcs the speed\n"
+      "keeps v^2/r <= --accel). Speeds and accelerations by finite differences. Where the\n"
+      "path leaves the workspace, crosses a singularity or would change IK branch, the samples\n"
+      "stop: a last row with the time and the reason as status (unreachable, outside_limits,\n"
+      "singular, branch_change), a message on stderr naming time and sample, exit 1.\n" +
       help_footer());
-  return {app, [o] { return run_trajectory(*o); }};
+  return {app, [o, app, to, via] {
+            o->via_of_to = vias_of_to(app->parse_order(), to, via, *o);
+            return run_trajectory(*o);
+          }};
 }
 
 }  // namespace armkin::cli

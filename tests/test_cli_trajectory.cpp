@@ -1,6 +1,6 @@
 // armkin trajectory and armkin plot end to end: the CSV log (header, units, FK columns, limits,
-// waypoints) on the RRP built-in, a DH model and the UR5 URDF; Cartesian lines and their stops;
-// the SVG plots.
+// waypoints) on the RRP built-in, a DH model and the UR5 URDF; Cartesian lines, arcs (--via, CSV
+// via columns), blends (--blend) and their stops; the SVG plots.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,6 +8,7 @@
 #include <map>
 #include <numbers>
 
+#include "circle_fit.hpp"
 #include "cli_fixture.hpp"
 #include "robot_catalog.hpp"
 
@@ -186,6 +187,143 @@ TEST_F(CliTrajectory, CartesianLinesOnTheUr5AndTheirStopsOnTheRrp) {
   r = armkin("trajectory --cartesian --start 0,0,0 --to 0,3000,310");
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(split(lines_of(r.out).back(), ',').back(), "unreachable");
+}
+
+/// The tool positions of the rows (x, y, z columns), in the file's length unit.
+std::vector<Eigen::Vector3d> tool_positions(const Table& t) {
+  std::vector<Eigen::Vector3d> p;
+  for (size_t k = 0; k < t.rows.size(); ++k)
+    p.emplace_back(t.at(k, "x"), t.at(k, "y"), t.at(k, "z"));
+  return p;
+}
+
+/// The tool position in the first row of `fk --csv` output.
+Eigen::Vector3d fk_position(const Outcome& fk) {
+  EXPECT_EQ(fk.code, 0) << fk.err;
+  const auto p = split(lines_of(fk.out)[1], ',');
+  return {std::stod(p[0]), std::stod(p[1]), std::stod(p[2])};
+}
+
+std::string xyz(const Eigen::Vector3d& p) {
+  return num(p.x()) + "," + num(p.y()) + "," + num(p.z());
+}
+
+TEST_F(CliTrajectory, ArcsFromArgumentsAndFromACsvLieOnTheirCircles) {
+  // UR5 URDF: a line, then an arc through --via to the next --to (position only).
+  const std::string q0 = "10,-80,100,-110,-90,20";
+  const Eigen::Vector3d a =
+      fk_position(armkin("fk --urdf " + kUr5 + " --tip tool0 --csv -", q0 + "\n"));
+  const Eigen::Vector3d b = a + Eigen::Vector3d(60, 0, 0), via = b + Eigen::Vector3d(30, 40, -10),
+                        c = b + Eigen::Vector3d(40, 90, -30);
+  Outcome r = armkin("trajectory --urdf " + kUr5 + " --tip tool0 --cartesian --start " + q0 +
+                     " --to " + xyz(b) + " --via " + xyz(via) + " --to " + xyz(c) + " --speed 100");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(lines_of(r.out)[0],
+            header_of({"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
+                       "wrist_2_joint", "wrist_3_joint"}));
+  const testing::Circle circle = testing::circle_through(b, via, c);
+  const std::vector<Eigen::Vector3d> p = tool_positions(table_of(r.out));
+  int on_arc = 0;
+  for (size_t k = 0; k < p.size(); ++k) {
+    if ((p[k] - b).norm() > 1e-6 && std::abs((p[k] - a).cross(b - a).norm()) < 1e-6 * 60.0) {
+      continue;  // on the line a-b
+    }
+    ++on_arc;  // on the circle within 1e-9 m = 1e-6 mm
+    EXPECT_NEAR((p[k] - circle.center).norm(), circle.radius, 1e-6) << "row " << k;
+    EXPECT_NEAR(circle.normal.dot(p[k] - circle.center), 0.0, 1e-6) << "row " << k;
+  }
+  EXPECT_GT(on_arc, 50);
+  EXPECT_LT((p.back() - c).norm(), 1e-6);
+  // A DH table in metres, from a CSV: an arc where via_x, via_y, via_z are filled, a line where
+  // they are empty; the rows of the arc on its circle.
+  const std::string start = "--start 10,45,-170,10,40,10";
+  const std::string puma = quoted(std::string(ARMKIN_SOURCE_DIR) + "/data/robots/puma560.dh");
+  const Eigen::Vector3d pa =
+      fk_position(armkin("fk --dh " + puma + " --length m --csv -", "10,45,-170,10,40,10\n"));
+  const Eigen::Vector3d pb = pa + Eigen::Vector3d(0.05, 0, 0),
+                        pv = pb + Eigen::Vector3d(0.02, 0.03, 0.01),
+                        pc = pb + Eigen::Vector3d(0.0, 0.06, 0.02);
+  const std::string csv = write(
+      "arc.csv", "x,y,z,via_x,via_y,via_z\n" + xyz(pb) + ",,,\n" + xyz(pc) + "," + xyz(pv) + "\n");
+  r = armkin("trajectory --dh " + puma + " --length m --cartesian " + start + " --csv " +
+             quoted(csv));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const testing::Circle dh_circle = testing::circle_through(pb, pv, pc);
+  const std::vector<Eigen::Vector3d> q = tool_positions(table_of(r.out));
+  on_arc = 0;
+  for (size_t k = 0; k < q.size(); ++k) {
+    if (std::abs((q[k] - pa).cross(pb - pa).norm()) < 1e-9 * 0.05) continue;
+    ++on_arc;
+    EXPECT_NEAR((q[k] - dh_circle.center).norm(), dh_circle.radius, 1e-9) << "row " << k;
+  }
+  EXPECT_GT(on_arc, 20);
+  EXPECT_LT((q.back() - pc).norm(), 1e-9);
+}
+
+TEST_F(CliTrajectory, BlendedCornersOnTheRrpStayWithinTheRadiusWithoutStopping) {
+  // RRP, position only: a corner of 90 degrees blended with R = 20 mm.
+  const std::string start = "--start 17.1887,11.4592,50";
+  const Eigen::Vector3d a = fk_position(armkin("fk --csv -", "17.1887,11.4592,50\n"));
+  const Eigen::Vector3d b = a + Eigen::Vector3d(-100, 50, 0), c = b + Eigen::Vector3d(0, 0, 80);
+  const std::string cmd =
+      "trajectory --cartesian " + start + " --to " + xyz(b) + " --to " + xyz(c) + " --rate 250";
+  Outcome r = armkin(cmd + " --blend 20");
+  ASSERT_EQ(r.code, 0) << r.err;
+  Table t = table_of(r.out);
+  const std::vector<Eigen::Vector3d> p = tool_positions(t);
+  size_t near_corner = 0;
+  for (size_t k = 0; k < p.size(); ++k) {
+    const double to_ab = (p[k] - a).cross(b - a).norm() / (b - a).norm();
+    const double to_bc = (p[k] - b).cross(c - b).norm() / (c - b).norm();
+    EXPECT_LE(std::min(to_ab, to_bc), 20.0) << "row " << k;
+    if ((p[k] - b).norm() <= 20.0) {
+      ++near_corner;
+      EXPECT_GT(to_ab, 1e-6) << "row " << k << ": the corner is cut";
+      double speed = 0.0;  // never at rest in the blend
+      for (const char* j : {"theta1_vel", "theta2_vel", "d_vel"}) speed += std::abs(t.at(k, j));
+      EXPECT_GT(speed, 0.0) << "row " << k;
+    }
+    EXPECT_EQ(t.rows[k].back(), "ok");
+  }
+  EXPECT_GT(near_corner, 10u);
+  const double blended = t.at(t.rows.size() - 1, "t");
+  // Without --blend: through the corner, at rest there, and slower.
+  r = armkin(cmd);
+  ASSERT_EQ(r.code, 0) << r.err;
+  t = table_of(r.out);
+  EXPECT_GT(t.at(t.rows.size() - 1, "t"), blended + 0.1);
+  double nearest = 1e9;
+  for (const Eigen::Vector3d& q : tool_positions(t)) nearest = std::min(nearest, (q - b).norm());
+  EXPECT_LT(nearest, 1e-6);
+}
+
+TEST_F(CliTrajectory, ArcAndBlendInputErrorsAreClear) {
+  const std::string start = "trajectory --cartesian --start 0,30,100 ";
+  Outcome r = armkin(start + "--to 0,300,450 --via 10,300,450");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "--via 10,300,450: expected a --to after it");
+  // The start is (0, 346.41, 510) mm: a via halfway to the end is on the line.
+  r = armkin(start + "--via 0,323.2050807568877,480 --to 0,300,450");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "waypoint 0 (an arc from");
+  EXPECT_CONTAINS(r.err, "the via point lies on the line between the start and the end");
+  r = armkin(start + "--via 1,2 --to 0,300,450");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "--via 1,2: expected 3 values (x, y, z), got 2");
+  r = armkin(start + "--to 0,300,450 --blend -5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "--blend -5: expected a length >= 0 (mm)");
+  r = armkin("trajectory --to 0,0,0 --blend 5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "expected --cartesian");
+  const std::string csv = write("bad.csv", "x,y,z,via_x,via_y,via_z\n0,300,450,1,,\n");
+  r = armkin(start + "--csv " + quoted(csv));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "line 2: expected via_x, via_y, via_z all filled");
+  const std::string half = write("half.csv", "x,y,z,via_x\n0,300,450,1\n");
+  r = armkin(start + "--csv " + quoted(half));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "expected the columns via_x, via_y, via_z together");
 }
 
 TEST_F(CliTrajectory, PlotWritesTheThreePanelsWithLimits) {

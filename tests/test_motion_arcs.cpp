@@ -17,6 +17,7 @@
 #include "armkin/motion/cartesian_path.hpp"
 #include "armkin/pose.hpp"
 #include "armkin/robots/rrp.hpp"
+#include "circle_fit.hpp"
 #include "robot_catalog.hpp"
 
 namespace armkin {
@@ -49,25 +50,8 @@ Eigen::VectorXd puma_start() {
   return q * (M_PI / 180.0);
 }
 
-/// The circle through three points, found as the point of their plane equidistant from all three
-/// (a linear system, independent of the planner's circumcentre formula).
-struct Circle {
-  Eigen::Vector3d center, normal;
-  double radius;
-};
-
-Circle circle_through(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                      const Eigen::Vector3d& c) {
-  Eigen::Matrix3d M;
-  Eigen::Vector3d rhs;
-  const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
-  M.row(0) = 2.0 * (b - a).transpose();
-  M.row(1) = 2.0 * (c - a).transpose();
-  M.row(2) = n.transpose();
-  rhs << b.squaredNorm() - a.squaredNorm(), c.squaredNorm() - a.squaredNorm(), n.dot(a);
-  const Eigen::Vector3d center = M.partialPivLu().solve(rhs);
-  return {center, n, (a - center).norm()};
-}
+using testing::Circle;
+using testing::circle_through;
 
 /// Largest |dq_i| / (v_i dt) over the samples and joints: <= 1 within the speed limits.
 double joint_speed_ratio(const CartesianTrajectory& c, const JointMotionLimits& lim) {

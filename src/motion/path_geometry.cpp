@@ -18,8 +18,9 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Points closer than this (m) are the same point for an arc.
 constexpr double kSamePoint_m = 1e-9;
-/// |a x b| / (|a| |b|) below this: three points on one line.
-constexpr double kCollinear = 1e-9;
+/// |a x b| / (|a| |b|) (the sine of the angle at the start between the via point and the end)
+/// below this: three points on one line (a via point just off it would give a huge circle).
+constexpr double kCollinear = 1e-6;
 /// Lines shorter than this (m) are not blended.
 constexpr double kShortLine_m = 1e-12;
 /// Two lines turning by less than this (rad) are blended by a straight piece.
