@@ -151,6 +151,13 @@ void bind_motion(py::module_& m) {
       .def_property_readonly(
           "status", [](const CartesianTrajectory& c) { return std::string(to_string(c.status)); },
           "ok, unreachable, outside_limits, singular or branch_change")
+      .def_property_readonly(
+          "waypoint_times",
+          [](const CartesianTrajectory& c) {
+            return to_numpy_vector(Eigen::Map<const Eigen::VectorXd>(
+                c.waypoint_times.data(), static_cast<Eigen::Index>(c.waypoint_times.size())));
+          },
+          "s: 0, then when each waypoint is reached (a blended corner: the middle of its arc)")
       .def_readonly("stop_sample", &CartesianTrajectory::stop_sample,
                     "index of the sample where the path stopped")
       .def_readonly("stop_time", &CartesianTrajectory::stop_time, "s")
@@ -160,11 +167,26 @@ void bind_motion(py::module_& m) {
       "plan_cartesian_path",
       [](const Model& model, int tool_frame, QArg q_start, PoseList poses_arg,
          LimitArgOrNone velocity, double max_speed, double max_acceleration, double rate_hz,
-         bool position_only) {
+         bool position_only, ViaList vias_arg, double blend_radius) {
         const py::list poses(poses_arg.obj);
-        std::vector<Eigen::Isometry3d> T;
+        std::vector<CartesianWaypoint> waypoints;
         for (size_t k = 0; k < poses.size(); ++k) {
-          T.push_back(pose_arg(poses[k], fmt::format("poses[{}]", k)));
+          waypoints.push_back(
+              CartesianWaypoint::line(pose_arg(poses[k], fmt::format("poses[{}]", k))));
+        }
+        if (!vias_arg.is_none()) {
+          const py::list vias(vias_arg.obj);
+          if (vias.size() != poses.size()) {
+            throw Error(fmt::format(
+                "plan_cartesian_path: vias has {} entries, expected one per pose ({}): None for "
+                "a line, a point (3,) for an arc through it",
+                vias.size(), poses.size()));
+          }
+          for (size_t k = 0; k < vias.size(); ++k) {
+            if (vias[k].is_none()) continue;
+            waypoints[k].kind = CartesianSegment::arc;
+            waypoints[k].p_via_m = vector_arg(vias[k], 3, fmt::format("vias[{}]", k));
+          }
         }
         const JointMotionLimits limits = default_motion_limits(
             model,
@@ -174,16 +196,19 @@ void bind_motion(py::module_& m) {
         o.max_acceleration = max_acceleration;
         o.rate_hz = rate_hz;
         o.position_only = position_only;
+        o.blend_radius_m = blend_radius;
         return plan_cartesian_path(model, tool_frame, vector_arg(q_start, model.dof(), "q_start"),
-                                   T, limits, o);
+                                   waypoints, limits, o);
       },
       py::arg("model"), py::arg("tool_frame"), py::arg("q_start"), py::arg("poses"),
       py::arg("velocity") = py::none(), py::arg("max_speed") = 0.25,
       py::arg("max_acceleration") = 1.0, py::arg("rate_hz") = 100.0,
-      py::arg("position_only") = false,
-      "The tool from FK(q_start) along straight lines through poses (Pose or (4, 4) arrays, m), "
-      "IK at every sample; joint speed limits velocity (default: 1 rad/s, 0.5 m/s); max_speed m/s "
-      "and max_acceleration m/s^2 of the tool, rate_hz samples per second");
+      py::arg("position_only") = false, py::arg("vias") = py::none(), py::arg("blend_radius") = 0.0,
+      "The tool from FK(q_start) through poses (Pose or (4, 4) arrays, m), IK at every sample: a "
+      "line to each, or where vias[k] is a point (3,) (m) the circular arc through it; "
+      "blend_radius (m) rounds the corners between two lines without stopping there; joint speed "
+      "limits velocity (default: 1 rad/s, 0.5 m/s); max_speed m/s and max_acceleration m/s^2 of "
+      "the tool (also v^2/r on arcs), rate_hz samples per second");
 }
 
 }  // namespace armkin::python

@@ -60,6 +60,7 @@ using TorqueArg = Typed<
     "Callable[[float, numpy.ndarray[numpy.float64[dof]], numpy.ndarray[numpy.float64[dof]]], "
     "numpy.ndarray[numpy.float64[dof]]] | None">;
 using PoseList = Typed<"list[Pose | numpy.ndarray[numpy.float64[4, 4]]]">;
+using ViaList = Typed<"list[numpy.ndarray[numpy.float64[3]] | None] | None">;
 
 // Result types that pybind11 would call "tuple", "object" or "dict".
 using QAndStatus =

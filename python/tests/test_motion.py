@@ -1,5 +1,6 @@
 """Motion over time from Python: joint trajectories sampled at one or many times (numpy out),
-within their limits and through their waypoints; Cartesian lines on the UR5 and the RRP arm."""
+within their limits and through their waypoints; Cartesian lines on the UR5 and the RRP arm, arcs
+through a via point (vias=) and blended corners (blend_radius=)."""
 
 import math
 
@@ -86,3 +87,76 @@ def test_cartesian_stop_is_a_status_not_nan(rrp):
     assert path.status == "unreachable"
     assert "stopped at t = " in path.message and path.stop_sample == len(path.t)
     assert np.all(np.isfinite(path.q)) and np.all(np.isfinite(path.qd))
+
+
+def circle_through(a, b, c):
+    """Centre, unit normal and radius of the circle through three points."""
+    n = np.cross(b - a, c - a)
+    n /= np.linalg.norm(n)
+    m = np.array([2 * (b - a), 2 * (c - a), n])
+    rhs = np.array([b @ b - a @ a, c @ c - a @ a, n @ a])
+    center = np.linalg.solve(m, rhs)
+    return center, n, np.linalg.norm(a - center)
+
+
+def test_cartesian_arc_through_a_via_point_on_the_ur5(ur5):
+    q0 = np.array([0.2, -1.3, 1.6, -1.9, -1.5, 0.4])
+    start = ur5.fk(q0).matrix
+    goal = start.copy()
+    goal[:3, 3] += [0.1, 0.02, -0.05]
+    via = start[:3, 3] + [0.04, 0.05, -0.01]
+    path = armkin.plan_cartesian_path(ur5.model, ur5.tool_frame, q0, [goal], vias=[via])
+    assert path.status == "ok", path.message
+    center, n, r = circle_through(start[:3, 3], via, goal[:3, 3])
+    p = np.array([ur5.fk(q).matrix[:3, 3] for q in path.q])
+    np.testing.assert_allclose(np.linalg.norm(p - center, axis=1), r, atol=1e-9)
+    np.testing.assert_allclose((p - center) @ n, 0.0, atol=1e-9)
+    assert np.min(np.linalg.norm(p - via, axis=1)) < 0.25 / 100  # passes the via point
+    np.testing.assert_allclose(p[-1], goal[:3, 3], atol=1e-9)
+    # A line where vias[k] is None; one entry per pose; degenerate arcs name the waypoint.
+    line = armkin.plan_cartesian_path(ur5.model, ur5.tool_frame, q0, [goal], vias=[None])
+    assert line.status == "ok" and len(line.t) != len(path.t)
+    with pytest.raises(armkin.Error, match="vias has 2 entries, expected one per pose"):
+        armkin.plan_cartesian_path(ur5.model, ur5.tool_frame, q0, [goal], vias=[None, None])
+    with pytest.raises(armkin.Error, match="waypoint 0 .*the via point lies on the line between"):
+        armkin.plan_cartesian_path(ur5.model, ur5.tool_frame, q0, [goal],
+                                   vias=[(start[:3, 3] + goal[:3, 3]) / 2])
+
+
+def test_cartesian_blend_keeps_moving_within_the_radius(rrp):
+    q0 = np.array([0.3, 0.2, 0.05])
+    a = rrp.fk(q0).matrix[:3, 3]
+    corners = [a, a + [-0.1, 0.05, 0.0], a + [-0.1, 0.05, 0.08]]
+    poses = []
+    for c in corners[1:]:
+        T = np.eye(4)
+        T[:3, 3] = c
+        poses.append(T)
+    radius = 0.02
+    path = armkin.plan_cartesian_path(rrp.model, rrp.tool_frame, q0, poses, position_only=True,
+                                      rate_hz=250, blend_radius=radius)
+    rest = armkin.plan_cartesian_path(rrp.model, rrp.tool_frame, q0, poses, position_only=True,
+                                      rate_hz=250)
+    assert path.status == "ok" and rest.status == "ok", path.message
+    assert path.t[-1] < rest.t[-1] - 0.1
+    assert path.waypoint_times.shape == (3,) and path.waypoint_times[-1] == path.t[-1]
+    corner_sample = np.searchsorted(rest.t, rest.waypoint_times[1])
+    assert np.all(rest.qd[corner_sample] == 0.0)  # without a blend: at rest at the corner
+    p = np.array([rrp.fk(q).matrix[:3, 3] for q in path.q])
+
+    def to_segment(x, s, e):
+        u = np.clip((x - s) @ (e - s) / ((e - s) @ (e - s)), 0.0, 1.0)
+        return np.linalg.norm(s + u * (e - s) - x)
+
+    near = 0
+    for k, x in enumerate(p):
+        assert min(to_segment(x, corners[0], corners[1]),
+                   to_segment(x, corners[1], corners[2])) <= radius + 1e-12
+        if np.linalg.norm(x - corners[1]) <= radius:
+            near += 1
+            assert np.any(path.qd[k] != 0.0), f"at rest in the blend, sample {k}"
+            assert to_segment(x, corners[0], corners[1]) > 1e-9  # the corner is cut
+    assert near > 10
+    np.testing.assert_allclose(p[-1], corners[-1], atol=1e-9)
+    with pytest.raises(armkin.Error, match="blend_radius_m is -1"):
+        armkin.plan_cartesian_path(rrp.model, rrp.tool_frame, q0, poses, blend_radius=-1.0)
