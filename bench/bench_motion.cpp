@@ -1,6 +1,7 @@
 // Motion planning: a 7-DoF time-optimal jerk-limited trajectory between two rest states (random
 // distances and Panda-like limits, one plan per iteration), evaluating it at one time, and a
-// 1,000-sample Cartesian line of the UR5 tool with IK at every sample. Report medians:
+// 1,000-sample Cartesian line of the UR5 tool with IK at every sample, and a path of lines, an arc
+// and a blended corner. Report medians:
 //   bench_motion --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 // (Ruckig's published figure for the first case: about 9 us mean for 7 DoF on a desktop CPU.)
 #include <benchmark/benchmark.h>
@@ -96,5 +97,44 @@ void BM_Ur5CartesianLine1000Samples(benchmark::State& state) {
   state.counters["samples"] = samples;
 }
 BENCHMARK(BM_Ur5CartesianLine1000Samples)->Unit(benchmark::kMicrosecond);
+
+/// The UR5 tool along a line, an arc through a via point and two more lines whose corner is
+/// blended with a 20 mm radius, at 1 kHz (the samples counter says how many).
+void BM_Ur5CartesianArcAndBlend(benchmark::State& state) {
+  static const armkin::Model ur5 = armkin::load_urdf_file(
+      std::string(ARMKIN_DATA_DIR) + "/robots/ur5.urdf", {.base = "", .tip = "tool0"});
+  const int tool = ur5.tool_frame();
+  Eigen::VectorXd q0(6);
+  q0 << 0.2, -1.3, 1.6, -1.9, -1.5, 0.4;
+  armkin::Data data(ur5);
+  armkin::forward_kinematics(ur5, data, q0);
+  const Eigen::Isometry3d A = data.T_root_frame[static_cast<size_t>(tool)];
+  const auto at = [&](double x, double y, double z) {
+    Eigen::Isometry3d T = A;
+    T.translation() += Eigen::Vector3d(x, y, z);
+    return T;
+  };
+  const std::vector<armkin::CartesianWaypoint> path = {
+      armkin::CartesianWaypoint::line(at(0.06, 0, 0)),
+      armkin::CartesianWaypoint::arc(A.translation() + Eigen::Vector3d(0.09, 0.04, -0.01),
+                                     at(0.1, 0.09, -0.03)),
+      armkin::CartesianWaypoint::line(at(0.0, 0.09, -0.06)),
+      armkin::CartesianWaypoint::line(at(0.0, 0.0, -0.06))};
+  armkin::CartesianOptions o;
+  o.max_speed = 0.2;
+  o.rate_hz = 1000.0;
+  o.blend_radius_m = 0.02;
+  const armkin::JointMotionLimits limits = armkin::default_motion_limits(ur5);
+  int samples = 0;
+  for (auto _ : state) {
+    const armkin::CartesianTrajectory c =
+        armkin::plan_cartesian_path(ur5, tool, q0, path, limits, o);
+    if (c.status != armkin::CartesianStatus::ok) state.SkipWithError(c.message.c_str());
+    samples = c.size();
+    benchmark::DoNotOptimize(c.q.data());
+  }
+  state.counters["samples"] = samples;
+}
+BENCHMARK(BM_Ur5CartesianArcAndBlend)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -295,6 +295,22 @@ TEST_F(CliTrajectory, BlendedCornersOnTheRrpStayWithinTheRadiusWithoutStopping) 
   double nearest = 1e9;
   for (const Eigen::Vector3d& q : tool_positions(t)) nearest = std::min(nearest, (q - b).norm());
   EXPECT_LT(nearest, 1e-6);
+  // The README's command: an arc to (0, 300, 450), at rest there, then a corner rounded within
+  // 20 mm of (80, 300, 450).
+  r = armkin(
+      "trajectory --cartesian --start 0,30,100 --via 40,330,480 --to 0,300,450 --to 80,300,450 "
+      "--to 80,300,380 --blend 20");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<Eigen::Vector3d> readme = tool_positions(table_of(r.out));
+  double to_arc_end = 1e9, to_corner = 1e9;
+  for (const Eigen::Vector3d& q : readme) {
+    to_arc_end = std::min(to_arc_end, (q - Eigen::Vector3d(0, 300, 450)).norm());
+    to_corner = std::min(to_corner, (q - Eigen::Vector3d(80, 300, 450)).norm());
+  }
+  EXPECT_LT(to_arc_end, 1e-6);
+  EXPECT_GT(to_corner, 1.0);
+  EXPECT_LT(to_corner, 20.0);
+  EXPECT_LT((readme.back() - Eigen::Vector3d(80, 300, 380)).norm(), 1e-6);
 }
 
 TEST_F(CliTrajectory, ArcAndBlendInputErrorsAreClear) {
@@ -307,6 +323,9 @@ TEST_F(CliTrajectory, ArcAndBlendInputErrorsAreClear) {
   EXPECT_EQ(r.code, 2);
   EXPECT_CONTAINS(r.err, "waypoint 0 (an arc from");
   EXPECT_CONTAINS(r.err, "the via point lies on the line between the start and the end");
+  r = armkin(start + "--via 1,2,3 --via 4,5,6 --to 0,300,450");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_CONTAINS(r.err, "--via 4,5,6 follows --via 1,2,3: expected one --via per --to");
   r = armkin(start + "--via 1,2 --to 0,300,450");
   EXPECT_EQ(r.code, 2);
   EXPECT_CONTAINS(r.err, "--via 1,2: expected 3 values (x, y, z), got 2");
