@@ -173,6 +173,7 @@ set(ARMKIN_CLI_SOURCES
   cli/skeleton.cpp
   cli/suggest.cpp
   cli/svg.cpp
+  cli/trajectory_input.cpp
   cli/trajectory_log.cpp
   cli/units.cpp
   cli/viewer_assets.cpp

@@ -3,15 +3,10 @@
 // accelerations, pose).
 #include <fmt/format.h>
 
-#include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
-#include <map>
 #include <memory>
-#include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -26,6 +21,7 @@
 #include "joint_plan.hpp"
 #include "motion_commands.hpp"
 #include "output.hpp"
+#include "trajectory_input.hpp"
 
 namespace armkin::cli {
 
@@ -46,50 +42,6 @@ struct TrajectoryOptions {
   double blend = 0.0;            ///< --blend R, length units
   std::vector<int> via_of_to;    ///< per --to, the index of its --via; -1: a line
 };
-
-/// For each --to, the --via given just before it (its index; -1: none), from the order of the
-/// command line.
-std::vector<int> vias_of_to(const std::vector<CLI::Option*>& order, const CLI::Option* to,
-                            const CLI::Option* via, const TrajectoryOptions& o) {
-  std::vector<int> result;
-  int pending = -1, vias = 0;
-  for (const CLI::Option* option : order) {
-    if (option == via) {
-      if (pending >= 0) {
-        throw Error(
-            fmt::format("trajectory: --via {} follows --via {}: expected one --via per --to",
-                        o.via[static_cast<size_t>(vias)], o.via[static_cast<size_t>(pending)]));
-      }
-      pending = vias++;
-    } else if (option == to) {
-      result.push_back(pending);
-      pending = -1;
-    }
-  }
-  if (pending >= 0) {
-    throw Error(fmt::format(
-        "trajectory: --via {}: expected a --to after it (the end of the arc through it)",
-        o.via[static_cast<size_t>(pending)]));
-  }
-  if (!o.via.empty() &&
-      (result.size() != o.to.size() || static_cast<size_t>(vias) != o.via.size())) {
-    throw Error(
-        "trajectory: with --via, expected one value per option (--via X,Y,Z --to X,Y,Z ...)");
-  }
-  return result;
-}
-
-/// Splits "1,2,3" into its cells.
-std::vector<std::string> split_commas(const std::string& text) {
-  std::vector<std::string> cells;
-  size_t begin = 0;
-  while (true) {
-    const size_t comma = text.find(',', begin);
-    cells.push_back(text.substr(begin, comma - begin));
-    if (comma == std::string::npos) return cells;
-    begin = comma + 1;
-  }
-}
 
 /// The numbers of a limit option ("V" for every joint or "V1,V2,...", display units); none for
 /// empty text.
@@ -162,44 +114,6 @@ void print_sample(const Model& model, Data& data, int tool, const Units& units, 
   print_line(line);
 }
 
-/// The numbers of one --to value under `columns` (the first `required` of them needed).
-std::vector<double> to_row(const std::string& text, const std::vector<std::string>& columns,
-                           size_t required) {
-  const std::vector<std::string> cells = split_commas(text);
-  if (cells.size() != required && cells.size() != columns.size()) {
-    throw Error(fmt::format("trajectory: --to {}: expected {} values ({}), got {}", text,
-                            required == columns.size()
-                                ? fmt::format("{}", required)
-                                : fmt::format("{} or {}", required, columns.size()),
-                            fmt::join(columns, ", "), cells.size()));
-  }
-  std::vector<double> row;
-  for (size_t c = 0; c < cells.size(); ++c) {
-    row.push_back(
-        parse_number_argument(cells[c], fmt::format("trajectory: --to {}: {}", text, columns[c])));
-  }
-  return row;
-}
-
-/// The rows of numbers of a CSV `in` (named `name`) under `columns`, the first `required` needed,
-/// `ignored` columns skipped, with each row's line number.
-std::vector<NumericRow> csv_rows(std::istream& in, const std::string& name,
-                                 const std::vector<std::string>& columns, size_t required,
-                                 std::vector<std::string> ignored) {
-  CsvInput input;
-  input.name = name;
-  input.stream = &in;
-  ignored.insert(ignored.end(), {"status", "solution"});
-  NumericCsvReader reader(in, columns, required, ignored);
-  std::vector<NumericRow> rows;
-  NumericRow row;
-  while (read_csv_row(reader, row, input)) {
-    if (!row.ok()) throw Error(fmt::format("trajectory: {}: {}", name, row.error));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 /// Rows of numbers: each --to value, or each row of --csv under `columns` (the first `required`
 /// of them needed).
 std::vector<std::vector<double>> read_rows(const TrajectoryOptions& o,
@@ -247,141 +161,6 @@ int run_joint(const TrajectoryOptions& o, const RobotSetup& setup, const Units& 
   return kExitOk;
 }
 
-const std::vector<std::string> kPoseColumns = {"x", "y", "z", "qx", "qy", "qz", "qw"};
-const std::vector<std::string> kViaColumns = {"via_x", "via_y", "via_z"};
-
-/// The tool pose of a row x,y,z[,qx,qy,qz,qw] (display units; pose `index` in messages); sets
-/// position_only for a row of 3.
-Eigen::Isometry3d pose_of_row(const std::vector<double>& row, const Units& units, size_t index,
-                              bool& position_only) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = Eigen::Vector3d(units.length_to_si(row[0]), units.length_to_si(row[1]),
-                                    units.length_to_si(row[2]));
-  if (row.size() == 7) {
-    const Eigen::Quaterniond r(row[6], row[3], row[4], row[5]);
-    if (!(r.norm() > 1e-12) || !std::isfinite(r.norm())) {
-      throw Error(
-          fmt::format("trajectory: pose {}: expected a non-zero quaternion qx, qy, qz, "
-                      "qw, got ({}, {}, {}, {})",
-                      index, row[3], row[4], row[5], row[6]));
-    }
-    T.linear() = r.normalized().toRotationMatrix();
-  } else {
-    position_only = true;
-  }
-  return T;
-}
-
-/// The point of --via `text` (X,Y,Z in length units), in m.
-Eigen::Vector3d via_point(const std::string& text, const Units& units) {
-  const std::vector<std::string> cells = split_commas(text);
-  if (cells.size() != 3) {
-    throw Error(fmt::format("trajectory: --via {}: expected 3 values (x, y, z), got {}", text,
-                            cells.size()));
-  }
-  Eigen::Vector3d p;
-  for (int c = 0; c < 3; ++c) {
-    p[c] = units.length_to_si(parse_number_argument(
-        cells[static_cast<size_t>(c)],
-        fmt::format("trajectory: --via {}: {}", text, kViaColumns[static_cast<size_t>(c)])));
-  }
-  return p;
-}
-
-/// The via points of a --cartesian CSV `text` (named `name`), m, by line number: the rows whose
-/// via_x, via_y, via_z cells are filled (arcs; empty cells: a line). None without those columns.
-std::map<int, Eigen::Vector3d> csv_vias(const std::string& text, const std::string& name,
-                                        const Units& units) {
-  std::istringstream in(text);
-  CsvReader reader(in);
-  CsvRecord record;
-  std::map<int, Eigen::Vector3d> vias;
-  if (!reader.next(record) || !is_csv_header(record)) return vias;
-  std::vector<int> cell(3, -1);
-  for (size_t i = 0; i < record.cells.size(); ++i) {
-    for (size_t c = 0; c < 3; ++c) {
-      const std::string& h = record.cells[i];
-      if (h.size() == kViaColumns[c].size() &&
-          std::equal(h.begin(), h.end(), kViaColumns[c].begin(),
-                     [](char a, char b) { return std::tolower(a) == std::tolower(b); })) {
-        cell[c] = static_cast<int>(i);
-      }
-    }
-  }
-  const int named =
-      static_cast<int>(std::count_if(cell.begin(), cell.end(), [](int i) { return i >= 0; }));
-  if (named == 0) return vias;
-  if (named < 3) {
-    throw Error(
-        fmt::format("trajectory: {}: line {}: expected the columns via_x, via_y, via_z "
-                    "together (an arc's via point), got {} of them",
-                    name, record.line, named));
-  }
-  while (reader.next(record)) {
-    std::vector<std::string> cells;
-    for (int i : cell) {
-      cells.push_back(
-          static_cast<size_t>(i) < record.cells.size() ? record.cells[static_cast<size_t>(i)] : "");
-    }
-    const auto filled =
-        std::count_if(cells.begin(), cells.end(), [](const std::string& c) { return !c.empty(); });
-    if (filled == 0) continue;
-    if (filled < 3) {
-      throw Error(
-          fmt::format("trajectory: {}: line {}: expected via_x, via_y, via_z all filled "
-                      "(an arc through that point) or all empty (a line)",
-                      name, record.line));
-    }
-    Eigen::Vector3d p;
-    for (size_t c = 0; c < 3; ++c) {
-      const std::optional<double> v = parse_csv_number(cells[c]);
-      if (!v) {
-        throw Error(fmt::format("trajectory: {}: line {}, column '{}': {}", name, record.line,
-                                kViaColumns[c], describe_bad_number(cells[c])));
-      }
-      p[static_cast<int>(c)] = units.length_to_si(*v);
-    }
-    vias[record.line] = p;
-  }
-  return vias;
-}
-
-/// The --cartesian waypoints of --to (each an arc when a --via came before it) and --csv (an arc
-/// where via_x, via_y, via_z are filled); sets position_only when a row has 3 values.
-std::vector<CartesianWaypoint> cartesian_waypoints(const TrajectoryOptions& o, const Units& units,
-                                                   bool& position_only) {
-  std::vector<CartesianWaypoint> waypoints;
-  for (size_t i = 0; i < o.to.size(); ++i) {
-    CartesianWaypoint w = CartesianWaypoint::line(
-        pose_of_row(to_row(o.to[i], kPoseColumns, 3), units, waypoints.size(), position_only));
-    const int via = i < o.via_of_to.size() ? o.via_of_to[i] : -1;
-    if (via >= 0) {
-      w.kind = CartesianSegment::arc;
-      w.p_via_m = via_point(o.via[static_cast<size_t>(via)], units);
-    }
-    waypoints.push_back(w);
-  }
-  if (!o.csv.empty()) {
-    // Read twice: the poses, then the via cells (empty for lines) by line.
-    CsvInput input = open_csv_input(o.csv);
-    const std::string text{std::istreambuf_iterator<char>(*input.stream),
-                           std::istreambuf_iterator<char>()};
-    std::istringstream in(text);
-    const std::vector<NumericRow> rows = csv_rows(in, input.name, kPoseColumns, 3, kViaColumns);
-    const std::map<int, Eigen::Vector3d> vias = csv_vias(text, input.name, units);
-    for (const NumericRow& row : rows) {
-      CartesianWaypoint w =
-          CartesianWaypoint::line(pose_of_row(row.values, units, waypoints.size(), position_only));
-      if (const auto it = vias.find(row.line); it != vias.end()) {
-        w.kind = CartesianSegment::arc;
-        w.p_via_m = it->second;
-      }
-      waypoints.push_back(w);
-    }
-  }
-  return waypoints;
-}
-
 int run_cartesian(const TrajectoryOptions& o, const RobotSetup& setup, const Units& units) {
   const Model& model = setup.model;
   if (o.start.empty()) {
@@ -397,7 +176,8 @@ int run_cartesian(const TrajectoryOptions& o, const RobotSetup& setup, const Uni
                             units.length_name()));
   }
   bool position_only = false;
-  const std::vector<CartesianWaypoint> poses = cartesian_waypoints(o, units, position_only);
+  const std::vector<CartesianWaypoint> poses =
+      cartesian_waypoints(o.to, o.via, o.via_of_to, o.csv, units, position_only);
   if (poses.empty()) {
     throw Error(
         "trajectory --cartesian: no poses: expected --to X,Y,Z[,QX,QY,QZ,QW] "
@@ -523,7 +303,7 @@ Subcommand add_trajectory_command(CLI::App& parent) {
       "singular, branch_change), a message on stderr naming time and sample, exit 1.\n" +
       help_footer());
   return {app, [o, app, to, via] {
-            o->via_of_to = vias_of_to(app->parse_order(), to, via, *o);
+            o->via_of_to = vias_of_to(app->parse_order(), to, via, o->to, o->via);
             return run_trajectory(*o);
           }};
 }

@@ -1,5 +1,6 @@
-// Cartesian paths: straight segments time-scaled under tool limits, IK per sample seeded from the
-// previous one, uniform slow-down for joint speed limits, and the checks that stop a path.
+// Cartesian paths: runs of lines, arcs and blends (path_geometry.hpp) time-scaled under tool
+// limits, IK per sample seeded from the previous one, uniform slow-down for joint speed limits, and
+// the checks that stop a path.
 #include "armkin/motion/cartesian_path.hpp"
 
 #include <fmt/format.h>
@@ -20,7 +21,6 @@ namespace armkin {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Sub-steps of a step that moves a joint too fast, to tell a fast but continuous motion from a
 /// jump to another branch.
 constexpr int kContinuitySubsteps = 8;
@@ -72,7 +72,7 @@ void sample_times(double duration, double rate_hz, std::vector<double>& t) {
 struct Stop {
   CartesianStatus status = CartesianStatus::ok;
   std::string reason;
-  double t = 0.0;  ///< s from the segment's start
+  double t = 0.0;  ///< s from the run's start
 };
 
 /// Plans and checks one segment; the planner's state between segments.

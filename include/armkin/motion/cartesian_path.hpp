@@ -70,7 +70,7 @@ struct CartesianWaypoint {
 struct CartesianTrajectory {
   std::vector<double> t;  ///< s, increasing
   Eigen::MatrixXd q;      ///< dof x size(): rad, m
-  Eigen::MatrixXd qd;     ///< joint speeds (finite differences; 0 at waypoints)
+  Eigen::MatrixXd qd;     ///< joint speeds (finite differences; 0 where the tool stops)
   Eigen::MatrixXd qdd;    ///< joint accelerations (finite differences)
   std::vector<Eigen::Isometry3d> T_root_tool;  ///< the path's pose at each sample (m)
   /// s; front() = 0, then each waypoint's time (a blended corner's: the middle of its arc).
