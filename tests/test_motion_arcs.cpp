@@ -435,6 +435,17 @@ TEST(CartesianBlend, StraightOnPassesReversalsAndArcsStopAndStopsAreNamed) {
   EXPECT_EQ(c.status, CartesianStatus::unreachable) << c.message;
   EXPECT_CONTAINS(c.message, fmt::format("sample {} (on the way to pose 1)", c.stop_sample));
   EXPECT_EQ(c.waypoint_times.size(), 2u);  // the start and the blended corner it passed
+  // Through a blended corner, then across the base axis: singular or branch_change, named.
+  q0 << 0.0, std::atan2(0.4, 0.3), 0.2;  // the tool at (0, 300, 710) mm
+  Eigen::Isometry3d bend = Eigen::Isometry3d::Identity(), across = bend;
+  bend.translation() = Eigen::Vector3d(0.03, 0.15, 0.71);  // then a line through x = y = 0
+  across.translation() = Eigen::Vector3d(-0.024, -0.12, 0.71);
+  const std::vector<Eigen::Isometry3d> axis = {bend, across};
+  c = plan_cartesian_path(rrp, tool, q0, axis, lim, o);
+  EXPECT_TRUE(c.status == CartesianStatus::singular || c.status == CartesianStatus::branch_change)
+      << to_string(c.status) << ": " << c.message;
+  EXPECT_CONTAINS(c.message, fmt::format("sample {} (on the way to pose 1)", c.stop_sample));
+  EXPECT_LE(joint_speed_ratio(c, lim), 1.0 + 1e-9);  // what was kept is continuous
   EXPECT_TRUE(c.q.allFinite() && c.qd.allFinite() && c.qdd.allFinite());
 }
 
