@@ -449,6 +449,31 @@ TEST(CartesianBlend, StraightOnPassesReversalsAndArcsStopAndStopsAreNamed) {
   EXPECT_TRUE(c.q.allFinite() && c.qd.allFinite() && c.qdd.allFinite());
 }
 
+TEST(CartesianBlend, PureRotationTurnsInPlaceWithTheTrapezoidTime) {
+  const Model model = ur5();
+  const int tool = model.tool_frame();
+  const Eigen::Isometry3d A = tool_pose(model, tool, ur5_start());
+  Eigen::Isometry3d B = A;
+  B.linear() = A.linear() * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).matrix();
+  const std::vector<Eigen::Isometry3d> poses = {B};
+  CartesianOptions o;
+  o.blend_radius_m = 0.02;  // nothing to blend: one pose
+  const CartesianTrajectory c =
+      plan_cartesian_path(model, tool, ur5_start(), poses, default_motion_limits(model), o);
+  ASSERT_EQ(c.status, CartesianStatus::ok) << c.message;
+  // 0.3 rad at 1 rad/s and 4 rad/s^2: 0.3 / 1 + 1 / 4 s.
+  EXPECT_NEAR(c.t.back(), 0.55, 1e-12);
+  const Eigen::Quaterniond qa(A.linear()), qb(B.linear());
+  for (int k = 0; k < c.size(); ++k) {
+    const Eigen::Isometry3d T = tool_pose(model, tool, c.q.col(k));
+    EXPECT_LT((T.translation() - A.translation()).norm(), 1e-9) << k;
+    const double share = rotation_distance(T.linear(), A.linear()) / 0.3;
+    EXPECT_LT(rotation_distance(T.linear(), qa.slerp(share, qb).toRotationMatrix()), 1e-9) << k;
+  }
+  EXPECT_LT(rotation_distance(tool_pose(model, tool, c.q.col(c.size() - 1)).linear(), B.linear()),
+            1e-9);
+}
+
 TEST(CartesianBlend, ZeroRadiusIsRestToRestWithTheTrapezoidTimes) {
   const Model rrp = make_rrp_model();
   const int tool = rrp.tool_frame();

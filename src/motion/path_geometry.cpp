@@ -203,7 +203,11 @@ std::vector<PathRun> build_path(const Eigen::Isometry3d& T_start,
     } else {
       const double x0 = k > 0 && blend[k - 1] ? d[k - 1] : 0.0;
       const double x1 = blend[k] ? s.length_m - d[k] : s.length_m;
-      if (x1 > x0 || !(s.length_m > 0.0)) add_piece(run, line_piece(s.at(x0), s.at(x1), o));
+      if (!(s.length_m > 0.0)) {  // a pure rotation (or the same pose: no piece)
+        add_piece(run, line_piece(s.T_from, s.T_to, o));
+      } else if (x1 > x0) {
+        add_piece(run, line_piece(s.at(x0), s.at(x1), o));
+      }
     }
     if (blend[k]) {  // the arc tangent to both lines from A to B
       const Segment& next = segments[k + 1];
