@@ -98,6 +98,7 @@ set(ARMKIN_SOURCES
   src/message_text.cpp
   src/model.cpp
   src/motion/cartesian_path.cpp
+  src/motion/path_geometry.cpp
   src/motion/joint_trajectory.cpp
   src/motion/limits.cpp
   src/motion/profile.cpp
@@ -174,6 +175,7 @@ set(ARMKIN_CLI_SOURCES
   cli/skeleton.cpp
   cli/suggest.cpp
   cli/svg.cpp
+  cli/trajectory_input.cpp
   cli/trajectory_log.cpp
   cli/units.cpp
   cli/viewer_assets.cpp
