@@ -98,6 +98,33 @@ void BM_Ur5CartesianLine1000Samples(benchmark::State& state) {
 }
 BENCHMARK(BM_Ur5CartesianLine1000Samples)->Unit(benchmark::kMicrosecond);
 
+/// The same line planned again and again into one trajectory (plan_cartesian_path's overload
+/// that reuses the caller's storage), as a planning loop would.
+void BM_Ur5CartesianLine1000SamplesReused(benchmark::State& state) {
+  static const armkin::Model ur5 = armkin::load_urdf_file(
+      std::string(ARMKIN_DATA_DIR) + "/robots/ur5.urdf", {.base = "", .tip = "tool0"});
+  const int tool = ur5.tool_frame();
+  Eigen::VectorXd q0(6);
+  q0 << 0.2, -1.3, 1.6, -1.9, -1.5, 0.4;
+  armkin::Data data(ur5);
+  armkin::forward_kinematics(ur5, data, q0);
+  Eigen::Isometry3d goal = data.T_root_frame[static_cast<size_t>(tool)];
+  goal.translation() += Eigen::Vector3d(0.1, -0.05, -0.08);
+  const std::vector<armkin::CartesianWaypoint> path = {armkin::CartesianWaypoint::line(goal)};
+  armkin::CartesianOptions o;
+  o.max_speed = 0.2;
+  o.max_acceleration = 1.0;
+  o.rate_hz = 999.0 / (0.1374773 / 0.2 + 0.2 / 1.0);  // 1,000 samples, as above
+  const armkin::JointMotionLimits limits = armkin::default_motion_limits(ur5);
+  armkin::CartesianTrajectory c;
+  for (auto _ : state) {
+    armkin::plan_cartesian_path(ur5, tool, q0, path, limits, o, c);
+    benchmark::DoNotOptimize(c.q.data());
+  }
+  state.counters["samples"] = c.size();
+}
+BENCHMARK(BM_Ur5CartesianLine1000SamplesReused)->Unit(benchmark::kMicrosecond);
+
 /// The UR5 tool along a line, an arc through a via point and two more lines whose corner is
 /// blended with a 20 mm radius, at 1 kHz (the samples counter says how many).
 void BM_Ur5CartesianArcAndBlend(benchmark::State& state) {

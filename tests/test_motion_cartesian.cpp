@@ -202,5 +202,54 @@ TEST(CartesianPath, BadInputIsOneClearError) {
                   "pose 0 is not finite");
 }
 
+TEST(CartesianPath, ReusedTrajectoryGivesTheSameAnswerAsAFreshOne) {
+  // Planning into one kept trajectory (long path, short path, a stop, long again) gives exactly
+  // the fresh answer each time, on the UR5 URDF and the RRP arm (position only).
+  const Model ur5 = load_urdf_file(testing::robot_file("ur5.urdf"), {.base = "", .tip = "tool0"});
+  const int tool = ur5.tool_frame();
+  Eigen::VectorXd q0(6);
+  q0 << 0.2, -1.3, 1.6, -1.9, -1.5, 0.4;
+  const Eigen::Isometry3d A = tool_pose(ur5, tool, q0);
+  auto at = [&](double x, double y, double z) {
+    Eigen::Isometry3d T = A;
+    T.translation() += Eigen::Vector3d(x, y, z);
+    return CartesianWaypoint::line(T);
+  };
+  const std::vector<CartesianWaypoint> long_path = {at(0.1, -0.05, -0.08), at(0.0, 0.05, 0.0)};
+  const std::vector<CartesianWaypoint> short_path = {at(0.01, 0.0, 0.0)};
+  const std::vector<CartesianWaypoint> away = {at(5.0, 0.0, 0.0)};  // leaves the workspace
+  const JointMotionLimits limits = default_motion_limits(ur5);
+  CartesianTrajectory kept;
+  for (const auto* path : {&long_path, &short_path, &away, &long_path}) {
+    const CartesianTrajectory fresh = plan_cartesian_path(ur5, tool, q0, *path, limits);
+    plan_cartesian_path(ur5, tool, q0, *path, limits, {}, kept);
+    ASSERT_EQ(kept.size(), fresh.size());
+    EXPECT_EQ(kept.t, fresh.t);
+    EXPECT_EQ(kept.q, fresh.q);
+    EXPECT_EQ(kept.qd, fresh.qd);
+    EXPECT_EQ(kept.qdd, fresh.qdd);
+    EXPECT_EQ(kept.waypoint_times, fresh.waypoint_times);
+    EXPECT_EQ(kept.status, fresh.status);
+    EXPECT_EQ(kept.stop_sample, fresh.stop_sample);
+    EXPECT_EQ(kept.message, fresh.message);
+    for (int k = 0; k < kept.size(); ++k) {
+      ASSERT_TRUE(kept.T_root_tool[static_cast<size_t>(k)].isApprox(
+          fresh.T_root_tool[static_cast<size_t>(k)], 0.0));
+    }
+  }
+  const Model rrp = make_rrp_model();
+  CartesianOptions o;
+  o.position_only = true;
+  const Eigen::Vector3d q_rrp(0.3, 0.2, 0.05);
+  Eigen::Isometry3d B = tool_pose(rrp, rrp.tool_frame(), q_rrp);
+  B.translation() += Eigen::Vector3d(0.05, 0.05, 0.0);
+  const std::vector<CartesianWaypoint> rrp_path = {CartesianWaypoint::line(B)};
+  const CartesianTrajectory fresh =
+      plan_cartesian_path(rrp, rrp.tool_frame(), q_rrp, rrp_path, default_motion_limits(rrp), o);
+  plan_cartesian_path(rrp, rrp.tool_frame(), q_rrp, rrp_path, default_motion_limits(rrp), o, kept);
+  EXPECT_EQ(kept.q, fresh.q);
+  EXPECT_EQ(kept.status, fresh.status);
+}
+
 }  // namespace
 }  // namespace armkin

@@ -285,11 +285,10 @@ std::string_view to_string(CartesianStatus status) {
   return "?";
 }
 
-CartesianTrajectory plan_cartesian_path(const Model& model, int tool_frame,
-                                        const Eigen::VectorXd& q_start,
-                                        std::span<const CartesianWaypoint> waypoints,
-                                        const JointMotionLimits& limits,
-                                        const CartesianOptions& options) {
+void plan_cartesian_path(const Model& model, int tool_frame, const Eigen::VectorXd& q_start,
+                         std::span<const CartesianWaypoint> waypoints,
+                         const JointMotionLimits& limits, const CartesianOptions& options,
+                         CartesianTrajectory& out) {
   check_options(options);
   if (tool_frame < 0 || tool_frame >= static_cast<int>(model.frames().size())) {
     throw Error(fmt::format("cartesian path: tool frame {} is out of range [0, {})", tool_frame,
@@ -310,30 +309,54 @@ CartesianTrajectory plan_cartesian_path(const Model& model, int tool_frame,
   }
   Data data(model);
   forward_kinematics(model, data, q_start);
-  CartesianTrajectory out;
-  out.t = {0.0};
-  out.q = q_start;
-  out.T_root_tool = {data.T_root_frame[static_cast<size_t>(tool_frame)]};
-  out.waypoint_times = {0.0};
+  // Every buffer of `out` keeps its storage: a caller that plans again reuses it (fresh memory
+  // of a 1,000-sample path costs as much in page faults as its IK).
+  const int dof = model.dof();
+  out.t.assign(1, 0.0);
+  out.T_root_tool.assign(1, data.T_root_frame[static_cast<size_t>(tool_frame)]);
+  out.waypoint_times.assign(1, 0.0);
+  out.status = CartesianStatus::ok;
+  out.stop_sample = -1;
+  out.stop_time = 0.0;
+  out.message.clear();
   const std::vector<detail::PathRun> runs =
       detail::build_path(out.T_root_tool[0], waypoints, options);
   std::vector<int> rest = {0};
   Planner planner(model, tool_frame, limits, options);
-  std::vector<double> t, u;
-  Eigen::MatrixXd q;
-  std::vector<Eigen::Isometry3d> poses;
+  // Per-thread scratch of the runs, kept between calls up to a few MB: fresh buffers of this
+  // size come from the kernel on every call, and their page faults cost as much as the IK.
+  struct Scratch {
+    std::vector<double> t, u;
+    Eigen::MatrixXd q;
+    std::vector<Eigen::Isometry3d> poses;
+    std::vector<double> q_all;  ///< the path's joint values, column after column
+  };
+  thread_local Scratch scratch;
+  std::vector<double>& t = scratch.t;
+  std::vector<double>& u = scratch.u;
+  Eigen::MatrixXd& q = scratch.q;
+  std::vector<Eigen::Isometry3d>& poses = scratch.poses;
+  struct Release {  // drop buffers that grew past the cap when the call ends (or throws)
+    Scratch& s;
+    ~Release() {
+      constexpr std::size_t kKeepBytes = std::size_t{4} << 20;
+      if (s.poses.capacity() * sizeof(Eigen::Isometry3d) > kKeepBytes) s = Scratch{};
+    }
+  } release{scratch};
+  std::vector<double>& q_all = scratch.q_all;
+  q_all.assign(q_start.data(), q_start.data() + dof);
   for (const detail::PathRun& run : runs) {
     Stop stop;
     int stop_index = -1;
-    planner.run(run, out.q.col(out.size() - 1), t, q, poses, u, stop, stop_index);
+    const Eigen::VectorXd q_from =
+        Eigen::Map<const Eigen::VectorXd>(q_all.data() + q_all.size() - dof, dof);
+    planner.run(run, q_from, t, q, poses, u, stop, stop_index);
     // Append the samples after the first (the previous run's last).
     const int keep = stop_index < 0 ? static_cast<int>(t.size()) : stop_index;
     const double t0 = out.t.back();
-    const int n0 = out.size();
-    out.q.conservativeResize(Eigen::NoChange, n0 + std::max(0, keep - 1));
     for (int k = 1; k < keep; ++k) {
       out.t.push_back(t0 + t[k]);
-      out.q.col(n0 + k - 1) = q.col(k);
+      q_all.insert(q_all.end(), q.col(k).data(), q.col(k).data() + dof);
       out.T_root_tool.push_back(poses[k]);
     }
     const int first = run.last_waypoint + 1 - static_cast<int>(run.waypoint_u.size());
@@ -361,7 +384,17 @@ CartesianTrajectory plan_cartesian_path(const Model& model, int tool_frame,
     out.waypoint_times.push_back(out.t.back());
     rest.push_back(out.size() - 1);
   }
+  out.q = Eigen::Map<const Eigen::MatrixXd>(q_all.data(), dof, out.size());
   differentiate(out, rest);
+}
+
+CartesianTrajectory plan_cartesian_path(const Model& model, int tool_frame,
+                                        const Eigen::VectorXd& q_start,
+                                        std::span<const CartesianWaypoint> waypoints,
+                                        const JointMotionLimits& limits,
+                                        const CartesianOptions& options) {
+  CartesianTrajectory out;
+  plan_cartesian_path(model, tool_frame, q_start, waypoints, limits, options, out);
   return out;
 }
 

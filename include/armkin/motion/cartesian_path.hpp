@@ -99,6 +99,15 @@ CartesianTrajectory plan_cartesian_path(const Model& model, int tool_frame,
                                         const JointMotionLimits& limits,
                                         const CartesianOptions& options = {});
 
+/// The same into `out`, whose sample storage is reused: a planning loop that keeps one
+/// trajectory gets no fresh memory for the samples once it has planned a path as long (fresh
+/// memory for a 1,000-sample path costs about as much in page faults as its IK). The answer is
+/// the same as the overload above; after a throw, `out` holds nothing to read.
+void plan_cartesian_path(const Model& model, int tool_frame, const Eigen::VectorXd& q_start,
+                         std::span<const CartesianWaypoint> waypoints,
+                         const JointMotionLimits& limits, const CartesianOptions& options,
+                         CartesianTrajectory& out);
+
 /// The same with straight lines to each pose of `T_root_tool_waypoints` (root frame, m).
 CartesianTrajectory plan_cartesian_path(const Model& model, int tool_frame,
                                         const Eigen::VectorXd& q_start,
