@@ -67,7 +67,9 @@ set(ARMKIN_SOURCES
   src/dynamics/simulation.cpp
   src/ik/analytic/detect.cpp
   src/ik/analytic/solve.cpp
+  src/ik/analytic/solve_intersecting.cpp
   src/ik/analytic/subproblems.cpp
+  src/ik/joint_lock.cpp
   src/ik/numeric.cpp
   src/ik/numeric_chain.cpp
   src/ik/numeric_lm.cpp

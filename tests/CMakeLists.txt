@@ -27,6 +27,7 @@ set(ARMKIN_TEST_SOURCES
   test_hostile_models.cpp
   test_huge_input.cpp
   test_ik_analytic.cpp
+  test_ik_lock.cpp
   test_ik_budgets.cpp
   test_ik_front_doors.cpp
   test_ik_numeric.cpp

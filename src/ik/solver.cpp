@@ -8,6 +8,7 @@
 #include "armkin/data.hpp"
 #include "armkin/error.hpp"
 #include "armkin/ik/analytic.hpp"
+#include "armkin/ik/joint_lock.hpp"
 #include "armkin/ik/rrp_batch.hpp"
 #include "armkin/ik/serial_chain.hpp"
 
@@ -54,6 +55,8 @@ struct IkSolver::Worker {
   std::unique_ptr<NumericIk> numeric_all;  ///< all_solutions solver, built on first use
   Eigen::VectorXd seed;                    ///< the running target's seed (batches)
   IkResult result;                         ///< the running target's answer (q/status batches)
+  Eigen::VectorXd chain_seed;              ///< the seed in the locked chain's q
+  IkResult chain_result;                   ///< the answer in the locked chain's q
 };
 
 IkSolver::IkSolver(const Model& model, int tip_frame, IkSolverOptions options)
@@ -66,19 +69,25 @@ IkSolver::IkSolver(const Model& model, int tip_frame, IkSolverOptions options)
                     tip_frame_, model_.name(), frames - 1));
   }
   options_.numeric.all_solutions = false;
+  if (!options_.locks.empty()) locked_.emplace(lock_joints(model_, options_.locks));
+  const Model& chain_model = this->chain_model();
   try {
-    const SerialChain chain(model_, tip_frame_);
+    const SerialChain chain(chain_model, tip_frame_);
   } catch (const Error& e) {
     no_numeric_reason_ = e.what();
   }
+  if (locked_ && !no_numeric_reason_.empty()) {
+    throw Error(fmt::format("lock: model '{}' with its locked joints has no chain to solve: {}",
+                            model_.name(), no_numeric_reason_));
+  }
   if (options_.choice != IkSolverChoice::numeric) {
-    if (auto structure = detect_rrp(model_, tip_frame_)) rrp_.emplace(*structure);
+    if (auto structure = detect_rrp(chain_model, tip_frame_)) rrp_.emplace(*structure);
   }
   if (!rrp_ && no_numeric_reason_.empty()) {
-    AnalyticDetection detection = detect_analytic(model_, tip_frame_);
+    AnalyticDetection detection = detect_analytic(chain_model, tip_frame_);
     analytic_reason_ = std::move(detection.reason);
     if (detection.structure && options_.choice != IkSolverChoice::numeric) {
-      analytic_ = std::make_shared<const AnalyticIk>(model_, *detection.structure);
+      analytic_ = std::make_shared<const AnalyticIk>(chain_model, *detection.structure);
     }
   }
   if (rrp_) {
@@ -99,9 +108,9 @@ IkSolver::IkSolver(const Model& model, int tip_frame, IkSolverOptions options)
                                                 : analytic_reason_));
   }
   // Worker 0's solver, built now so that bad options throw here.
-  workers_.push_back(std::make_unique<Worker>(model_));
+  workers_.push_back(std::make_unique<Worker>(chain_model));
   if (no_numeric_reason_.empty()) {
-    workers_[0]->numeric = std::make_unique<NumericIk>(model_, tip_frame_, options_.numeric);
+    workers_[0]->numeric = std::make_unique<NumericIk>(chain_model, tip_frame_, options_.numeric);
   }
 }
 
@@ -125,7 +134,7 @@ std::string IkSolver::description() const {
 
 IkSolver::Worker& IkSolver::worker(int index) {
   std::unique_ptr<Worker>& w = workers_[static_cast<std::size_t>(index)];
-  if (!w) w = std::make_unique<Worker>(model_);
+  if (!w) w = std::make_unique<Worker>(chain_model());
   return *w;
 }
 
@@ -155,8 +164,44 @@ const Eigen::VectorXd* IkSolver::seed_of(Worker& w, std::span<const double> seed
   return &w.seed;
 }
 
+const Eigen::VectorXd* IkSolver::chain_seed(Worker& w, const Eigen::VectorXd* seed) const {
+  if (seed == nullptr) return nullptr;
+  reduce_locked_q(*locked_, *seed, w.chain_seed);
+  return &w.chain_seed;
+}
+
+void IkSolver::to_full(const IkResult& chain, IkResult& full) const {
+  full.status = chain.status;
+  full.message = chain.message;
+  full.distance_outside = chain.distance_outside;
+  full.iterations = chain.iterations;
+  full.restarts = chain.restarts;
+  full.solutions.resize(chain.solutions.size());
+  for (std::size_t i = 0; i < chain.solutions.size(); ++i) {
+    const IkSolution& c = chain.solutions[i];
+    IkSolution& f = full.solutions[i];
+    expand_locked_q(*locked_, c.q, f.q);
+    f.valid = c.valid;
+    f.position_error = c.position_error;
+    f.orientation_error = c.orientation_error;
+    f.limit_joint = c.limit_joint < 0 ? -1 : locked_->full_dof[static_cast<size_t>(c.limit_joint)];
+    f.limit_excess = c.limit_excess;
+    f.singular = c.singular;
+  }
+}
+
 IkResult IkSolver::solve_with(Worker& w, const IkTarget& target, const Eigen::VectorXd* seed,
                               bool all) {
+  if (!locked_) return solve_chain(w, target, seed, all);
+  const IkResult chain = solve_chain(w, target, chain_seed(w, seed), all);
+  IkResult full;
+  to_full(chain, full);
+  return full;
+}
+
+IkResult IkSolver::solve_chain(Worker& w, const IkTarget& target, const Eigen::VectorXd* seed,
+                               bool all) {
+  const Model& model = chain_model();
   const bool unit_weights = (target.weights.array() == 1.0).all();
   if (analytic_ && unit_weights && !target.position_only) {
     IkResult result;
@@ -173,7 +218,7 @@ IkResult IkSolver::solve_with(Worker& w, const IkTarget& target, const Eigen::Ve
       invalid.message = "IK target: the pose is not finite";
       return invalid;
     }
-    return rrp_pose_ik(*rrp_, model_, w.data, tip_frame_, target.T_root_tip, seed3,
+    return rrp_pose_ik(*rrp_, model, w.data, tip_frame_, target.T_root_tip, seed3,
                        options_.numeric.orientation_tolerance);
   }
   if (!no_numeric_reason_.empty()) {
@@ -185,7 +230,7 @@ IkResult IkSolver::solve_with(Worker& w, const IkTarget& target, const Eigen::Ve
   if (!solver) {
     NumericIkOptions o = options_.numeric;
     o.all_solutions = all;
-    solver = std::make_unique<NumericIk>(model_, tip_frame_, o);
+    solver = std::make_unique<NumericIk>(model, tip_frame_, o);
   }
   return solver->solve(target, seed);
 }
@@ -194,7 +239,12 @@ const IkResult& IkSolver::solve_into(Worker& w, const IkTarget& target,
                                      const Eigen::VectorXd* seed) {
   // The closed forms into the worker's result, reusing its storage (no allocation once warm).
   if (analytic_ && (target.weights.array() == 1.0).all() && !target.position_only) {
-    analytic_->solve(target.T_root_tip, seed, w.result);
+    if (locked_) {
+      analytic_->solve(target.T_root_tip, chain_seed(w, seed), w.chain_result);
+      to_full(w.chain_result, w.result);
+    } else {
+      analytic_->solve(target.T_root_tip, seed, w.result);
+    }
   } else {
     w.result = solve_with(w, target, seed, false);
   }
@@ -286,7 +336,7 @@ void IkSolver::solve_positions(std::span<const double> p_root_tip, std::span<dou
   const std::size_t dof = static_cast<std::size_t>(model_.dof());
   check_q_size(n, dof, q.size(), status.size(), "IkSolver::solve_positions");
   check_seeds(n, seeds, "IkSolver::solve_positions");
-  if (rrp_ && seeds.empty() && dof == 3) {
+  if (rrp_ && !locked_ && seeds.empty() && dof == 3) {
     // The vectorised kernel works on columns: transpose in blocks of its SIMD-friendly size.
     constexpr std::size_t kBlock = 256;
     parallel_for(n, options, ParallelGrain{8192, kBlock},

@@ -1,7 +1,9 @@
 #pragma once
 // Closed-form IK of 6R arms, detected from the axis lines of the model (docs/ik.md): a spherical
 // wrist (axes 4, 5, 6 meet in a point, axes 2 and 3 parallel: PUMA, KUKA, ABB, Fanuc) or three
-// consecutive parallel axes (2, 3, 4, with axes 5 and 6 meeting: the UR family). Every branch,
+// consecutive parallel axes (2, 3, 4, with axes 5 and 6 meeting: the UR family) or a spherical
+// wrist with an intersecting shoulder (axes 1 and 2 meet: an SRS 7-DoF arm such as the iiwa with
+// one joint locked, IkSolverOptions::locks). Every branch,
 // every in-limit +-2 pi copy, each polished by Newton steps on the exact model.
 #include <Eigen/Geometry>
 #include <optional>
@@ -16,9 +18,10 @@ namespace armkin {
 enum class AnalyticFamily {
   spherical_wrist,  ///< axes 4, 5, 6 meet in a point; axes 2 and 3 parallel
   three_parallel,   ///< axes 2, 3, 4 parallel; axes 5 and 6 meet (UR family)
+  intersecting_shoulder,  ///< axes 4, 5, 6 meet in a point; axes 1 and 2 meet in another
 };
 
-/// "spherical wrist" or "three parallel axes".
+/// "spherical wrist", "three parallel axes" or "spherical wrist, intersecting shoulder".
 std::string_view to_string(AnalyticFamily family);
 
 /// Tolerance of detection: two axes count as parallel when the sine of their angle is at most
@@ -34,6 +37,7 @@ struct AnalyticStructure {
   Eigen::Vector3d p[6];  ///< a point on each axis (the joint origin), m
   Eigen::Isometry3d M = Eigen::Isometry3d::Identity();  ///< T_root_tip at q = 0
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();     ///< wrist centre, or axes 5 and 6's meeting
+  Eigen::Vector3d shoulder = Eigen::Vector3d::Zero();   ///< axes 1 and 2's meeting (intersecting)
   int q_index[6] = {0, 0, 0, 0, 0, 0};                  ///< model q index of each joint
   double lower[6] = {}, upper[6] = {};                  ///< limits, rad (+-inf: continuous)
 };
@@ -67,7 +71,7 @@ class AnalyticIk {
 
   AnalyticFamily family() const { return s_.family; }
   const AnalyticStructure& structure() const { return s_; }
-  /// "analytic (spherical wrist)" or "analytic (three parallel axes)".
+  /// "analytic (" + to_string(family()) + ")".
   std::string description() const;
   /// Pose of the tip for the six joint values x (rad), by the product of exponentials.
   Eigen::Isometry3d tip_pose(const double* x) const;

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "armkin/ik/joint_lock.hpp"
 #include "armkin/ik/numeric.hpp"
 #include "armkin/ik/result.hpp"
 #include "armkin/ik/rrp.hpp"
@@ -46,6 +47,10 @@ std::string_view to_string(IkMethod method);
 struct IkSolverOptions {
   IkSolverChoice choice = IkSolverChoice::automatic;
   NumericIkOptions numeric;  ///< budgets of the numerical solver (its all_solutions is ignored)
+  /// Joints held at fixed values (lock_joint() resolves names): IK solves the chain of the model
+  /// with them locked (lock_joints(); detection of a closed form included), and every solution
+  /// is full model q with the locked values in place. Empty: every joint moves.
+  std::vector<JointLock> locks;
 };
 
 /// IK of the chain root -> tip_frame of one model. Targets are IkTarget (a pose, or a position;
@@ -56,8 +61,8 @@ struct IkSolverOptions {
 /// Not thread-safe itself: one IkSolver per calling thread (or a lock around it).
 class IkSolver {
  public:
-  /// Copies the model. Throws Error for a tip frame out of range, bad numerical options or
-  /// choice == analytic on a chain without a closed form (saying why). A chain with no moving
+  /// Copies the model. Throws Error for a tip frame out of range, bad numerical options, a bad
+  /// lock (see lock_joints) or choice == analytic on a chain without a closed form (saying why). A chain with no moving
   /// joint is accepted (method() none); solving a target then throws Error saying why.
   IkSolver(const Model& model, int tip_frame, IkSolverOptions options = {});
   ~IkSolver();
@@ -89,7 +94,11 @@ class IkSolver {
                        std::span<IkStatus> status, const BatchOptions& options = {},
                        std::span<const double> seeds = {});
 
+  /// The model as given: seeds and solutions are its q (locked joints included).
   const Model& model() const { return model_; }
+  /// The model IK solves: model() with options().locks applied (lock_joints), else model().
+  /// rrp() and analytic() work on its q.
+  const Model& chain_model() const { return locked_ ? locked_->model : model_; }
   int tip_frame() const { return tip_frame_; }
   const IkSolverOptions& options() const { return options_; }
   IkMethod method() const { return method_; }
@@ -108,6 +117,9 @@ class IkSolver {
   struct Worker;
   Worker& worker(int index);
   IkResult solve_with(Worker& w, const IkTarget& target, const Eigen::VectorXd* seed, bool all);
+  IkResult solve_chain(Worker& w, const IkTarget& target, const Eigen::VectorXd* seed, bool all);
+  const Eigen::VectorXd* chain_seed(Worker& w, const Eigen::VectorXd* seed) const;
+  void to_full(const IkResult& chain, IkResult& full) const;
   const IkResult& solve_into(Worker& w, const IkTarget& target, const Eigen::VectorXd* seed);
   void check_seeds(std::size_t n, std::span<const double> seeds, const char* what) const;
   const Eigen::VectorXd* seed_of(Worker& w, std::span<const double> seeds, std::size_t i) const;
@@ -118,6 +130,7 @@ class IkSolver {
   Model model_;
   int tip_frame_ = 0;
   IkSolverOptions options_;
+  std::optional<LockedModel> locked_;  ///< the reduced model when options_.locks is not empty
   IkMethod method_ = IkMethod::none;
   std::optional<RrpIk> rrp_;
   std::shared_ptr<const AnalyticIk> analytic_;

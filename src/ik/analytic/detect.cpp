@@ -19,6 +19,8 @@ std::string_view to_string(AnalyticFamily family) {
       return "spherical wrist";
     case AnalyticFamily::three_parallel:
       return "three parallel axes";
+    case AnalyticFamily::intersecting_shoulder:
+      return "spherical wrist, intersecting shoulder";
   }
   return "spherical wrist";
 }
@@ -63,6 +65,35 @@ std::string check_parallel(const AnalyticStructure& s, int a, int b, double tole
   }
   if (!want && d <= tolerance) {
     return fmt::format("axes {} and {} are parallel (sine {:.3g})", a + 1, b + 1, d);
+  }
+  return "";
+}
+
+/// Spherical wrist with intersecting shoulder (solve_intersecting.cpp): axes 4, 5, 6 meet in the
+/// wrist centre, axes 1 and 2 in the shoulder point, and neither point lies on axis 3 (else q3
+/// could not change their distance). Sets s.centre and s.shoulder; "" when it applies.
+std::string check_intersecting(AnalyticStructure& s, double tolerance) {
+  double worst = 0.0;
+  s.centre = meeting_point(s, {3, 4, 5}, worst);
+  if (worst > tolerance) {
+    return fmt::format("axes 4, 5, 6 miss a common point by {:.4g} m (> {:.0e} m)", worst,
+                       tolerance);
+  }
+  const std::tuple<int, int, bool> tests[] = {{0, 1, false}, {3, 4, false}, {4, 5, false}};
+  for (auto [a, b, want] : tests) {
+    if (std::string r = check_parallel(s, a, b, tolerance, want); !r.empty()) return r;
+  }
+  const double d = line_distance(s.p[0], s.h[0], s.p[1], s.h[1]);
+  if (d > tolerance) {
+    return fmt::format("axes 1 and 2 miss each other by {:.4g} m (> {:.0e} m)", d, tolerance);
+  }
+  s.shoulder = meeting_point(s, {0, 1}, worst);
+  const double off_shoulder = (s.shoulder - s.p[2]).cross(s.h[2]).norm();
+  const double off_centre = (s.centre - s.p[2]).cross(s.h[2]).norm();
+  if (std::min(off_shoulder, off_centre) <= tolerance) {
+    return fmt::format("axis 3 passes through the {} ({:.3g} m <= {:.0e} m)",
+                       off_shoulder <= off_centre ? "shoulder point" : "wrist centre",
+                       std::min(off_shoulder, off_centre), tolerance);
   }
   return "";
 }
@@ -148,8 +179,16 @@ AnalyticDetection detect_analytic(const Model& model, int tip_frame, double tole
       return out;
     }
   }
-  out.reason = fmt::format("no closed-form family: spherical wrist: {}; three parallel axes: {}",
-                           spherical, parallel);
+  const std::string intersecting = check_intersecting(s, tolerance);
+  if (intersecting.empty()) {
+    s.family = AnalyticFamily::intersecting_shoulder;
+    out.structure = s;
+    return out;
+  }
+  out.reason = fmt::format(
+      "no closed-form family: spherical wrist: {}; three parallel axes: {}; spherical wrist, "
+      "intersecting shoulder: {}",
+      spherical, parallel, intersecting);
   return out;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "armkin/ik/analytic.hpp"
+#include "intersecting.hpp"
 #include "subproblems.hpp"
 
 namespace armkin {
@@ -221,6 +222,21 @@ void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G
   }
 }
 
+/// Spherical wrist, intersecting shoulder: the arm from solve_intersecting.cpp, then the wrist.
+void solve_intersecting(const AnalyticStructure& s, const Eigen::Isometry3d& G, const double* seed,
+                        Branches& out) {
+  detail::ArmBranches arm;
+  detail::solve_intersecting_arm(s, G * s.centre, seed, arm);
+  out.position_gap = std::min(out.position_gap, arm.gap);
+  out.shoulder_free = arm.shoulder_free;
+  double x[6];
+  for (int i = 0; i < arm.count; ++i) {
+    std::copy(arm.q[i], arm.q[i] + 3, x);
+    const Mat3 R123 = rot(s.h[0], x[0]) * rot(s.h[1], x[1]) * rot(s.h[2], x[2]);
+    solve_wrist(s, R123.transpose() * G.linear(), seed[3], x, out);
+  }
+}
+
 /// Position and orientation residual of x against T, and the 6 x 6 Jacobian when asked.
 void residual(const AnalyticStructure& s, const double* x, const Eigen::Isometry3d& T,
               Eigen::Matrix<double, 6, 1>& e, Eigen::Matrix<double, 6, 6>* J) {
@@ -322,6 +338,8 @@ void AnalyticIk::solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorX
   Branches br;
   if (s_.family == AnalyticFamily::spherical_wrist) {
     solve_spherical(s_, G, ref, br);
+  } else if (s_.family == AnalyticFamily::intersecting_shoulder) {
+    solve_intersecting(s_, G, ref, br);
   } else {
     solve_three_parallel(s_, G, ref, br);
   }
@@ -478,12 +496,14 @@ void AnalyticIk::solve(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorX
         limit_name(best.limit_joint), best.limit_excess);
   } else if (best.singular && br.shoulder_free) {
     result.status = IkStatus::singular;
-    result.message =
-        "shoulder singular: the wrist centre lies on axis 1; joint 1 takes the seed's value (or "
-        "mid-limits)";
+    result.message = s_.family == AnalyticFamily::intersecting_shoulder
+                         ? "shoulder singular: the wrist centre lies on axis 1 or 2; that joint "
+                           "takes the seed's value (or mid-limits)"
+                         : "shoulder singular: the wrist centre lies on axis 1; joint 1 takes the "
+                           "seed's value (or mid-limits)";
   } else if (best.singular) {
     result.status = IkStatus::singular;
-    result.message = s_.family == AnalyticFamily::spherical_wrist
+    result.message = s_.family != AnalyticFamily::three_parallel
                          ? "wrist singular: axes 4 and 6 are aligned; joint 4 takes the seed's "
                            "value (or mid-limits) and joint 6 makes up the rest"
                          : "wrist singular: axis 6 is parallel to axes 2, 3, 4; joint 6 takes the "
