@@ -403,6 +403,7 @@ Subcommand add_ik_command(CLI::App& parent) {
   csv->type_name("FILE");
   add_threads_option(*app, o->threads);
   add_common_options(*app, o->common);
+  add_lock_option(*app, o->common.robot);
   csv->excludes(target);
   csv->excludes(app->get_option("--json"));
   app->footer(
@@ -410,13 +411,17 @@ Subcommand add_ik_command(CLI::App& parent) {
       "for\n"
       "spherical RRP arms (position; a pose target keeps the solutions whose orientation "
       "matches);\n"
-      "analytic for 6R arms with a spherical wrist or three parallel axes (pose targets: every\n"
-      "branch and every +-2 pi copy within the limits, docs/ik.md); numerical "
+      "analytic for 6R arms with a spherical wrist (with axes 2, 3 parallel or axes 1, 2 meeting)\n"
+      "or three parallel axes (pose targets: every branch and every +-2 pi copy within the\n"
+      "limits, docs/ik.md); numerical "
       "(Levenberg-Marquardt\n"
       "inside the joint limits, seeded restarts, deterministic) for every other chain and target.\n"
       "--all lists every solution: a closed form's, or the distinct ones the numerical solver "
       "finds\n"
       "within its budget. `armkin info` names the solver, or why a 6R arm has no closed form.\n"
+      "--lock JOINT=VALUE (repeatable) holds a joint at VALUE (display units, within its limits):\n"
+      "IK solves the other joints, every solution keeps VALUE; a 7-DoF SRS arm (iiwa) with one\n"
+      "joint locked is solved in closed form, e.g. --lock iiwa_joint_3=20 --all.\n"
       "Status: solved; singular (solved, but a joint is free: it takes the seed value or 0);\n"
       "unreachable (the message says by how much); outside_limits (reachable only outside the\n"
       "joint limits); not_converged (the numerical solver's budget ran out). Text output prints "

@@ -111,6 +111,12 @@ int run_info(const InfoOptions& o) {
     out["ik_solver"] = setup.ik_solver_name();
     out["ik_method"] = setup.ik ? std::string(to_string(setup.ik->method())) : "none";
     out["ik_closed_form_reason"] = setup.ik ? setup.ik->analytic_reason() : "";
+    Json locks = Json::object();
+    for (const JointLock& lock : setup.ik ? setup.ik->options().locks : std::vector<JointLock>{}) {
+      const Joint& j = model.joints()[static_cast<size_t>(lock.joint)];
+      locks[j.name] = json_number(units.joint_from_si(j, lock.value));
+    }
+    out["ik_locks"] = std::move(locks);
     out["units"] = units.to_json();
     print_line(out.dump(2));
     return kExitOk;
@@ -169,6 +175,16 @@ int run_info(const InfoOptions& o) {
   }
   print_line("");
   print_line(fmt::format("tool frame: {}", tool));
+  if (setup.ik && !setup.ik->options().locks.empty()) {
+    std::vector<std::string> locks;
+    for (const JointLock& lock : setup.ik->options().locks) {
+      const Joint& j = model.joints()[static_cast<size_t>(lock.joint)];
+      locks.push_back(fmt::format("{} = {} {}", j.name,
+                                  fixed(units.joint_from_si(j, lock.value), units.joint_decimals(j, 4)),
+                                  units.joint_unit(j)));
+    }
+    print_line(fmt::format("locked joints (IK): {}", fmt::join(locks, ", ")));
+  }
   const bool closed_form = setup.ik && (setup.ik->rrp() || setup.ik->analytic());
   print_line(fmt::format("closed-form IK: {}",
                          closed_form ? fmt::format("yes ({})", setup.ik_solver_name()) : "no"));
@@ -186,6 +202,7 @@ Subcommand add_info_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "info", "Describe the model: frames, joints, degrees of freedom, parameters, IK solver");
   add_common_options(*app, o->common);
+  add_lock_option(*app, o->common.robot);
   app->footer(robot_help_text() + "\n" + help_footer());
   return {app, [o] { return run_info(*o); }};
 }

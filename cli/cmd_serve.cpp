@@ -323,6 +323,7 @@ Subcommand add_serve_command(CLI::App& parent) {
       ->type_name("FILE");
   add_unit_options(*app, o->units);
   add_robot_options(*app, o->robot);
+  add_lock_option(*app, o->robot);
   app->footer(
       "Prints the viewer's address (http://HOST:PORT/) as the first line of stdout, then serves\n"
       "until Ctrl-C (SIGINT) or SIGTERM, and exits 0. The page calls a JSON API: GET /api/model,\n"

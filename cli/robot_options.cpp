@@ -15,6 +15,7 @@
 #include "armkin/pose.hpp"
 #include "armkin/robots/registry.hpp"
 #include "output.hpp"
+#include "suggest.hpp"
 
 namespace armkin::cli {
 
@@ -83,6 +84,18 @@ void add_robot_options(CLI::App& app, RobotOptions& options) {
       ->group("Model");
   urdf->excludes(robot)->excludes(dh);
   dh->excludes(robot);
+}
+
+void add_lock_option(CLI::App& app, RobotOptions& options) {
+  app.add_option("--lock", options.locks,
+                 "hold a joint at a value during IK, e.g. --lock iiwa_joint_3=30 (VALUE in "
+                 "--angle or --length units); a 7-DoF arm with one joint locked may get a closed "
+                 "form (docs/ik.md); repeatable")
+      ->type_name("JOINT=VALUE")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->group("Model");
 }
 
 bool RobotSetup::has_ik() const { return ik && ik->method() != IkMethod::none; }
@@ -194,8 +207,34 @@ RobotSetup make_robot_setup(const RobotOptions& options, const Units& units) {
   }
   IkSolverOptions ik_options;
   ik_options.choice = parse_ik_solver_choice(options.solver, "--solver");
+  for (const std::string& item : options.locks) {
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw Error(fmt::format("--lock: expected JOINT=VALUE, got '{}'", item));
+    }
+    const std::string text = item.substr(eq + 1);
+    const std::optional<double> value = parse_csv_number(text);
+    if (!value) throw Error(fmt::format("--lock {}: {}", item, describe_bad_number(text)));
+    try {
+      JointLock lock = lock_joint(model, item.substr(0, eq), *value);
+      lock.value = units.joint_to_si(model.joints()[static_cast<size_t>(lock.joint)], *value);
+      ik_options.locks.push_back(lock);
+    } catch (const Error& e) {
+      const std::optional<std::string> near =
+          model.find_joint(item.substr(0, eq)) ? std::nullopt
+                                               : nearest_name(item.substr(0, eq), model.dof_names());
+      throw Error(fmt::format("--lock {}: {}{}", item, e.what(),
+                              near ? fmt::format(" (did you mean '{}'?)", *near) : ""));
+    }
+  }
   // A chain without a moving joint gets method none: FK still works, IK says why it cannot.
-  auto ik = std::make_shared<IkSolver>(model, tool_frame, ik_options);
+  std::shared_ptr<IkSolver> ik;
+  try {
+    ik = std::make_shared<IkSolver>(model, tool_frame, ik_options);
+  } catch (const Error& e) {
+    if (options.locks.empty()) throw;
+    throw Error(fmt::format("--lock {}: {}", fmt::join(options.locks, " --lock "), e.what()));
+  }
   return RobotSetup{std::move(model), std::move(description), tool_frame, std::move(overrides),
                     std::move(ik)};
 }

@@ -27,10 +27,14 @@ struct RobotOptions {
   std::string base;                 ///< URDF chain base link (default: the root link)
   std::string tip;                  ///< chain tip link / tool frame (default: the deepest leaf)
   std::string solver = "auto";      ///< IK solver: auto, analytic or numeric
+  std::vector<std::string> locks;   ///< "JOINT=VALUE" joints held during IK, VALUE in display units
 };
 
 /// Adds --robot, --param (repeatable), --urdf, --dh, --base, --tip and --solver to a subcommand.
 void add_robot_options(CLI::App& app, RobotOptions& options);
+
+/// Adds --lock JOINT=VALUE (repeatable) to a subcommand that solves IK (or describes its solver).
+void add_lock_option(CLI::App& app, RobotOptions& options);
 
 /// One overridden parameter, for headers that say what differs from the defaults.
 struct ParameterOverride {
@@ -64,8 +68,8 @@ struct RobotSetup {
                          bool all = false) const;
 };
 
-/// Builds the robot from the options; parameter values are read in `units`. Throws Error for an
-/// unknown robot or parameter, or a malformed --param.
+/// Builds the robot from the options; parameter and --lock values are read in `units`. Throws
+/// Error for an unknown robot or parameter, a malformed --param or a bad --lock.
 RobotSetup make_robot_setup(const RobotOptions& options, const Units& units);
 
 /// Text for --help listing the built-in robots and their parameters (SI defaults shown in mm/deg).

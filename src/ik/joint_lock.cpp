@@ -14,14 +14,9 @@ namespace armkin {
 
 namespace {
 
-bool lockable(const Joint& joint) { return joint.moves() && !joint.mimic; }
-
+/// The joints that can be locked: those that make up q.
 std::string lockable_names(const Model& model) {
-  std::vector<std::string> names;
-  for (const Joint& j : model.joints()) {
-    if (lockable(j)) names.push_back(j.name);
-  }
-  return printable(fmt::format("{}", fmt::join(names, ", ")));
+  return printable(fmt::format("{}", fmt::join(model.dof_names(), ", ")));
 }
 
 std::string_view unit_of(const Joint& joint) {
