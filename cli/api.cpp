@@ -369,7 +369,7 @@ Json ViewerApi::fk_json(std::string_view body) const {
 Json ViewerApi::ik_json(std::string_view body) const {
   const Model& model = setup_.model;
   const json request =
-      parse_json_object(body, "ik", {"all", "quaternion", "rpy", "seed", "target"},
+      parse_json_object(body, "ik", {"all", "lock", "quaternion", "rpy", "seed", "target"},
                         kApiMaxBodyBytes, kApiMaxDepth);
   const std::string L(units_.length_name());
   const std::string A(units_.angle_name());
@@ -419,14 +419,32 @@ Json ViewerApi::ik_json(std::string_view body) const {
     }
     all = request.at("all").get<bool>();
   }
+  // "lock": {"joint": value in display units, ...}: a solver holding those joints, this request.
+  std::optional<RobotSetup> locked;
+  if (request.contains("lock") && !request.at("lock").is_null()) {
+    const json& lock = request.at("lock");
+    if (!lock.is_object()) {
+      throw Error(fmt::format("ik: key 'lock': expected an object {{\"joint\": value}}, got {}",
+                              lock.dump()));
+    }
+    std::vector<JointLock> locks;
+    for (const auto& [name, value] : lock.items()) {
+      if (!value.is_number()) {
+        throw Error(fmt::format("ik: lock '{}': expected a number, got {}", name, value.dump()));
+      }
+      locks.push_back(display_lock(model, units_, name, value.get<double>(), "ik: lock"));
+    }
+    if (!locks.empty()) locked = setup_.with_locks(std::move(locks));
+  }
+  const RobotSetup& setup = locked ? *locked : setup_;
   IkResult result;
   if (R_root_tool) {
     Eigen::Isometry3d T_root_tool = Eigen::Isometry3d::Identity();
     T_root_tool.linear() = *R_root_tool;
     T_root_tool.translation() = p;
-    result = setup_.solve_ik_pose(T_root_tool, seed, all);
+    result = setup.solve_ik_pose(T_root_tool, seed, all);
   } else {
-    result = setup_.solve_ik(p, seed, all);
+    result = setup.solve_ik(p, seed, all);
   }
 
   Json out = Json::object();
@@ -463,7 +481,7 @@ Json ViewerApi::ik_json(std::string_view body) const {
   out["distance_outside"] = json_number(units_.length_from_si(result.distance_outside));
   out["frame"] = frame_name(model, setup_.tool_frame);
   out["relative_to"] = frame_name(model, 0);
-  out["solver"] = setup_.ik_solver_name();
+  out["solver"] = setup.ik_solver_name();
   out["units"] = units_.to_json();
   return out;
 }

@@ -196,6 +196,28 @@ Model load_model(const RobotOptions& options, const Units& units,
 
 }  // namespace
 
+JointLock display_lock(const Model& model, const Units& units, const std::string& name,
+                       double value, std::string_view where) {
+  try {
+    JointLock lock = lock_joint(model, name, value);
+    lock.value = units.joint_to_si(model.joints()[static_cast<size_t>(lock.joint)], value);
+    return lock;
+  } catch (const Error& e) {
+    const std::optional<std::string> near =
+        model.find_joint(name) ? std::nullopt : nearest_name(name, model.dof_names());
+    throw Error(fmt::format("{}: {}{}", where, e.what(),
+                            near ? fmt::format(" (did you mean '{}'?)", *near) : ""));
+  }
+}
+
+RobotSetup RobotSetup::with_locks(std::vector<JointLock> locks) const {
+  RobotSetup out = *this;
+  IkSolverOptions options = ik ? ik->options() : IkSolverOptions{};
+  options.locks = std::move(locks);
+  out.ik = std::make_shared<IkSolver>(model, tool_frame, options);
+  return out;
+}
+
 RobotSetup make_robot_setup(const RobotOptions& options, const Units& units) {
   std::vector<ParameterOverride> overrides;
   std::string description;
@@ -215,17 +237,8 @@ RobotSetup make_robot_setup(const RobotOptions& options, const Units& units) {
     const std::string text = item.substr(eq + 1);
     const std::optional<double> value = parse_csv_number(text);
     if (!value) throw Error(fmt::format("--lock {}: {}", item, describe_bad_number(text)));
-    try {
-      JointLock lock = lock_joint(model, item.substr(0, eq), *value);
-      lock.value = units.joint_to_si(model.joints()[static_cast<size_t>(lock.joint)], *value);
-      ik_options.locks.push_back(lock);
-    } catch (const Error& e) {
-      const std::optional<std::string> near =
-          model.find_joint(item.substr(0, eq)) ? std::nullopt
-                                               : nearest_name(item.substr(0, eq), model.dof_names());
-      throw Error(fmt::format("--lock {}: {}{}", item, e.what(),
-                              near ? fmt::format(" (did you mean '{}'?)", *near) : ""));
-    }
+    ik_options.locks.push_back(
+        display_lock(model, units, item.substr(0, eq), *value, "--lock " + item));
   }
   // A chain without a moving joint gets method none: FK still works, IK says why it cannot.
   std::shared_ptr<IkSolver> ik;

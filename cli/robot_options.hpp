@@ -62,11 +62,19 @@ struct RobotSetup {
   IkResult solve_ik(const Eigen::Vector3d& p_root_tool,
                     const std::optional<Eigen::VectorXd>& seed = std::nullopt,
                     bool all = false) const;
+  /// The same robot with its IK holding `locks` (instead of the setup's own): Throws Error for a
+  /// bad lock (lock_joints).
+  RobotSetup with_locks(std::vector<JointLock> locks) const;
   /// Full pose IK of the tool frame for T_root_tool, as solve_ik.
   IkResult solve_ik_pose(const Eigen::Isometry3d& T_root_tool,
                          const std::optional<Eigen::VectorXd>& seed = std::nullopt,
                          bool all = false) const;
 };
+
+/// The lock of joint `name` at `value` in display units; Error prefixed by `where`, suggesting
+/// the nearest joint name for a misspelt one.
+JointLock display_lock(const Model& model, const Units& units, const std::string& name,
+                       double value, std::string_view where);
 
 /// Builds the robot from the options; parameter and --lock values are read in `units`. Throws
 /// Error for an unknown robot or parameter, a malformed --param or a bad --lock.

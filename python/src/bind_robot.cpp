@@ -46,6 +46,29 @@ BatchOptions threads_arg(int threads, const char* what) {
   return options;
 }
 
+/// Joint locks from a lock= argument {name: value (rad or m)}, checked while the GIL is held.
+std::vector<JointLock> locks_arg(const Model& model, const LockArg& lock, const char* what) {
+  std::vector<JointLock> locks;
+  if (lock.is_none()) return locks;
+  if (!py::isinstance<py::dict>(lock.obj)) {
+    throw Error(fmt::format("{}: expected a dict {{joint name: value (rad or m)}}, got {}", what,
+                            std::string(py::str(py::type::of(lock.obj).attr("__name__")))));
+  }
+  for (const auto& [key, value] : lock.obj.cast<py::dict>()) {
+    if (!py::isinstance<py::str>(key)) {
+      throw Error(fmt::format("{}: expected joint names as keys, got {}", what,
+                              std::string(py::repr(key))));
+    }
+    const std::string name = key.cast<std::string>();
+    if (!py::isinstance<py::float_>(value) && !py::isinstance<py::int_>(value)) {
+      throw Error(fmt::format("{}: joint '{}': expected a number (rad or m), got {}", what, name,
+                              std::string(py::repr(value))));
+    }
+    locks.push_back(lock_joint(model, name, value.cast<double>()));
+  }
+  return locks;
+}
+
 py::array_t<double> fk_batch(const Robot& robot, QRows q, FrameArg frame, bool pose, int threads) {
   const BatchOptions options = threads_arg(threads, "Robot.fk_batch");
   const int dof = robot.model().dof();
@@ -63,9 +86,11 @@ py::array_t<double> fk_batch(const Robot& robot, QRows q, FrameArg frame, bool p
   return out;
 }
 
-QAndStatus ik_batch(const Robot& robot, BatchTargets targets, SeedRows seed, int threads) {
+QAndStatus ik_batch(const Robot& robot, BatchTargets targets, SeedRows seed, int threads,
+                    LockArg lock) {
   constexpr std::string_view what = "Robot.ik_batch targets";
   const BatchOptions options = threads_arg(threads, "Robot.ik_batch");
+  const std::vector<JointLock> locks = locks_arg(robot.model(), lock, "Robot.ik_batch lock");
   const int dof = robot.model().dof();
   RealArray a = real_array(targets, what);
   const bool positions = a.ndim() == 2 && a.shape(1) == 3;
@@ -101,7 +126,7 @@ QAndStatus ik_batch(const Robot& robot, BatchTargets targets, SeedRows seed, int
   std::int8_t* codes = status.mutable_data();
   {
     py::gil_scoped_release release;
-    robot.ik_rows(in, seed_rows ? &*seed_rows : nullptr, out, codes, options);
+    robot.ik_rows(in, seed_rows ? &*seed_rows : nullptr, out, codes, options, locks);
   }
   return {py::make_tuple(q, status)};
 }
@@ -215,25 +240,29 @@ void bind_robot(py::module_& m) {
           "(the tool by default) at q (rad, m)")
       .def(
           "ik",
-          [](Robot& r, TargetArg target, QArgOrNone seed, bool all) {
+          [](Robot& r, TargetArg target, QArgOrNone seed, bool all, LockArg lock) {
             const IkTarget t = target_arg(target, "Robot.ik target");
             std::optional<Eigen::VectorXd> s;
             if (!seed.is_none()) s = vector_arg(seed, r.model().dof(), "Robot.ik seed");
-            return r.ik(t, s, all);
+            return r.ik(t, s, all, locks_arg(r.model(), lock, "Robot.ik lock"));
           },
           py::arg("target"), py::arg("seed") = py::none(), py::arg("all") = false,
+          py::arg("lock") = py::none(),
           "IK of the tool frame for a target in the root frame: a (3,) position (m), a (4, 4) "
           "pose or Pose, or an IkTarget. seed: (dof,) start (rad, m). Every solution with "
           "all=True, "
-          "else the preferred one. Unreachable or out-of-limit targets are a status; a NaN or a "
-          "wrong shape raises armkin.Error")
+          "else the preferred one. lock: {joint name: value (rad, m)} held during IK (a 7-DoF "
+          "SRS arm with one joint locked has a closed form); solutions keep the values. "
+          "Unreachable or out-of-limit targets are a status; a NaN, a wrong shape or a bad lock "
+          "raises armkin.Error")
       .def("ik_batch", &ik_batch, py::arg("targets"), py::arg("seed") = py::none(),
-           py::arg("threads") = 0,
+           py::arg("threads") = 0, py::arg("lock") = py::none(),
            "(q (N, dof) rad/m, status (N,) int8 IkStatus codes) for (N, 3) positions (m) or "
            "(N, 4, 4) poses, root frame. Rows whose status is not solved or singular are NaN; a "
            "bad row (NaN, not a rigid transform) gets invalid_input and the batch goes on. seed: "
            "(dof,) for every row or (N, dof). threads: worker threads (0: every core, 1: "
-           "this thread), the GIL released; the same result for any count")
+           "this thread), the GIL released; the same result for any count. lock: {joint name: "
+           "value (rad, m)} held, as in ik")
       .def(
           "within_limits",
           [](const Robot& r, QArg q, double tolerance) {

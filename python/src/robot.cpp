@@ -59,11 +59,29 @@ void Robot::require_solver() const {
   }
 }
 
-IkResult Robot::ik(const IkTarget& target, const std::optional<Eigen::VectorXd>& seed, bool all) {
+IkSolver& Robot::solver_for(const std::vector<JointLock>& locks) const {
+  if (locks.empty()) return *solver_;
+  const auto same = [&](const std::vector<JointLock>& held) {
+    return std::equal(held.begin(), held.end(), locks.begin(), locks.end(),
+                      [](const JointLock& a, const JointLock& b) {
+                        return a.joint == b.joint && a.value == b.value;
+                      });
+  };
+  if (!locked_solver_ || !same(locked_solver_->options().locks)) {
+    IkSolverOptions options = solver_->options();
+    options.locks = locks;
+    locked_solver_ = std::make_unique<IkSolver>(model_, tool_frame_, options);
+  }
+  return *locked_solver_;
+}
+
+IkResult Robot::ik(const IkTarget& target, const std::optional<Eigen::VectorXd>& seed, bool all,
+                   const std::vector<JointLock>& locks) {
   if (seed) check_configuration(model_, *seed, "ik seed");
   require_solver();
   const std::lock_guard lock(*solver_mutex_);
-  IkResult result = all ? solver_->solve_all(target, seed) : solver_->solve(target, seed);
+  IkSolver& solver = solver_for(locks);
+  IkResult result = all ? solver.solve_all(target, seed) : solver.solve(target, seed);
   if (!all && result.solutions.size() > 1) result.solutions.resize(1);
   return result;
 }
@@ -104,7 +122,8 @@ void Robot::fk_rows(const ConstRows& q, int frame, const Rows& out,
 }
 
 void Robot::ik_rows(const ConstRows& targets, const ConstRows* seeds, const Rows& q,
-                    std::int8_t* status, const BatchOptions& options) const {
+                    std::int8_t* status, const BatchOptions& options,
+                    const std::vector<JointLock>& locks) const {
   const std::size_t n = static_cast<std::size_t>(targets.rows);
   const std::size_t dof = static_cast<std::size_t>(model_.dof());
   require_solver();
@@ -127,7 +146,7 @@ void Robot::ik_rows(const ConstRows& targets, const ConstRows* seeds, const Rows
       for (int k = 0; k < 3; ++k) p[3 * i + k] = targets(static_cast<std::ptrdiff_t>(i), k);
     }
     const std::lock_guard lock(*solver_mutex_);
-    solver_->solve_positions(p, q_out, codes, options, seed_values);
+    solver_for(locks).solve_positions(p, q_out, codes, options, seed_values);
   } else {
     // Poses: a row that is not a rigid transform is invalid_input here, the others are solved.
     std::vector<IkTarget> poses;
@@ -156,7 +175,7 @@ void Robot::ik_rows(const ConstRows& targets, const ConstRows* seeds, const Rows
     std::vector<IkStatus> pose_codes(poses.size());
     {
       const std::lock_guard lock(*solver_mutex_);
-      solver_->solve(poses, pose_q, pose_codes, options,
+      solver_for(locks).solve(poses, pose_q, pose_codes, options,
                      seeds != nullptr && seeds->rows != 1 ? pose_seeds : seed_values);
     }
     for (std::size_t k = 0; k < poses.size(); ++k) {

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "armkin/data.hpp"
 #include "armkin/ik/numeric.hpp"
@@ -46,8 +47,10 @@ class Robot {
 
   /// IK of the tool frame through IkSolver (which picks the solver). `seed` has dof() entries
   /// (rad, m). With `all`, every solution (IkSolver::solve_all); else the preferred one only.
-  /// Throws Error when the robot has no solver for the target.
-  IkResult ik(const IkTarget& target, const std::optional<Eigen::VectorXd>& seed, bool all);
+  /// `locks`: joints held at their values (IkSolverOptions::locks; solutions keep them).
+  /// Throws Error when the robot has no solver for the target, or for a bad lock.
+  IkResult ik(const IkTarget& target, const std::optional<Eigen::VectorXd>& seed, bool all,
+              const std::vector<JointLock>& locks = {});
 
   /// Positions (out: N x 3, m) or poses (out: N x 16, row-major T_root_frame) of `frame` for
   /// each row of q (N x dof); the tool positions of a canonical RRP arm by rrp_fk_batch's closed
@@ -64,18 +67,22 @@ class Robot {
   /// options.threads threads by IkSolver's batch (the same answers for any count). Safe without the
   /// GIL: calls on one robot take turns.
   void ik_rows(const ConstRows& targets, const ConstRows* seeds, const Rows& q, std::int8_t* status,
-               const BatchOptions& options = {}) const;
+               const BatchOptions& options = {}, const std::vector<JointLock>& locks = {}) const;
 
  private:
   /// Throws Error when no moving joint serves the tool frame.
   void require_solver() const;
+  /// The solver holding `locks` (solver_ when none; the last locked one is kept for the next
+  /// call). Call with solver_mutex_ held.
+  IkSolver& solver_for(const std::vector<JointLock>& locks) const;
 
   Model model_;
   Data data_;
   int tool_frame_ = 0;
   NumericIkOptions options_;
   std::unique_ptr<IkSolver> solver_;
-  std::unique_ptr<std::mutex> solver_mutex_;  ///< one IK call at a time on solver_
+  mutable std::unique_ptr<IkSolver> locked_solver_;  ///< the last locks' solver, or null
+  std::unique_ptr<std::mutex> solver_mutex_;  ///< one IK call at a time on solver_, locked_solver_
 };
 
 }  // namespace armkin::python

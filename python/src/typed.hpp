@@ -52,6 +52,7 @@ using TargetArg =
 using BatchTargets =
     Typed<"numpy.ndarray[numpy.float64[N, 3]] | numpy.ndarray[numpy.float64[N, 4, 4]]">;
 using FrameArg = Typed<"str | int | None">;
+using LockArg = Typed<"dict[str, float] | None">;
 using FrameIndexArg = Typed<"str | int">;
 using LimitArg = Typed<"float | numpy.ndarray[numpy.float64[dof]]">;
 using LimitArgOrNone = Typed<"float | numpy.ndarray[numpy.float64[dof]] | None">;
