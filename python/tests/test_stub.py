@@ -49,16 +49,18 @@ def test_every_function_has_a_signature_and_a_typed_docstring(name, function):
 
 def test_robot_ik_names_its_parameters_types_and_units():
     sig = inspect.signature(armkin.Robot.ik)
-    assert list(sig.parameters) == ["self", "target", "seed", "all"]
+    assert list(sig.parameters) == ["self", "target", "seed", "all", "lock"]
     assert sig.parameters["seed"].default is None and sig.parameters["all"].default is False
-    assert list(inspect.signature(armkin.robots.rrp().ik).parameters) == ["target", "seed", "all"]
+    assert list(inspect.signature(armkin.robots.rrp().ik).parameters) == [
+        "target", "seed", "all", "lock"]
+    assert "lock: dict[str, float] | None = None" in armkin.Robot.ik.__doc__
     assert list(inspect.signature(armkin.Robot).parameters) == ["model", "tool", "ik_options"]
     text = armkin.Robot.ik.__doc__
     assert "target: numpy.ndarray[numpy.float64[3]] | numpy.ndarray[numpy.float64[4, 4]]" in text
     assert "seed: numpy.ndarray[numpy.float64[dof]] | None = None" in text
     assert "(m)" in text and "root frame" in text
     shown = pydoc.render_doc(armkin.Robot.ik, renderer=pydoc.plaintext)  # what help() prints
-    assert "ik(self, target, seed=None, all=False)" in shown
+    assert "ik(self, target, seed=None, all=False, lock=None)" in shown
     assert "target: numpy.ndarray[numpy.float64[3]]" in shown and "(m)" in shown
     fk = inspect.signature(armkin.Robot.fk)
     assert str(fk) == "(self, q, frame=None, relative_to=None)"
