@@ -28,6 +28,8 @@ struct Case {
   RobotOptions options;            ///< the same for the API
   std::string python;              ///< Python expression of the robot
   std::vector<double> target;      ///< x y z [qx qy qz qw], m
+  std::string lock;                ///< a joint held during IK ("": none), at lock_value
+  double lock_value = 0.0;         ///< rad or m
 };
 
 std::vector<Case> cases() {
@@ -36,12 +38,22 @@ std::vector<Case> cases() {
   ur5_options.urdf = ur5;
   ur5_options.tip = "tool0";
   const std::string ur5_py = "armkin.load_urdf('" + ur5 + "', tip='tool0')";
+  const std::string iiwa = robot_file("iiwa14.urdf");
+  RobotOptions iiwa_options;
+  iiwa_options.urdf = iiwa;
+  const std::string iiwa_py = "armkin.load_urdf('" + iiwa + "')";
   return {
       // UR5 pose: the analytic family; UR5 position: the numerical solver's distinct solutions.
       {{"--urdf", ur5, "--tip", "tool0"}, ur5_options, ur5_py, {0.4, 0.1, 0.3, 0.0, 1.0, 0.0, 0.0}},
       {{"--urdf", ur5, "--tip", "tool0"}, ur5_options, ur5_py, {0.3, -0.2, 0.4}},
       // The RRP arm: its closed form, for a position and for a pose.
       {{}, RobotOptions{}, "armkin.robots.rrp()", {0.0684, 0.012, 0.7039}},
+      // The iiwa with joint 3 locked: the closed form of the intersecting-shoulder family (the
+      // pose of q = 10, 30, 20, -60, 15, 40, 5 deg).
+      {{"--urdf", iiwa}, iiwa_options, iiwa_py,
+       {0.6342628468868746, 0.29476173808990484, 0.6632294470487233, 0.1579269500811154,
+        0.3726756170747652, 0.27515702987278373, 0.8720439047362282},
+       "iiwa_joint_3", 20.0 * 3.14159265358979323846 / 180.0},
   };
 }
 
@@ -100,17 +112,24 @@ TEST(IkFrontDoors, CliApiAndPythonGiveTheSameSolutions) {
     std::vector<std::string> args = {"ik", "--json", "--all", "--length", "m", "--angle", "rad"};
     args.insert(args.end(), c.model.begin(), c.model.end());
     for (double v : c.target) args.push_back(fmt::format("{:.17g}", v));
+    if (!c.lock.empty()) args.push_back(fmt::format("--lock={}={:.17g}", c.lock, c.lock_value));
     const testing::CliRun run = run_cli(args);
     ASSERT_TRUE(run.code == 0 || run.code == 1) << run.err;
     const json cli = json::parse(run.out);
     const auto cli_q = q_of(cli["solutions"]);
     ASSERT_FALSE(cli_q.empty()) << what;
+    if (!c.lock.empty()) {
+      EXPECT_EQ(cli["solver"], "analytic (spherical wrist, intersecting shoulder)");
+      EXPECT_EQ(cli_q.size(), 8u) << what;
+      for (const auto& q : cli_q) EXPECT_NEAR(q[2], c.lock_value, 1e-15) << what;
+    }
 
     // The viewer's API handler, in process.
     const Units si{LengthUnit::m, AngleUnit::rad};
     const ViewerApi api(make_robot_setup(c.options, si), si);
     json request = {{"target", {c.target[0], c.target[1], c.target[2]}}, {"all", true}};
     if (pose) request["quaternion"] = {c.target[3], c.target[4], c.target[5], c.target[6]};
+    if (!c.lock.empty()) request["lock"] = {{c.lock, c.lock_value}};
     const ApiResponse r = api.ik(request.dump());
     ASSERT_EQ(r.status, 200) << r.body;
     const json answer = json::parse(r.body);
@@ -124,8 +143,11 @@ TEST(IkFrontDoors, CliApiAndPythonGiveTheSameSolutions) {
                            numbers({c.target[0], c.target[1], c.target[2]}, ", "),
                            numbers({c.target[3], c.target[4], c.target[5], c.target[6]}, ", "))
              : "[" + numbers(c.target, ", ") + "]";
+    const std::string lock =
+        c.lock.empty() ? "" : fmt::format(", lock={{'{}': {:.17g}}}", c.lock, c.lock_value);
     const std::string script = "import armkin, json; r = " + c.python + ".ik(" + target +
-                               ", all=True); print(json.dumps([list(map(float, s.q)) for s in "
+                               ", all=True" + lock +
+                               "); print(json.dumps([list(map(float, s.q)) for s in "
                                "r.solutions]))";
     const std::string command =
         "PYTHONPATH=" + python_dir + " " + python + " -c \"" + script + "\" 2>&1";
