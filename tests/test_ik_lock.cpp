@@ -13,10 +13,12 @@
 #include <string>
 #include <vector>
 
+#include "alloc_counter.hpp"
 #include "armkin/data.hpp"
 #include "armkin/error.hpp"
 #include "armkin/ik/analytic.hpp"
 #include "armkin/ik/joint_lock.hpp"
+#include "armkin/ik/numeric.hpp"
 #include "armkin/ik/solver.hpp"
 #include "armkin/io/dh.hpp"
 #include "armkin/io/urdf.hpp"
@@ -58,6 +60,12 @@ double max_difference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return (a - b).cwiseAbs().maxCoeff();
 }
 
+/// Full-model q index of the locked chain's q index `i`.
+int locked_full_index(const IkSolver& solver, int i) {
+  const Model& chain = solver.chain_model();
+  return solver.model().joints()[static_cast<size_t>(chain.dof_joint(i))].q_index;
+}
+
 /// FK then IK on `count` random in-limit configurations with the lock's value in place: the
 /// generating configuration is among the solutions (closed forms), every solution's FK matches
 /// within `fk_tolerance`, the locked value is unchanged.
@@ -88,8 +96,22 @@ void round_trip(const Model& model, int tip, const JointLock& lock, bool closed_
       EXPECT_LT(rotation_distance(F.linear(), T.linear()), fk_tolerance) << what << " #" << n;
       closest = std::min(closest, max_difference(s.q, q));
     }
-    if (closed_form) {
-      EXPECT_LT(closest, 1e-7) << what << " #" << n << ": q not among solutions";
+    if (!closed_form) continue;
+    EXPECT_LT(closest, 1e-7) << what << " #" << n << ": q not among solutions";
+    // Closed under the wrist flip (the last three moving joints) when it is within the limits.
+    Eigen::VectorXd flip = q;
+    const int j4 = solver.analytic()->structure().q_index[3];
+    const int f4 = locked_full_index(solver, j4), f5 = locked_full_index(solver, j4 + 1),
+              f6 = locked_full_index(solver, j4 + 2);
+    flip[f4] += std::numbers::pi, flip[f5] = -flip[f5], flip[f6] += std::numbers::pi;
+    for (int f : {f4, f6}) {
+      if (flip[f] > model.upper_limits()[f]) flip[f] -= 2.0 * std::numbers::pi;
+    }
+    if (((flip - model.lower_limits()).array() >= 0.0).all() &&
+        ((model.upper_limits() - flip).array() >= 0.0).all()) {
+      double d = std::numeric_limits<double>::infinity();
+      for (const IkSolution& s : r.solutions) d = std::min(d, max_difference(s.q, flip));
+      EXPECT_LT(d, 1e-7) << what << " #" << n << ": the wrist flip is missing";
     }
   }
 }
@@ -287,6 +309,104 @@ TEST(JointLock, EveryBadLockIsAnErrorNamingTheJoint) {
               IkSolver s(mimic, mimic.tool_frame(), locked(mimic, "j2", 0.0));
             }),
             "lock j2: the joint mimics 'j1'; lock that joint instead (its mimics follow it)");
+}
+
+}  // namespace
+}  // namespace armkin
+
+namespace armkin {
+namespace {
+
+TEST(JointLock, ANumericalMultiStartFindsNothingTheLockedClosedFormLacks) {
+  const Model model = iiwa();
+  IkSolver solver(model, model.tool_frame(), locked(model, "iiwa_joint_3", 0.8));
+  ASSERT_NE(solver.analytic(), nullptr);
+  NumericIkOptions options;
+  options.all_solutions = true;
+  options.max_restarts = 100;  // raise (and max_iterations) for a deeper search
+  options.max_iterations = 2000;
+  options.max_time_s = std::numeric_limits<double>::infinity();
+  NumericIk numeric(solver.chain_model(), model.tool_frame(), options);
+  const LockedModel reduced = lock_joints(model, solver.options().locks);
+  Data data(model);
+  std::mt19937_64 rng(17);
+  for (int n = 0; n < 2; ++n) {
+    Eigen::VectorXd q = testing::random_configuration(model, rng);
+    q[2] = 0.8;
+    forward_kinematics(model, data, q);
+    const IkTarget target = IkTarget::pose(data.T_root_frame.back());
+    const IkResult closed = solver.solve_all(target);
+    const IkResult found = numeric.solve(target);
+    ASSERT_GE(found.solutions.size(), 2u) << "target " << n;
+    for (const IkSolution& s : found.solutions) {
+      if (!s.valid) continue;
+      Eigen::VectorXd full;
+      expand_locked_q(reduced, s.q, full);
+      double d = std::numeric_limits<double>::infinity();
+      for (const IkSolution& c : closed.solutions) d = std::min(d, max_difference(c.q, full));
+      EXPECT_LT(d, 1e-4) << "target " << n;
+    }
+  }
+}
+
+TEST(JointLock, LockedIiwaShoulderAndWristSingularTakeTheSeed) {
+  const Model model = iiwa();
+  IkSolver solver(model, model.tool_frame(), locked(model, "iiwa_joint_3", 0.3));
+  ASSERT_EQ(solver.analytic()->family(), AnalyticFamily::intersecting_shoulder);
+  Data data(model);
+  // q2 = q4 = 0: the wrist centre on axis 1; joint 1 takes the seed's value.
+  Eigen::VectorXd q(7);
+  q << 0.0, 0.0, 0.3, 0.0, 0.4, 0.5, 0.2;
+  forward_kinematics(model, data, q);
+  Eigen::VectorXd seed = q;
+  seed[0] = 0.7;
+  const IkResult shoulder = solver.solve(IkTarget::pose(data.T_root_frame.back()), seed);
+  ASSERT_EQ(shoulder.status, IkStatus::singular) << shoulder.message;
+  EXPECT_NE(shoulder.message.find("shoulder singular"), std::string::npos);
+  EXPECT_NEAR(shoulder.solutions.front().q[0], 0.7, 1e-6);
+  const Eigen::Isometry3d T = data.T_root_frame.back();
+  forward_kinematics(model, data, shoulder.solutions.front().q);
+  EXPECT_LT((data.T_root_frame.back().translation() - T.translation()).norm(), 1e-10);
+  EXPECT_LT(rotation_distance(data.T_root_frame.back().linear(), T.linear()), 1e-10);
+  // q6 = 0: axes 5 and 7 aligned; joint 5 takes the seed's value, joint 7 the rest.
+  q << 0.4, 0.6, 0.3, -1.0, 0.2, 0.0, -0.3;
+  forward_kinematics(model, data, q);
+  seed = q;
+  seed[4] = -0.5;
+  const IkResult wrist = solver.solve(IkTarget::pose(data.T_root_frame.back()), seed);
+  ASSERT_EQ(wrist.status, IkStatus::singular) << wrist.message;
+  EXPECT_NE(wrist.message.find("wrist singular"), std::string::npos);
+  EXPECT_NEAR(wrist.solutions.front().q[4], -0.5, 1e-6);
+  EXPECT_EQ(wrist.solutions.front().q[2], 0.3);
+  // Out of reach: unreachable, by how much, no solution printed as one.
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation() << 2.0, 0.0, 0.5;
+  const IkResult none = solver.solve(IkTarget::pose(far));
+  EXPECT_EQ(none.status, IkStatus::unreachable);
+  EXPECT_GT(none.distance_outside, 0.5);
+}
+
+TEST(JointLock, AWarmLockedBatchAllocatesNothing) {
+  if (!testing::counts_allocations()) GTEST_SKIP() << "allocations are not counted in this build";
+  const Model model = iiwa();
+  IkSolver solver(model, model.tool_frame(), locked(model, "iiwa_joint_3", 0.3));
+  Data data(model);
+  std::mt19937_64 rng(5);
+  std::vector<IkTarget> targets;
+  for (int i = 0; i < 8; ++i) {
+    Eigen::VectorXd q = testing::random_configuration(model, rng);
+    q[2] = 0.3;
+    forward_kinematics(model, data, q);
+    targets.push_back(IkTarget::pose(data.T_root_frame.back()));
+  }
+  std::vector<double> q_out(targets.size() * 7), seed(7, 0.1);
+  std::vector<IkStatus> status(targets.size());
+  BatchOptions one;
+  one.threads = 1;
+  solver.solve(targets, q_out, status, one, seed);  // warm
+  const long before = testing::thread_allocations();
+  for (int i = 0; i < 20; ++i) solver.solve(targets, q_out, status, one, seed);
+  EXPECT_EQ(testing::thread_allocations() - before, 0);
 }
 
 }  // namespace
