@@ -179,8 +179,8 @@ int run_info(const InfoOptions& o) {
     std::vector<std::string> locks;
     for (const JointLock& lock : setup.ik->options().locks) {
       const Joint& j = model.joints()[static_cast<size_t>(lock.joint)];
-      locks.push_back(fmt::format("{} = {} {}", j.name,
-                                  fixed(units.joint_from_si(j, lock.value), units.joint_decimals(j, 4)),
+      const double value = units.joint_from_si(j, lock.value);
+      locks.push_back(fmt::format("{} = {} {}", j.name, fixed(value, units.joint_decimals(j, 4)),
                                   units.joint_unit(j)));
     }
     print_line(fmt::format("locked joints (IK): {}", fmt::join(locks, ", ")));

@@ -50,10 +50,13 @@ std::vector<Case> cases() {
       {{}, RobotOptions{}, "armkin.robots.rrp()", {0.0684, 0.012, 0.7039}},
       // The iiwa with joint 3 locked: the closed form of the intersecting-shoulder family (the
       // pose of q = 10, 30, 20, -60, 15, 40, 5 deg).
-      {{"--urdf", iiwa}, iiwa_options, iiwa_py,
+      {{"--urdf", iiwa},
+       iiwa_options,
+       iiwa_py,
        {0.6342628468868746, 0.29476173808990484, 0.6632294470487233, 0.1579269500811154,
         0.3726756170747652, 0.27515702987278373, 0.8720439047362282},
-       "iiwa_joint_3", 20.0 * 3.14159265358979323846 / 180.0},
+       "iiwa_joint_3",
+       20.0 * 3.14159265358979323846 / 180.0},
   };
 }
 

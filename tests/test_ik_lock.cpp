@@ -47,7 +47,9 @@ joint6, R,    0, 90,    0,     0,     -120,  120
 joint7, R,    0, 0,     0.126, 0,     -175,  175
 )";
 
-Model iiwa() { return load_urdf_file(robot_file("iiwa14.urdf"), {.base = "", .tip = ""}); }
+Model iiwa() {
+  return load_urdf_file(robot_file("iiwa14.urdf"), {.base = "", .tip = ""});
+}
 
 IkSolverOptions locked(const Model& model, std::string_view joint, double value) {
   IkSolverOptions o;
@@ -84,7 +86,8 @@ void round_trip(const Model& model, int tip, const JointLock& lock, bool closed_
     q[locked_q] = lock.value;
     forward_kinematics(model, data, q);
     const Eigen::Isometry3d T = data.T_root_frame[static_cast<size_t>(tip)];
-    const IkResult r = closed_form ? solver.solve(IkTarget::pose(T)) : solver.solve(IkTarget::pose(T), q);
+    const IkResult r =
+        closed_form ? solver.solve(IkTarget::pose(T)) : solver.solve(IkTarget::pose(T), q);
     ASSERT_TRUE(r.ok()) << what << " #" << n << ": " << to_string(r.status) << " " << r.message;
     double closest = std::numeric_limits<double>::infinity();
     for (const IkSolution& s : r.solutions) {
@@ -126,10 +129,11 @@ TEST(JointLock, LockedIiwaIsAClosedFormAtAnyValueOfJoint3) {
     const IkSolver solver(model, model.tool_frame(), o);
     ASSERT_NE(solver.analytic(), nullptr) << q3 << ": " << solver.analytic_reason();
     // At q3 = 0 axes 2 and 4 are parallel: the spherical-wrist family comes first.
-    EXPECT_EQ(solver.analytic()->family(), q3 == 0.0 ? AnalyticFamily::spherical_wrist
-                                                     : AnalyticFamily::intersecting_shoulder)
+    EXPECT_EQ(solver.analytic()->family(),
+              q3 == 0.0 ? AnalyticFamily::spherical_wrist : AnalyticFamily::intersecting_shoulder)
         << q3;
-    round_trip(model, model.tool_frame(), lock, true, 1e-10, count, "iiwa q3 = " + std::to_string(q3));
+    round_trip(model, model.tool_frame(), lock, true, 1e-10, count,
+               "iiwa q3 = " + std::to_string(q3));
   }
   // Without the lock it stays numerical, and says why.
   const IkSolver free(model, model.tool_frame());
@@ -148,7 +152,8 @@ TEST(JointLock, LockedSrsDhArmIsAClosedForm) {
     ASSERT_NE(solver.analytic(), nullptr) << solver.analytic_reason();
     EXPECT_EQ(solver.analytic()->family(), AnalyticFamily::intersecting_shoulder);
     EXPECT_EQ(solver.description(), "analytic (spherical wrist, intersecting shoulder)");
-    round_trip(model, model.tool_frame(), lock, true, 1e-10, count, "srs7 q3 = " + std::to_string(q3));
+    round_trip(model, model.tool_frame(), lock, true, 1e-10, count,
+               "srs7 q3 = " + std::to_string(q3));
   }
   // Joint 1 locked: joints 2 and 3 meet in the shoulder, the same family.
   const JointLock first = lock_joint(model, "joint1", 0.2);
@@ -238,7 +243,8 @@ Model mimic_arm() {
 TEST(JointLock, MimicsOfALockedJointFollowIt) {
   const Model model = mimic_arm();
   ASSERT_EQ(model.dof(), 3);  // j1 (with j2 following), j3, j4
-  const LockedModel reduced = lock_joints(model, std::vector<JointLock>{lock_joint(model, "j1", 0.4)});
+  const LockedModel reduced =
+      lock_joints(model, std::vector<JointLock>{lock_joint(model, "j1", 0.4)});
   EXPECT_EQ(reduced.model.dof(), 2);
   EXPECT_EQ(reduced.full_dof, (std::vector<int>{1, 2}));
   EXPECT_FALSE(reduced.model.joints()[1].moves());  // j2 held at 2 * 0.4 + 0.1
@@ -257,8 +263,9 @@ TEST(JointLock, MimicsOfALockedJointFollowIt) {
   ASSERT_TRUE(result.ok()) << result.message;
   EXPECT_EQ(result.solutions.front().q[0], 0.4);
   forward_kinematics(model, full, result.solutions.front().q);
-  EXPECT_LT((full.T_root_frame.back().translation() - part.T_root_frame.back().translation()).norm(),
-            1e-5);
+  EXPECT_LT(
+      (full.T_root_frame.back().translation() - part.T_root_frame.back().translation()).norm(),
+      1e-5);
 }
 
 /// The message of the Error that `f` throws ("" when it throws none).
@@ -285,8 +292,9 @@ TEST(JointLock, EveryBadLockIsAnErrorNamingTheJoint) {
                 "': expected one of iiwa_joint_1, iiwa_joint_2, iiwa_joint_3, iiwa_joint_4, "
                 "iiwa_joint_5, iiwa_joint_6, iiwa_joint_7");
   const JointLock fixed = lock_joint(model, "tool0_joint", 0.0);
-  EXPECT_NE(error_of(solver_with({fixed})).find("lock tool0_joint: the joint is fixed; expected "
-                                                "a moving joint: iiwa_joint_1,"),
+  EXPECT_NE(error_of(solver_with({fixed}))
+                .find("lock tool0_joint: the joint is fixed; expected "
+                      "a moving joint: iiwa_joint_1,"),
             std::string::npos);
   const JointLock j3 = lock_joint(model, "iiwa_joint_3", 0.3);
   EXPECT_EQ(error_of(solver_with({{j3.joint, std::nan("")}})),
@@ -305,9 +313,7 @@ TEST(JointLock, EveryBadLockIsAnErrorNamingTheJoint) {
             "lock: locking 7 of the 7 joints of model '" + model.name() +
                 "' leaves no moving joint; expected at least one to solve for");
   const Model mimic = mimic_arm();
-  EXPECT_EQ(error_of([&] {
-              IkSolver s(mimic, mimic.tool_frame(), locked(mimic, "j2", 0.0));
-            }),
+  EXPECT_EQ(error_of([&] { IkSolver s(mimic, mimic.tool_frame(), locked(mimic, "j2", 0.0)); }),
             "lock j2: the joint mimics 'j1'; lock that joint instead (its mimics follow it)");
 }
 

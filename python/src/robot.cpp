@@ -176,7 +176,7 @@ void Robot::ik_rows(const ConstRows& targets, const ConstRows* seeds, const Rows
     {
       const std::lock_guard lock(*solver_mutex_);
       solver_for(locks).solve(poses, pose_q, pose_codes, options,
-                     seeds != nullptr && seeds->rows != 1 ? pose_seeds : seed_values);
+                              seeds != nullptr && seeds->rows != 1 ? pose_seeds : seed_values);
     }
     for (std::size_t k = 0; k < poses.size(); ++k) {
       codes[row_of[k]] = pose_codes[k];

@@ -52,8 +52,9 @@ LockedModel lock_joints(const Model& model, std::span<const JointLock> locks) {
   std::vector<double> held(joints.size(), std::nan(""));
   for (const JointLock& lock : locks) {
     if (lock.joint < 0 || lock.joint >= n_joints) {
-      throw Error(fmt::format("lock: joint index {} is out of range (model '{}' has joints 0 to {})",
-                              lock.joint, printable(model.name()), n_joints - 1));
+      throw Error(
+          fmt::format("lock: joint index {} is out of range (model '{}' has joints 0 to {})",
+                      lock.joint, printable(model.name()), n_joints - 1));
     }
     const Joint& joint = joints[static_cast<size_t>(lock.joint)];
     const std::string name = printable(joint.name);
@@ -67,8 +68,8 @@ LockedModel lock_joints(const Model& model, std::span<const JointLock> locks) {
           printable(joints[static_cast<size_t>(joint.mimic->source_joint)].name)));
     }
     if (!std::isfinite(lock.value)) {
-      throw Error(fmt::format("lock {}: expected a finite value ({}), got {}", name,
-                              unit_of(joint), message_number(lock.value)));
+      throw Error(fmt::format("lock {}: expected a finite value ({}), got {}", name, unit_of(joint),
+                              message_number(lock.value)));
     }
     if (!std::isnan(held[static_cast<size_t>(lock.joint)])) {
       throw Error(fmt::format("lock {}: the joint is locked twice", name));
@@ -99,8 +100,7 @@ LockedModel lock_joints(const Model& model, std::span<const JointLock> locks) {
       builder.add_joint(joint.name, joint.type, parent, child, joint.origin, joint.axis,
                         joint.lower, joint.upper);
     } else {
-      builder.add_joint(joint.name, JointType::fixed, parent, child,
-                        held_origin(joint, held[j]));
+      builder.add_joint(joint.name, JointType::fixed, parent, child, held_origin(joint, held[j]));
     }
   }
   for (size_t j = 0; j < joints.size(); ++j) {
@@ -118,9 +118,10 @@ LockedModel lock_joints(const Model& model, std::span<const JointLock> locks) {
 
   LockedModel out{std::move(builder).build(), {}, Eigen::VectorXd::Zero(model.dof())};
   if (out.model.dof() == 0) {
-    throw Error(fmt::format("lock: locking {} of the {} joints of model '{}' leaves no moving "
-                            "joint; expected at least one to solve for",
-                            locks.size(), model.dof(), printable(model.name())));
+    throw Error(
+        fmt::format("lock: locking {} of the {} joints of model '{}' leaves no moving "
+                    "joint; expected at least one to solve for",
+                    locks.size(), model.dof(), printable(model.name())));
   }
   for (int i = 0; i < out.model.dof(); ++i) {
     out.full_dof.push_back(joints[static_cast<size_t>(out.model.dof_joint(i))].q_index);

@@ -16,8 +16,8 @@
 namespace armkin {
 
 enum class AnalyticFamily {
-  spherical_wrist,  ///< axes 4, 5, 6 meet in a point; axes 2 and 3 parallel
-  three_parallel,   ///< axes 2, 3, 4 parallel; axes 5 and 6 meet (UR family)
+  spherical_wrist,        ///< axes 4, 5, 6 meet in a point; axes 2 and 3 parallel
+  three_parallel,         ///< axes 2, 3, 4 parallel; axes 5 and 6 meet (UR family)
   intersecting_shoulder,  ///< axes 4, 5, 6 meet in a point; axes 1 and 2 meet in another
 };
 

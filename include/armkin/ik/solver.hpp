@@ -62,8 +62,9 @@ struct IkSolverOptions {
 class IkSolver {
  public:
   /// Copies the model. Throws Error for a tip frame out of range, bad numerical options, a bad
-  /// lock (see lock_joints) or choice == analytic on a chain without a closed form (saying why). A chain with no moving
-  /// joint is accepted (method() none); solving a target then throws Error saying why.
+  /// lock (see lock_joints) or choice == analytic on a chain without a closed form (saying why). A
+  /// chain with no moving joint is accepted (method() none); solving a target then throws Error
+  /// saying why.
   IkSolver(const Model& model, int tip_frame, IkSolverOptions options = {});
   ~IkSolver();
   IkSolver(IkSolver&&) noexcept;

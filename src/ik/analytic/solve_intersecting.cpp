@@ -38,8 +38,8 @@ void solve_intersecting_arm(const AnalyticStructure& s, const Eigen::Vector3d& W
   const bool on_axis1 = w.cross(h1).norm() <= kOnAxis;
   for (int i3 = 0; i3 < a3.count; ++i3) {
     const double q3 = a3.theta[i3];
-    const Eigen::Vector3d r = s.p[2] + Eigen::AngleAxisd(q3, h3) * (s.centre - s.p[2]) -
-                              s.shoulder;  // e3 C from S
+    const Eigen::Vector3d r =
+        s.p[2] + Eigen::AngleAxisd(q3, h3) * (s.centre - s.p[2]) - s.shoulder;  // e3 C from S
     auto add = [&](double q1, double q2) {
       if (out.count == 4) return;
       out.q[out.count][0] = q1;
