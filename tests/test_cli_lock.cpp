@@ -150,6 +150,13 @@ TEST(ApiLock, TheRequestLockHoldsTheJointAndBadOnesAre400) {
   // Without "lock" the same API solves every joint (numerically).
   r = api.ik("{" + target + "}");
   EXPECT_NE(json::parse(r.body)["solver"].get<std::string>().find("numerical"), std::string::npos);
+  // `serve --lock`: the server's setup holds the lock for every request.
+  options.locks = {"iiwa_joint_3=20"};
+  const ViewerApi served(make_robot_setup(options, deg), deg);
+  r = served.ik("{" + target + R"(, "all": true})");
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(json::parse(r.body)["solver"], "analytic (spherical wrist, intersecting shoulder)");
+  EXPECT_EQ(json::parse(r.body)["solutions"].size(), 8u);
   const std::pair<std::string, std::string> bad[] = {
       {R"([20])", "ik: key 'lock': expected an object {\"joint\": value}, got [20]"},
       {R"({"iiwa_joint_3": "x"})", "ik: lock 'iiwa_joint_3': expected a number, got \"x\""},
