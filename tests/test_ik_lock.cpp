@@ -70,9 +70,10 @@ int locked_full_index(const IkSolver& solver, int i) {
 
 /// FK then IK on `count` random in-limit configurations with the lock's value in place: the
 /// generating configuration is among the solutions (closed forms), every solution's FK matches
-/// within `fk_tolerance`, the locked value is unchanged.
+/// within `fk_tolerance`, the locked value is unchanged; `flips` (when given) counts the wrist
+/// flips checked.
 void round_trip(const Model& model, int tip, const JointLock& lock, bool closed_form,
-                double fk_tolerance, int count, const std::string& what) {
+                double fk_tolerance, int count, const std::string& what, int* flips = nullptr) {
   IkSolverOptions o;
   o.locks = {lock};
   IkSolver solver(model, tip, o);
@@ -110,11 +111,18 @@ void round_trip(const Model& model, int tip, const JointLock& lock, bool closed_
     for (int f : {f4, f6}) {
       if (flip[f] > model.upper_limits()[f]) flip[f] -= 2.0 * std::numbers::pi;
     }
-    if (((flip - model.lower_limits()).array() >= 0.0).all() &&
+    // (Only where it reaches the target: a wrist within the detection tolerance but not exact,
+    // as the iiwa 7's rounded URDF, moves its flipped solution by ~1e-5 rad.)
+    forward_kinematics(model, data, flip);
+    const Eigen::Isometry3d& Tf = data.T_root_frame[static_cast<size_t>(tip)];
+    const bool reaches = (Tf.translation() - T.translation()).norm() < 1e-9 &&
+                         rotation_distance(Tf.linear(), T.linear()) < 1e-9;
+    if (reaches && ((flip - model.lower_limits()).array() >= 0.0).all() &&
         ((model.upper_limits() - flip).array() >= 0.0).all()) {
       double d = std::numeric_limits<double>::infinity();
       for (const IkSolution& s : r.solutions) d = std::min(d, max_difference(s.q, flip));
       EXPECT_LT(d, 1e-7) << what << " #" << n << ": the wrist flip is missing";
+      if (flips != nullptr) ++*flips;
     }
   }
 }
@@ -132,9 +140,17 @@ TEST(JointLock, LockedIiwaIsAClosedFormAtAnyValueOfJoint3) {
     EXPECT_EQ(solver.analytic()->family(),
               q3 == 0.0 ? AnalyticFamily::spherical_wrist : AnalyticFamily::intersecting_shoulder)
         << q3;
+    int flips = 0;
     round_trip(model, model.tool_frame(), lock, true, 1e-10, count,
-               "iiwa q3 = " + std::to_string(q3));
+               "iiwa q3 = " + std::to_string(q3), &flips);
+    EXPECT_GT(flips, count / 10) << q3;
   }
+  // Joint 1 locked instead: joints 2 and 3 meet in the shoulder, the same family; and the iiwa 7.
+  round_trip(model, model.tool_frame(), lock_joint(model, "iiwa_joint_1", 0.7), true, 1e-10,
+             count / 3 + 1, "iiwa q1 = 0.7");
+  const Model iiwa7 = load_urdf_file(robot_file("iiwa7.urdf"), {.base = "", .tip = ""});
+  round_trip(iiwa7, iiwa7.tool_frame(), lock_joint(iiwa7, "joint_3", -0.6), true, 1e-10,
+             count / 3 + 1, "iiwa7 q3 = -0.6");
   // Without the lock it stays numerical, and says why.
   const IkSolver free(model, model.tool_frame());
   EXPECT_EQ(free.method(), IkMethod::numeric);
