@@ -27,10 +27,14 @@ struct RobotOptions {
   std::string base;                 ///< URDF chain base link (default: the root link)
   std::string tip;                  ///< chain tip link / tool frame (default: the deepest leaf)
   std::string solver = "auto";      ///< IK solver: auto, analytic or numeric
+  std::vector<std::string> locks;   ///< "JOINT=VALUE" joints held during IK, VALUE in display units
 };
 
 /// Adds --robot, --param (repeatable), --urdf, --dh, --base, --tip and --solver to a subcommand.
 void add_robot_options(CLI::App& app, RobotOptions& options);
+
+/// Adds --lock JOINT=VALUE (repeatable) to a subcommand that solves IK (or describes its solver).
+void add_lock_option(CLI::App& app, RobotOptions& options);
 
 /// One overridden parameter, for headers that say what differs from the defaults.
 struct ParameterOverride {
@@ -58,14 +62,22 @@ struct RobotSetup {
   IkResult solve_ik(const Eigen::Vector3d& p_root_tool,
                     const std::optional<Eigen::VectorXd>& seed = std::nullopt,
                     bool all = false) const;
+  /// The same robot with its IK holding `locks` (instead of the setup's own): Throws Error for a
+  /// bad lock (lock_joints).
+  RobotSetup with_locks(std::vector<JointLock> locks) const;
   /// Full pose IK of the tool frame for T_root_tool, as solve_ik.
   IkResult solve_ik_pose(const Eigen::Isometry3d& T_root_tool,
                          const std::optional<Eigen::VectorXd>& seed = std::nullopt,
                          bool all = false) const;
 };
 
-/// Builds the robot from the options; parameter values are read in `units`. Throws Error for an
-/// unknown robot or parameter, or a malformed --param.
+/// The lock of joint `name` at `value` in display units; Error prefixed by `where`, suggesting
+/// the nearest joint name for a misspelt one.
+JointLock display_lock(const Model& model, const Units& units, const std::string& name,
+                       double value, std::string_view where);
+
+/// Builds the robot from the options; parameter and --lock values are read in `units`. Throws
+/// Error for an unknown robot or parameter, a malformed --param or a bad --lock.
 RobotSetup make_robot_setup(const RobotOptions& options, const Units& units);
 
 /// Text for --help listing the built-in robots and their parameters (SI defaults shown in mm/deg).

@@ -16,6 +16,7 @@ set(ARMKIN_TEST_SOURCES
   test_cli_hostile.cpp
   test_cli_messages.cpp
   test_cli_models.cpp
+  test_cli_lock.cpp
   test_cli_run.cpp
   test_cli_trajectory.cpp
   test_csv.cpp
@@ -27,6 +28,7 @@ set(ARMKIN_TEST_SOURCES
   test_hostile_models.cpp
   test_huge_input.cpp
   test_ik_analytic.cpp
+  test_ik_lock.cpp
   test_ik_budgets.cpp
   test_ik_front_doors.cpp
   test_ik_numeric.cpp
