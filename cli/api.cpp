@@ -34,7 +34,6 @@ std::string dump(const Json& value) {
   return value.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
-
 /// A 501: the request is well formed but the model has no IK solver.
 struct NoSolver : Error {
   using Error::Error;
@@ -101,27 +100,30 @@ std::string frame_name(const Model& model, int frame) {
 
 /// The status in words, for the page to show as it is.
 std::string ik_summary(const IkResult& result, const Units& units) {
-  const size_t valid = static_cast<size_t>(std::count_if(
-      result.solutions.begin(), result.solutions.end(), [](const IkSolution& s) { return s.valid; }));
-  const std::string count = fmt::format("{} solution{}, {} within the joint limits",
-                                        result.solutions.size(),
-                                        result.solutions.size() == 1 ? "" : "s", valid);
+  const size_t valid =
+      static_cast<size_t>(std::count_if(result.solutions.begin(), result.solutions.end(),
+                                        [](const IkSolution& s) { return s.valid; }));
+  const std::string count =
+      fmt::format("{} solution{}, {} within the joint limits", result.solutions.size(),
+                  result.solutions.size() == 1 ? "" : "s", valid);
   switch (result.status) {
-    case IkStatus::solved: return fmt::format("Solved: {}.", count);
+    case IkStatus::solved:
+      return fmt::format("Solved: {}.", count);
     case IkStatus::singular:
       return fmt::format("Solved at a singular configuration (a joint is free): {}.", count);
     case IkStatus::unreachable:
-      return fmt::format("Unreachable: the target lies {} {} outside the workspace.",
-                         fixed(units.length_from_si(result.distance_outside),
-                               units.length_decimals(1)),
-                         units.length_name());
+      return fmt::format(
+          "Unreachable: the target lies {} {} outside the workspace.",
+          fixed(units.length_from_si(result.distance_outside), units.length_decimals(1)),
+          units.length_name());
     case IkStatus::outside_limits:
       return "Outside the joint limits: the target is reachable only with a joint beyond its "
              "limits; the closest such solution is listed, the arm stays where it is.";
     case IkStatus::not_converged:
       return "Not converged: the numerical solver found no configuration that reaches the "
              "target; the arm stays where it is.";
-    case IkStatus::invalid_input: return "Invalid target: a coordinate is not a finite number.";
+    case IkStatus::invalid_input:
+      return "Invalid target: a coordinate is not a finite number.";
   }
   return std::string(to_string(result.status));
 }
@@ -207,8 +209,8 @@ ViewerApi::ViewerApi(RobotSetup setup, Units units, ViewerVisuals visuals)
   Data data(model);
   Xoshiro256 random(0);
   for (int k = 0; k <= 512; ++k) {
-    forward_kinematics(model, data, k == 0 ? home_configuration(model)
-                                           : random_configuration(model, random));
+    forward_kinematics(model, data,
+                       k == 0 ? home_configuration(model) : random_configuration(model, random));
     for (const Eigen::Isometry3d& T : data.T_root_frame) {
       reach_m_ = std::max(reach_m_, T.translation().norm());
     }
@@ -249,7 +251,8 @@ Json ViewerApi::model_json() const {
   for (const Frame& frame : model.frames()) {
     Json entry = Json::object();
     entry["name"] = frame.name;
-    entry["parent"] = frame.parent_frame < 0 ? Json(nullptr) : Json(frame_name(model, frame.parent_frame));
+    entry["parent"] =
+        frame.parent_frame < 0 ? Json(nullptr) : Json(frame_name(model, frame.parent_frame));
     frames.push_back(std::move(entry));
   }
   out["frames"] = std::move(frames);
@@ -374,14 +377,15 @@ Json ViewerApi::ik_json(std::string_view body) const {
   const std::string L(units_.length_name());
   const std::string A(units_.angle_name());
   if (!request.contains("target")) {
-    throw Error(fmt::format("ik: missing key 'target': expected {{\"target\": [x, y, z]}} in {}", L));
+    throw Error(
+        fmt::format("ik: missing key 'target': expected {{\"target\": [x, y, z]}} in {}", L));
   }
   const std::vector<double> target = json_number_array(
       request, "target", {"x [" + L + "]", "y [" + L + "]", "z [" + L + "]"}, "ik");
   std::optional<Eigen::VectorXd> seed;
   if (request.contains("seed") && !request.at("seed").is_null()) {
-    seed = q_from_display(model, json_number_array(request, "seed", joint_labels(model, units_), "ik"),
-                          units_);
+    seed = q_from_display(
+        model, json_number_array(request, "seed", joint_labels(model, units_), "ik"), units_);
   }
   // The orientation, when given: a quaternion [x, y, z, w] or roll, pitch, yaw (angle units).
   const bool has_quaternion = request.contains("quaternion") && !request.at("quaternion").is_null();
@@ -414,8 +418,8 @@ Json ViewerApi::ik_json(std::string_view body) const {
   bool all = false;
   if (request.contains("all") && !request.at("all").is_null()) {
     if (!request.at("all").is_boolean()) {
-      throw Error(fmt::format("ik: key 'all': expected true or false, got {}",
-                              request.at("all").dump()));
+      throw Error(
+          fmt::format("ik: key 'all': expected true or false, got {}", request.at("all").dump()));
     }
     all = request.at("all").get<bool>();
   }
@@ -505,7 +509,8 @@ Json ViewerApi::workspace_json(const ApiQuery& query) const {
                                 UINT64_MAX, value));
       }
     } else {
-      throw Error(fmt::format("workspace: unknown query parameter '{}': expected samples, seed", name));
+      throw Error(
+          fmt::format("workspace: unknown query parameter '{}': expected samples, seed", name));
     }
   }
   const Model& model = setup_.model;
@@ -517,9 +522,10 @@ Json ViewerApi::workspace_json(const ApiQuery& query) const {
   Json points = Json::array();
   for (int k = 0; k < samples; ++k) {
     forward_kinematics(model, data, random_configuration(model, random));
-    const Eigen::Vector3d p = data.T_root_frame[static_cast<size_t>(setup_.tool_frame)].translation();
-    points.push_back(Json::array({json_number(rounded(p.x())), json_number(rounded(p.y())),
-                                  json_number(rounded(p.z()))}));
+    const Eigen::Vector3d p =
+        data.T_root_frame[static_cast<size_t>(setup_.tool_frame)].translation();
+    points.push_back(Json::array(
+        {json_number(rounded(p.x())), json_number(rounded(p.y())), json_number(rounded(p.z()))}));
   }
   Json out = Json::object();
   out["frame"] = frame_name(model, setup_.tool_frame);
@@ -531,8 +537,8 @@ Json ViewerApi::workspace_json(const ApiQuery& query) const {
   return out;
 }
 
-ApiResponse ViewerApi::handle(std::string_view method, std::string_view path,
-                              std::string_view body, const ApiQuery& query) const {
+ApiResponse ViewerApi::handle(std::string_view method, std::string_view path, std::string_view body,
+                              const ApiQuery& query) const {
   struct Route {
     std::string_view path;
     std::string_view method;

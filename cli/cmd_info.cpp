@@ -68,23 +68,28 @@ int run_info(const InfoOptions& o) {
     out["description"] = setup.description;
     Json frames = Json::array();
     for (const Frame& f : model.frames()) {
-      frames.push_back({{"name", f.name},
-                        {"parent", f.parent_frame < 0 ? Json(nullptr) : Json(frame_name(model, f.parent_frame))},
-                        {"parent_joint", f.parent_joint < 0 ? Json(nullptr)
-                                                            : Json(model.joints()[static_cast<size_t>(f.parent_joint)].name)}});
+      frames.push_back(
+          {{"name", f.name},
+           {"parent", f.parent_frame < 0 ? Json(nullptr) : Json(frame_name(model, f.parent_frame))},
+           {"parent_joint", f.parent_joint < 0
+                                ? Json(nullptr)
+                                : Json(model.joints()[static_cast<size_t>(f.parent_joint)].name)}});
     }
     out["frames"] = std::move(frames);
     Json joints = Json::array();
     for (const Joint& j : model.joints()) {
       const Eigen::Vector3d xyz = j.origin.translation();
       const Eigen::Vector3d rpy = rpy_from_rotation(j.origin.linear());
-      Json entry = {{"name", j.name},
-                    {"type", std::string(to_string(j.type))},
-                    {"parent", frame_name(model, j.parent_frame)},
-                    {"child", frame_name(model, j.child_frame)},
-                    {"axis", {json_number(j.axis.x()), json_number(j.axis.y()), json_number(j.axis.z())}},
-                    {"origin_xyz", {json_number(L(xyz.x())), json_number(L(xyz.y())), json_number(L(xyz.z()))}},
-                    {"origin_rpy", {json_number(A(rpy.x())), json_number(A(rpy.y())), json_number(A(rpy.z()))}}};
+      Json entry = {
+          {"name", j.name},
+          {"type", std::string(to_string(j.type))},
+          {"parent", frame_name(model, j.parent_frame)},
+          {"child", frame_name(model, j.child_frame)},
+          {"axis", {json_number(j.axis.x()), json_number(j.axis.y()), json_number(j.axis.z())}},
+          {"origin_xyz",
+           {json_number(L(xyz.x())), json_number(L(xyz.y())), json_number(L(xyz.z()))}},
+          {"origin_rpy",
+           {json_number(A(rpy.x())), json_number(A(rpy.y())), json_number(A(rpy.z()))}}};
       entry["limits"] = j.moves() ? limits_json(j, units) : Json(nullptr);
       entry["unit"] = j.moves() ? Json(std::string(units.joint_unit(j))) : Json(nullptr);
       entry["mimic"] = mimic_json(model, j, units);
@@ -132,8 +137,9 @@ int run_info(const InfoOptions& o) {
   frames.align_left(2);
   frames.add_row({"  name", "parent", "via joint"});
   for (const Frame& f : model.frames()) {
-    frames.add_row({"  " + f.name, frame_name(model, f.parent_frame),
-                    f.parent_joint < 0 ? "(root)" : model.joints()[static_cast<size_t>(f.parent_joint)].name});
+    frames.add_row(
+        {"  " + f.name, frame_name(model, f.parent_frame),
+         f.parent_joint < 0 ? "(root)" : model.joints()[static_cast<size_t>(f.parent_joint)].name});
   }
   fmt::print("{}", frames.render());
   print_line("");
@@ -141,11 +147,13 @@ int run_info(const InfoOptions& o) {
   for (const Joint& j : model.joints()) {
     print_line(fmt::format("  {}: {}, {} -> {}", j.name, to_string(j.type),
                            frame_name(model, j.parent_frame), frame_name(model, j.child_frame)));
-    print_line(fmt::format("      origin xyz {} {}, rpy {} {}", vector_text(L(1.0) * j.origin.translation(), ld),
-                           units.length_name(), vector_text(A(1.0) * rpy_from_rotation(j.origin.linear()), ad),
+    print_line(fmt::format("      origin xyz {} {}, rpy {} {}",
+                           vector_text(L(1.0) * j.origin.translation(), ld), units.length_name(),
+                           vector_text(A(1.0) * rpy_from_rotation(j.origin.linear()), ad),
                            units.angle_name()));
     if (j.moves()) {
-      print_line(fmt::format("      axis {}, limits {}", vector_text(j.axis, 6), limits_text(j, units)));
+      print_line(
+          fmt::format("      axis {}, limits {}", vector_text(j.axis, 6), limits_text(j, units)));
     }
     if (j.mimic) print_line("      " + mimic_text(model, j));
   }

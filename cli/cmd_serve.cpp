@@ -61,11 +61,11 @@ fs::path find_assets(const ServeOptions& o) {
   }
   std::string tried;
   for (const fs::path& dir : dirs) tried += (tried.empty() ? "" : ", ") + dir.string();
-  throw Error(fmt::format("serve: the viewer page was not found (looked in {}): build armkin with "
-                          "`cmake --build` (it copies viewer/ next to the binary) or pass "
-                          "--assets DIR",
-                          tried.empty() ? std::string("no folder: the executable's path is unknown")
-                                        : tried));
+  throw Error(fmt::format(
+      "serve: the viewer page was not found (looked in {}): build armkin with "
+      "`cmake --build` (it copies viewer/ next to the binary) or pass "
+      "--assets DIR",
+      tried.empty() ? std::string("no folder: the executable's path is unknown") : tried));
 }
 
 /// Blocks SIGINT and SIGTERM in this thread and every thread it starts, restoring the old mask
@@ -181,33 +181,34 @@ int run_serve(const ServeOptions& o) {
   const ViewerApi& api = served;
   std::mutex api_mutex;
   if (!is_loopback(o.host)) {
-    warn(fmt::format("serving on {}: anyone who can reach this machine on that address can use "
-                     "the viewer and its API (there is no authentication); the default, "
-                     "127.0.0.1, serves this machine only",
-                     o.host));
+    warn(
+        fmt::format("serving on {}: anyone who can reach this machine on that address can use "
+                    "the viewer and its API (there is no authentication); the default, "
+                    "127.0.0.1, serves this machine only",
+                    o.host));
   }
 
-  signal(SIGPIPE, SIG_IGN);  // a browser closing a connection must not end the server
+  signal(SIGPIPE, SIG_IGN);               // a browser closing a connection must not end the server
   const BlockedStopSignals stop_signals;  // before the server starts its threads
 
   HttpServer server;
   const HostPolicy host_policy{o.host, o.allow_hosts, o.allow_origins};
-  server.set_pre_routing_handler([host_policy](const httplib::Request& req,
-                                               httplib::Response& res) {
-    const std::string host = req.get_header_value("Host");
-    const std::string origin = req.get_header_value("Origin");
-    if (host_policy.allows(req)) return httplib::Server::HandlerResponse::Unhandled;
-    res.status = 403;
-    close_connection_after_response();  // its body, if any, stays unread
-    res.set_content(
-        api_error(403, fmt::format("refused: Host '{}' and Origin '{}' are not this server's "
-                                   "(a loopback name, an IP address or the bound address; "
-                                   "--allow-host and --allow-origin allow more)",
-                                   printable(host), printable(origin)))
-            .body,
-        "application/json");
-    return httplib::Server::HandlerResponse::Handled;
-  });
+  server.set_pre_routing_handler(
+      [host_policy](const httplib::Request& req, httplib::Response& res) {
+        const std::string host = req.get_header_value("Host");
+        const std::string origin = req.get_header_value("Origin");
+        if (host_policy.allows(req)) return httplib::Server::HandlerResponse::Unhandled;
+        res.status = 403;
+        close_connection_after_response();  // its body, if any, stays unread
+        res.set_content(
+            api_error(403, fmt::format("refused: Host '{}' and Origin '{}' are not this server's "
+                                       "(a loopback name, an IP address or the bound address; "
+                                       "--allow-host and --allow-origin allow more)",
+                                       printable(host), printable(origin)))
+                .body,
+            "application/json");
+        return httplib::Server::HandlerResponse::Handled;
+      });
   // An idle browser connection is dropped after 1 s (HttpLimits::keep_alive_idle).
   server.set_default_headers({{"X-Content-Type-Options", "nosniff"}});
   server.route_all(make_handler(api, api_mutex, assets));
@@ -256,8 +257,7 @@ int run_serve(const ServeOptions& o) {
   std::fflush(stdout);
   const Model& model = api.setup().model;
   note(fmt::format("serving the viewer of model '{}' ({} joints; IK: {}) from {}; Ctrl-C stops",
-                   model.name(), model.dof(), api.setup().ik_solver_name(),
-                   assets.dir().string()));
+                   model.name(), model.dof(), api.setup().ik_solver_name(), assets.dir().string()));
   if (!o.trajectory.empty()) {
     const TrajectoryLog& log = *api.served_trajectory();
     note(fmt::format(
@@ -284,7 +284,8 @@ int run_serve(const ServeOptions& o) {
     note(fmt::format("stopped ({})", stop_signal == SIGINT ? "SIGINT" : "SIGTERM"));
     return kExitOk;
   }
-  if (!listened) throw Error(fmt::format("serve: the server on {}:{} stopped with an error", host, port));
+  if (!listened)
+    throw Error(fmt::format("serve: the server on {}:{} stopped with an error", host, port));
   return kExitOk;
 }
 

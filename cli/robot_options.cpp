@@ -27,8 +27,8 @@ const BuiltinRobot& find_builtin(const std::string& name) {
     if (robot.name == name) return robot;
     names.push_back(robot.name);
   }
-  throw Error(fmt::format("--robot: unknown robot '{}': expected one of {}", name,
-                          fmt::join(names, ", ")));
+  throw Error(
+      fmt::format("--robot: unknown robot '{}': expected one of {}", name, fmt::join(names, ", ")));
 }
 
 const Parameter& find_parameter(const BuiltinRobot& robot, std::string_view name) {
@@ -66,10 +66,10 @@ void add_robot_options(CLI::App& app, RobotOptions& options) {
   auto* urdf = app.add_option("--urdf", options.urdf, "load the robot from a URDF file")
                    ->type_name("FILE")
                    ->group("Model");
-  auto* dh = app.add_option("--dh", options.dh,
-                            "load the robot from a DH table file (docs/models.md)")
-                 ->type_name("FILE")
-                 ->group("Model");
+  auto* dh =
+      app.add_option("--dh", options.dh, "load the robot from a DH table file (docs/models.md)")
+          ->type_name("FILE")
+          ->group("Model");
   app.add_option("--base", options.base, "URDF chain base link (default: the root link)")
       ->type_name("LINK")
       ->group("Model");
@@ -98,9 +98,13 @@ void add_lock_option(CLI::App& app, RobotOptions& options) {
       ->group("Model");
 }
 
-bool RobotSetup::has_ik() const { return ik && ik->method() != IkMethod::none; }
+bool RobotSetup::has_ik() const {
+  return ik && ik->method() != IkMethod::none;
+}
 
-std::string RobotSetup::ik_solver_name() const { return ik ? ik->description() : "none"; }
+std::string RobotSetup::ik_solver_name() const {
+  return ik ? ik->description() : "none";
+}
 
 namespace {
 
@@ -110,10 +114,10 @@ IkSolver& ik_solver(const RobotSetup& setup, const std::optional<Eigen::VectorXd
                             fmt::join(setup.model.dof_names(), ", "), seed->size()));
   }
   if (!setup.has_ik()) {
-    throw Error(fmt::format("no IK solver for model '{}' (tool frame '{}'): the chain has no "
-                            "moving joint",
-                            setup.model.name(),
-                            setup.model.frames()[static_cast<size_t>(setup.tool_frame)].name));
+    throw Error(fmt::format(
+        "no IK solver for model '{}' (tool frame '{}'): the chain has no "
+        "moving joint",
+        setup.model.name(), setup.model.frames()[static_cast<size_t>(setup.tool_frame)].name));
   }
   return *setup.ik;
 }

@@ -3,12 +3,11 @@
 // solver. This is the one place to extend with new model sources (URDF, DH files) and solvers.
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
-#include <memory>
 
 #include "armkin/ik/numeric.hpp"
 #include "armkin/ik/result.hpp"

@@ -109,6 +109,22 @@ std::string error_of(F&& f) {
   return "";
 }
 
+/// A 7-DoF SRS arm as a standard DH table (the iiwa's lengths, its limits in degrees): with
+/// joint 1 or 3 locked it is a spherical-wrist, intersecting-shoulder chain.
+inline constexpr const char* kSrsDh = R"(robot, srs7
+convention, standard
+angle_unit, deg
+length_unit, m
+joint,  type, a, alpha, d,     theta, lower, upper
+joint1, R,    0, -90,   0.36,  0,     -170,  170
+joint2, R,    0, 90,    0,     0,     -120,  120
+joint3, R,    0, 90,    0.42,  0,     -170,  170
+joint4, R,    0, -90,   0,     0,     -120,  120
+joint5, R,    0, -90,   0.4,   0,     -170,  170
+joint6, R,    0, 90,    0,     0,     -120,  120
+joint7, R,    0, 0,     0.126, 0,     -175,  175
+)";
+
 }  // namespace armkin::testing
 
 /// Expects `part` within the text `text`, printing the text when it is not there.

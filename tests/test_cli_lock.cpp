@@ -8,6 +8,7 @@
 
 #include "api.hpp"
 #include "cli_fixture.hpp"
+#include "robot_catalog.hpp"
 #include "robot_options.hpp"
 
 namespace armkin {
@@ -23,21 +24,6 @@ const std::string kIiwaOptions = "--urdf " + quoted(kIiwa);
 const std::string kPose =
     "634.2628468868746 294.76173808990484 663.2294470487233 0.1579269500811154 "
     "0.3726756170747652 0.27515702987278373 0.8720439047362282";
-
-/// A 7-DoF SRS arm as a standard DH table (the iiwa's lengths).
-const char* const kSrsDh = R"(robot, srs7
-convention, standard
-angle_unit, deg
-length_unit, m
-joint,  type, a, alpha, d,     theta, lower, upper
-joint1, R,    0, -90,   0.36,  0,     -170,  170
-joint2, R,    0, 90,    0,     0,     -120,  120
-joint3, R,    0, 90,    0.42,  0,     -170,  170
-joint4, R,    0, -90,   0,     0,     -120,  120
-joint5, R,    0, -90,   0.4,   0,     -170,  170
-joint6, R,    0, 90,    0,     0,     -120,  120
-joint7, R,    0, 0,     0.126, 0,     -175,  175
-)";
 
 std::string solver_line(const std::string& out) {
   for (const std::string& line : lines_of(out)) {
@@ -62,7 +48,7 @@ TEST_F(CliLock, InfoNamesTheFamilyOfTheLockedChain) {
   EXPECT_EQ(info["ik_solver"], "analytic (spherical wrist, intersecting shoulder)");
   EXPECT_EQ(info["ik_locks"], json({{"iiwa_joint_3", -45.0}}));
   // A DH model: the same family; its elbow locked instead has none, and says why.
-  const std::string dh = write("srs7.dh", kSrsDh);
+  const std::string dh = write("srs7.dh", testing::kSrsDh);
   r = armkin("info --dh " + quoted(dh) + " --lock joint3=20");
   EXPECT_EQ(solver_line(r.out), "IK solver: analytic (spherical wrist, intersecting shoulder)");
   r = armkin("info --dh " + quoted(dh) + " --lock joint4=20");

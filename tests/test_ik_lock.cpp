@@ -30,22 +30,8 @@
 namespace armkin {
 namespace {
 
+using testing::error_of;
 using testing::robot_file;
-
-/// A 7-DoF SRS arm as a standard DH table (the iiwa's lengths, its limits in degrees).
-const char* const kSrsDh = R"(robot, srs7
-convention, standard
-angle_unit, deg
-length_unit, m
-joint,  type, a, alpha, d,     theta, lower, upper
-joint1, R,    0, -90,   0.36,  0,     -170,  170
-joint2, R,    0, 90,    0,     0,     -120,  120
-joint3, R,    0, 90,    0.42,  0,     -170,  170
-joint4, R,    0, -90,   0,     0,     -120,  120
-joint5, R,    0, -90,   0.4,   0,     -170,  170
-joint6, R,    0, 90,    0,     0,     -120,  120
-joint7, R,    0, 0,     0.126, 0,     -175,  175
-)";
 
 Model iiwa() {
   return load_urdf_file(robot_file("iiwa14.urdf"), {.base = "", .tip = ""});
@@ -164,7 +150,7 @@ TEST(JointLock, LockedIiwaIsAClosedFormAtAnyValueOfJoint3) {
 }
 
 TEST(JointLock, LockedSrsDhArmIsAClosedForm) {
-  const Model model = load_dh_string(kSrsDh, "srs7.dh");
+  const Model model = load_dh_string(testing::kSrsDh, "srs7.dh");
   const int count = testing::test_count(150);
   for (double q3 : {-0.7, 0.4, 1.5}) {
     const JointLock lock = lock_joint(model, "joint3", q3);
@@ -288,17 +274,6 @@ TEST(JointLock, MimicsOfALockedJointFollowIt) {
   EXPECT_LT(
       (full.T_root_frame.back().translation() - part.T_root_frame.back().translation()).norm(),
       1e-5);
-}
-
-/// The message of the Error that `f` throws ("" when it throws none).
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(JointLock, EveryBadLockIsAnErrorNamingTheJoint) {

@@ -3,9 +3,9 @@
 // that a sample stays on the branch of its seed.
 #include <Eigen/Core>
 
-#include "armkin/ik/solver.hpp"
 #include "armkin/ik/numeric.hpp"
 #include "armkin/ik/result.hpp"
+#include "armkin/ik/solver.hpp"
 #include "armkin/model.hpp"
 
 namespace armkin::detail {

@@ -147,7 +147,9 @@ Eigen::Isometry3d PathPiece::pose(double s) const {
 }
 
 Eigen::Isometry3d PathRun::pose(double u) const {
-  if (pieces.empty()) return T_end;
+  // The end exactly: u - start.back() can fall short of the last piece's length by rounding
+  // (seen in the baseline build, not the FMA one), and the waypoint must be hit bit for bit.
+  if (pieces.empty() || !(u < length)) return T_end;
   const auto it = std::upper_bound(start.begin(), start.end(), u);
   const size_t i = it == start.begin() ? 0 : static_cast<size_t>(it - start.begin()) - 1;
   return pieces[i].pose(u - start[i]);
