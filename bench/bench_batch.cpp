@@ -1,7 +1,7 @@
 // The threaded batch APIs on 1 and 2 threads (BatchOptions::threads = the benchmark argument),
-// wall-clock items per second: UR5 numerical IK of many pose targets (IkSolver, numerical), UR5 FK of one
-// frame (fk_batch), and the RRP closed-form IK kernel (threaded rrp_ik_batch). The ratio of the
-// /2 and /1 lines is the 2-thread speed-up; run it when the machine is otherwise idle.
+// wall-clock items per second: UR5 numerical IK of many pose targets (IkSolver, numerical), UR5 FK
+// of one frame (fk_batch), and the RRP closed-form IK kernel (threaded rrp_ik_batch). The ratio of
+// the /2 and /1 lines is the 2-thread speed-up; run it when the machine is otherwise idle.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -54,7 +54,8 @@ void BM_BatchIkUr5Numeric(benchmark::State& state) {
     armkin::Data data(model);
     for (std::size_t i = 0; i < n; ++i) {
       armkin::forward_kinematics(model, data, Eigen::Map<const Eigen::VectorXd>(&q[6 * i], 6));
-      out.push_back(armkin::IkTarget::pose(data.T_root_frame[static_cast<size_t>(model.tool_frame())]));
+      out.push_back(
+          armkin::IkTarget::pose(data.T_root_frame[static_cast<size_t>(model.tool_frame())]));
     }
     return out;
   }();

@@ -51,8 +51,8 @@ const Points& points() {
         out.x[i] = 0.0, out.y[i] = 0.0, ++out.on_axis;
       } else if (kind < 0.02) {
         // Same direction from the shoulder, a radius outside [reach_lo, reach_hi].
-        const double scale = (kind < 0.01 ? reach_hi * (1.0 + u(rng)) : reach_lo * u(rng)) /
-                             (params.L2 + out.d[i]);
+        const double scale =
+            (kind < 0.01 ? reach_hi * (1.0 + u(rng)) : reach_lo * u(rng)) / (params.L2 + out.d[i]);
         out.x[i] *= scale, out.y[i] *= scale;
         out.z[i] = params.L1 + (out.z[i] - params.L1) * scale;
         ++out.unreachable;
@@ -67,9 +67,9 @@ const Points& points() {
 
 void per_point(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * kBatch));
-  state.counters["ns_per_point"] = benchmark::Counter(
-      static_cast<double>(state.iterations() * kBatch),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_point"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * kBatch),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void BM_RrpFkModel(benchmark::State& state) {
@@ -158,9 +158,8 @@ void BM_RrpFkKernel(benchmark::State& state) {
   const RrpParameters params;
   std::vector<double> x(kBatch), y(kBatch), z(kBatch);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(armkin::detail::rrp_fk_kernel(simd, params, p.t1.data(), p.t2.data(),
-                                                           p.d.data(), x.data(), y.data(),
-                                                           z.data(), kBatch));
+    benchmark::DoNotOptimize(armkin::detail::rrp_fk_kernel(
+        simd, params, p.t1.data(), p.t2.data(), p.d.data(), x.data(), y.data(), z.data(), kBatch));
     benchmark::ClobberMemory();
   }
   per_point(state);

@@ -9,6 +9,7 @@
 #include <kdl_parser/kdl_parser.hpp>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -70,44 +71,47 @@ KDL::Frame kdl_frame(const Eigen::Isometry3d& T) {
   return f;
 }
 
+/// The closed-form solver of the chain, or none (the benchmark skipped, with the reason).
+std::optional<armkin::AnalyticIk> analytic(const Setup& s, int tip, benchmark::State& st) {
+  const armkin::AnalyticDetection d = armkin::detect_analytic(s.model, tip);
+  if (!d.structure) {
+    st.SkipWithError(d.reason.c_str());
+    return std::nullopt;
+  }
+  return armkin::AnalyticIk(s.model, *d.structure);
+}
+
 void register_arm(const Arm& arm) {
   auto s = load(arm);
   const int tip = s->model.tool_frame();
   benchmark::RegisterBenchmark(
       ("analytic_all/" + arm.name).c_str(), [s, tip](benchmark::State& st) {
-        const armkin::AnalyticDetection d = armkin::detect_analytic(s->model, tip);
-        if (!d.structure) {
-          st.SkipWithError(d.reason.c_str());
-          return;
-        }
-        const armkin::AnalyticIk ik(s->model, *d.structure);
+        const std::optional<armkin::AnalyticIk> ik = analytic(*s, tip, st);
+        if (!ik) return;
         armkin::IkResult result;
-        for (int k = 0; k < kTargets; ++k) ik.solve(s->targets[k], nullptr, result);  // warm
+        for (int k = 0; k < kTargets; ++k) ik->solve(s->targets[k], nullptr, result);  // warm
         std::size_t i = 0, solutions = 0;
         for (auto _ : st) {
-          ik.solve(s->targets[i++ % kTargets], nullptr, result);
+          ik->solve(s->targets[i++ % kTargets], nullptr, result);
           solutions += result.solutions.size();
           benchmark::DoNotOptimize(result.solutions.data());
         }
         st.counters["solutions"] =
             static_cast<double>(solutions) / static_cast<double>(st.iterations());
       });
-  benchmark::RegisterBenchmark(
-      ("analytic_nearest/" + arm.name).c_str(), [s, tip](benchmark::State& st) {
-        const armkin::AnalyticDetection d = armkin::detect_analytic(s->model, tip);
-        if (!d.structure) {
-          st.SkipWithError(d.reason.c_str());
-          return;
-        }
-        const armkin::AnalyticIk ik(s->model, *d.structure);
-        armkin::IkResult result;
-        for (int k = 0; k < kTargets; ++k) ik.solve_nearest(s->targets[k], nullptr, result);
-        std::size_t i = 0;
-        for (auto _ : st) {
-          ik.solve_nearest(s->targets[i++ % kTargets], nullptr, result);
-          benchmark::DoNotOptimize(result.solutions.data());
-        }
-      });
+  benchmark::RegisterBenchmark(("analytic_nearest/" + arm.name).c_str(),
+                               [s, tip](benchmark::State& st) {
+                                 const std::optional<armkin::AnalyticIk> ik = analytic(*s, tip, st);
+                                 if (!ik) return;
+                                 armkin::IkResult result;
+                                 for (int k = 0; k < kTargets; ++k)
+                                   ik->solve_nearest(s->targets[k], nullptr, result);
+                                 std::size_t i = 0;
+                                 for (auto _ : st) {
+                                   ik->solve_nearest(s->targets[i++ % kTargets], nullptr, result);
+                                   benchmark::DoNotOptimize(result.solutions.data());
+                                 }
+                               });
   benchmark::RegisterBenchmark(
       ("numeric_first/" + arm.name).c_str(), [s, tip](benchmark::State& st) {
         armkin::NumericIk ik(s->model, tip);

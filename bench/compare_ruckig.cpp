@@ -1,51 +1,45 @@
 // armkin's jerk-limited time-optimal plan against Ruckig's (a peer built from a fetched source
-// tree: -DARMKIN_RUCKIG_DIR=<ruckig checkout>, never vendored), one run, the same 256 random
-// 7-DoF rest-to-rest problems with Panda-like limits. Counters: the largest relative difference
-// of the two durations (both are time-optimal, so they should agree) and the mean duration.
+// tree: -DARMKIN_RUCKIG_DIR=<ruckig checkout>, never vendored), one run, bench_motion's 256 random
+// 7-DoF rest-to-rest problems with Panda-like limits (jerk_problems.hpp). Counters: the largest
+// relative difference of the two durations (both are time-optimal, so they should agree) and the
+// mean duration.
 //   compare_ruckig --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <ruckig/ruckig.hpp>
 #include <stdexcept>
 #include <vector>
 
 #include "armkin/motion/joint_trajectory.hpp"
+#include "jerk_problems.hpp"
 
 namespace {
 
-constexpr int kDof = 7;
+constexpr int kDof = armkin_bench::kJerkDof;
 
+/// bench_motion's problems (jerk_problems.hpp), and the same as Ruckig inputs.
 struct Problems {
-  std::vector<std::vector<Eigen::VectorXd>> waypoints;
-  armkin::JointMotionLimits limits;
+  const std::vector<std::vector<Eigen::VectorXd>>& waypoints;
+  const armkin::JointMotionLimits& limits;
   std::vector<ruckig::InputParameter<kDof>> inputs;
 };
 
 const Problems& problems() {
   static const Problems p = [] {
-    Problems out;
-    out.limits.velocity.resize(kDof);
-    out.limits.velocity << 2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61;  // Panda, rad/s
-    out.limits.acceleration = 7.5 * Eigen::VectorXd::Ones(kDof);
-    out.limits.jerk = 3750.0 * Eigen::VectorXd::Ones(kDof);
-    std::mt19937_64 rng(7);
-    std::uniform_real_distribution<double> u(-2.5, 2.5);
-    for (int k = 0; k < 256; ++k) {
-      Eigen::VectorXd a(kDof), b(kDof);
+    const armkin_bench::JerkProblems& jp = armkin_bench::jerk_problems();
+    Problems out{jp.waypoints, jp.limits, {}};
+    for (const std::vector<Eigen::VectorXd>& w : jp.waypoints) {
       ruckig::InputParameter<kDof> in;
       for (int i = 0; i < kDof; ++i) {
-        a[i] = u(rng);
-        b[i] = u(rng);
-        in.current_position[static_cast<size_t>(i)] = a[i];
-        in.target_position[static_cast<size_t>(i)] = b[i];
-        in.max_velocity[static_cast<size_t>(i)] = out.limits.velocity[i];
-        in.max_acceleration[static_cast<size_t>(i)] = out.limits.acceleration[i];
-        in.max_jerk[static_cast<size_t>(i)] = out.limits.jerk[i];
+        const auto d = static_cast<size_t>(i);
+        in.current_position[d] = w[0][i];
+        in.target_position[d] = w[1][i];
+        in.max_velocity[d] = jp.limits.velocity[i];
+        in.max_acceleration[d] = jp.limits.acceleration[i];
+        in.max_jerk[d] = jp.limits.jerk[i];
       }
-      out.waypoints.push_back({a, b});
       out.inputs.push_back(in);
     }
     return out;

@@ -235,16 +235,19 @@ IkResult IkSolver::solve_chain(Worker& w, const IkTarget& target, const Eigen::V
   return solver->solve(target, seed);
 }
 
-const IkResult& IkSolver::solve_into(Worker& w, const IkTarget& target,
-                                     const Eigen::VectorXd* seed) {
-  // The closed forms into the worker's result, reusing its storage (no allocation once warm).
+const IkResult& IkSolver::solve_into(Worker& w, const IkTarget& target, const Eigen::VectorXd* seed,
+                                     bool track) {
+  // The closed forms into the worker's result, reusing its storage (no allocation once warm):
+  // the preferred solution alone, or (track) the one on the seed's branch.
   if (analytic_ && (target.weights.array() == 1.0).all() && !target.position_only) {
-    if (locked_) {
-      analytic_->solve_nearest(target.T_root_tip, chain_seed(w, seed), w.chain_result);
-      to_full(w.chain_result, w.result);
+    const Eigen::VectorXd* chain_q = locked_ ? chain_seed(w, seed) : seed;
+    IkResult& out = locked_ ? w.chain_result : w.result;
+    if (track && chain_q != nullptr) {
+      analytic_->solve_tracking(target.T_root_tip, *chain_q, out);
     } else {
-      analytic_->solve_nearest(target.T_root_tip, seed, w.result);
+      analytic_->solve_nearest(target.T_root_tip, chain_q, out);
     }
+    if (locked_) to_full(w.chain_result, w.result);
   } else {
     w.result = solve_with(w, target, seed, false);
   }
@@ -262,24 +265,14 @@ const IkResult& IkSolver::solve_preferred(const IkTarget& target, const Eigen::V
   if (seed != nullptr && seed->size() != model_.dof()) {
     check_seeds(0, std::span<const double>(seed->data(), seed->size()), "IK seed");
   }
-  return solve_into(worker(0), target, seed);
+  return solve_into(worker(0), target, seed, false);
 }
 
 const IkResult& IkSolver::solve_tracking(const IkTarget& target, const Eigen::VectorXd& seed) {
-  if (!analytic_ || target.position_only || !(target.weights.array() == 1.0).all()) {
-    return solve_preferred(target, &seed);
-  }
   if (seed.size() != model_.dof()) {
     check_seeds(0, std::span<const double>(seed.data(), seed.size()), "IK seed");
   }
-  Worker& w = worker(0);
-  if (locked_) {
-    analytic_->solve_tracking(target.T_root_tip, *chain_seed(w, &seed), w.chain_result);
-    to_full(w.chain_result, w.result);
-  } else {
-    analytic_->solve_tracking(target.T_root_tip, seed, w.result);
-  }
-  return w.result;
+  return solve_into(worker(0), target, &seed, true);
 }
 
 IkResult IkSolver::solve_all(const IkTarget& target, const std::optional<Eigen::VectorXd>& seed) {

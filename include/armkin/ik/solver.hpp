@@ -131,7 +131,8 @@ class IkSolver {
   IkResult solve_chain(Worker& w, const IkTarget& target, const Eigen::VectorXd* seed, bool all);
   const Eigen::VectorXd* chain_seed(Worker& w, const Eigen::VectorXd* seed) const;
   void to_full(const IkResult& chain, IkResult& full) const;
-  const IkResult& solve_into(Worker& w, const IkTarget& target, const Eigen::VectorXd* seed);
+  const IkResult& solve_into(Worker& w, const IkTarget& target, const Eigen::VectorXd* seed,
+                             bool track = false);
   void check_seeds(std::size_t n, std::span<const double> seeds, const char* what) const;
   const Eigen::VectorXd* seed_of(Worker& w, std::span<const double> seeds, std::size_t i) const;
   ParallelGrain grain() const;
