@@ -442,6 +442,31 @@ TEST(AnalyticIkDegenerate, ShoulderSingularTakesTheSeedForJoint1) {
   EXPECT_LT((data.T_root_frame.back().translation() - T_axis.translation()).norm(), 1e-10);
 }
 
+TEST(AnalyticIkDegenerate, OutsideTheLimitsNamesTheJointAndTheExcess) {
+  // A UR5 whose joint 1 may only turn in [0, 0.2] rad: a target made with q1 = 1.5 has every
+  // branch outside (the other shoulder branch lies near 1.5 - pi), all solved and named.
+  DhTable table = ur5_dh_table();
+  table.rows[0].joint = "shoulder_pan";
+  table.rows[0].lower = 0.0;
+  table.rows[0].upper = 0.2;
+  const Model m = make_dh_model(table);
+  IkSolver solver(m, m.tool_frame());
+  ASSERT_EQ(solver.method(), IkMethod::analytic) << solver.analytic_reason();
+  Data data(m);
+  Eigen::VectorXd q(6);
+  q << 1.5, -0.8, 1.1, 0.3, 0.7, -0.4;
+  forward_kinematics(m, data, q);
+  const IkResult r = solver.solve(IkTarget::pose(data.T_root_frame.back()));
+  ASSERT_EQ(r.status, IkStatus::outside_limits) << r.message;
+  EXPECT_NE(r.message.find("joint 'shoulder_pan'"), std::string::npos) << r.message;
+  ASSERT_FALSE(r.solutions.empty());
+  const IkSolution& best = r.solutions.front();
+  EXPECT_FALSE(best.valid);
+  EXPECT_EQ(best.limit_joint, 0);
+  EXPECT_NEAR(best.limit_excess, 1.3, 1e-9);  // q1 = 1.5, 1.3 above the upper limit
+  EXPECT_NE(r.message.find("1.3 rad outside"), std::string::npos) << r.message;
+}
+
 TEST(AnalyticIkNearest, IsTheFirstSolutionOfTheFullSetOnEveryArm) {
   // solve_nearest finds solve()'s first solution without listing the others: the same values,
   // flags and status, with no seed (mid-limits), a seed near the configuration, a random seed,
@@ -555,7 +580,9 @@ TEST(AnalyticIkTracking, FollowsTheSeedsBranchAndFallsBackWhenFar) {
       if (!nearest.solutions.empty()) {
         const bool near_enough =
             (nearest.solutions.front().q - far).cwiseAbs().maxCoeff() <= AnalyticIk::kTrackGap;
-        if (!near_enough) EXPECT_EQ(tracked.solutions.front().q, nearest.solutions.front().q);
+        if (!near_enough) {
+          EXPECT_EQ(tracked.solutions.front().q, nearest.solutions.front().q);
+        }
       }
     }
   }

@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -339,6 +340,8 @@ AnalyticIk::AnalyticIk(const Model& model, const AnalyticStructure& structure)
   for (int i = 0; i < dof_; ++i) {
     default_q_[i] = std::isfinite(lo[i]) && std::isfinite(hi[i]) ? 0.5 * (lo[i] + hi[i]) : 0.0;
   }
+  const std::vector<std::string> names = model.dof_names();
+  for (int i = 0; i < 6; ++i) names_[i] = names[static_cast<std::size_t>(s_.q_index[i])];
 }
 
 std::string AnalyticIk::description() const {
