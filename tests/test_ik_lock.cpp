@@ -5,6 +5,8 @@
 // Counts: 150 configurations per locked arm (~0.1 s in Release); ARMKIN_TEST_COUNT=N runs N.
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
@@ -22,6 +24,7 @@
 #include "armkin/ik/solver.hpp"
 #include "armkin/io/dh.hpp"
 #include "armkin/io/urdf.hpp"
+#include "armkin/jacobian.hpp"
 #include "armkin/kinematics.hpp"
 #include "armkin/pose.hpp"
 #include "armkin/robots/registry.hpp"
@@ -54,13 +57,29 @@ int locked_full_index(const IkSolver& solver, int i) {
   return solver.model().joints()[static_cast<size_t>(chain.dof_joint(i))].q_index;
 }
 
+/// Whether q lies so near a fold of the chain (two solutions merging: the elbow or shoulder
+/// stretched) that a solution `closest` (rad) away still is the generating one: where the chain's
+/// smallest singular value s is below 1e-2, a residual of 1e-13 m leaves q determined only to
+/// about sqrt(1e-13 / s).
+bool near_a_fold(const Model& model, int tip, int locked_q, const Eigen::VectorXd& q,
+                 double closest) {
+  Data data(model);
+  forward_kinematics(model, data, q);
+  const Jacobian J = frame_jacobian(model, data, tip);
+  Eigen::Matrix<double, 6, 6> J6;
+  for (int i = 0, c = 0; i < model.dof(); ++i) {
+    if (i != locked_q) J6.col(c++) = J.col(i);
+  }
+  const double s = Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>>(J6).singularValues()[5];
+  return s < 1e-2 && closest < 10.0 * std::sqrt(1e-13 / s);
+}
+
 /// FK then IK on `count` random in-limit configurations with the lock's value in place: the
 /// generating configuration is among the solutions (closed forms), every solution's FK matches
 /// within `fk_tolerance`, the locked value is unchanged; `flips` (when given) counts the wrist
-/// flips checked. `allowed_misses`: configurations whose q may be missing (see the iiwa 7).
+/// flips checked.
 void round_trip(const Model& model, int tip, const JointLock& lock, bool closed_form,
-                double fk_tolerance, int count, const std::string& what, int* flips = nullptr,
-                int allowed_misses = 0) {
+                double fk_tolerance, int count, const std::string& what, int* flips = nullptr) {
   IkSolverOptions o;
   o.locks = {lock};
   IkSolver solver(model, tip, o);
@@ -69,7 +88,6 @@ void round_trip(const Model& model, int tip, const JointLock& lock, bool closed_
   const int locked_q = model.joints()[static_cast<size_t>(lock.joint)].q_index;
   Data data(model);
   std::mt19937_64 rng(testing::test_seed());
-  int misses = 0;
   for (int n = 0; n < count; ++n) {
     Eigen::VectorXd q = testing::random_configuration(model, rng);
     q[locked_q] = lock.value;
@@ -89,7 +107,8 @@ void round_trip(const Model& model, int tip, const JointLock& lock, bool closed_
       closest = std::min(closest, max_difference(s.q, q));
     }
     if (!closed_form) continue;
-    if (closest >= 1e-7) ++misses;
+    EXPECT_TRUE(closest < 1e-7 || near_a_fold(model, tip, locked_q, q, closest))
+        << what << " #" << n << ": the generating q is missing (closest " << closest << " rad)";
     // Closed under the wrist flip (the last three moving joints) when it is within the limits.
     Eigen::VectorXd flip = q;
     const int j4 = solver.analytic()->structure().q_index[3];
@@ -109,11 +128,11 @@ void round_trip(const Model& model, int tip, const JointLock& lock, bool closed_
         ((model.upper_limits() - flip).array() >= 0.0).all()) {
       double d = std::numeric_limits<double>::infinity();
       for (const IkSolution& s : r.solutions) d = std::min(d, max_difference(s.q, flip));
-      EXPECT_LT(d, 1e-7) << what << " #" << n << ": the wrist flip is missing";
+      EXPECT_TRUE(d < 1e-7 || near_a_fold(model, tip, locked_q, flip, d))
+          << what << " #" << n << ": the wrist flip is missing (closest " << d << " rad)";
       if (flips != nullptr) ++*flips;
     }
   }
-  EXPECT_LE(misses, allowed_misses) << what << ": generating q not among the solutions";
 }
 
 TEST(JointLock, LockedIiwaIsAClosedFormAtAnyValueOfJoint3) {
@@ -139,10 +158,11 @@ TEST(JointLock, LockedIiwaIsAClosedFormAtAnyValueOfJoint3) {
              count / 3 + 1, "iiwa q1 = 0.7");
   const Model iiwa7 = load_urdf_file(robot_file("iiwa7.urdf"), {.base = "", .tip = ""});
   // Its URDF's axes are rounded (~7e-6 rad off, lines within the 1e-6 m tolerance): near the
-  // shoulder fold, where two (q1, q2) pairs merge, the ideal geometry can lose one pair that the
-  // exact arm has (1 in 6,667 configurations at ARMKIN_TEST_COUNT=20000; 0 on the exact arms).
+  // shoulder fold, where two (q1, q2) pairs merge, the ideal geometry has one pair where the exact
+  // arm has two; polishing looks for the partner on the fold's other side (none missing at
+  // ARMKIN_TEST_COUNT=100000).
   round_trip(iiwa7, iiwa7.tool_frame(), lock_joint(iiwa7, "joint_3", -0.6), true, 1e-10,
-             count / 3 + 1, "iiwa7 q3 = -0.6", nullptr, (count / 3 + 1) / 2000);
+             count / 3 + 1, "iiwa7 q3 = -0.6");
   // Without the lock it stays numerical, and says why.
   const IkSolver free(model, model.tool_frame());
   EXPECT_EQ(free.method(), IkMethod::numeric);

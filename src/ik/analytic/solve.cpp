@@ -37,6 +37,11 @@ constexpr double kSingular = 1e-9;
 constexpr double kSingularFromRoot = 1e-7;
 /// Two base solutions closer than this (rad, every joint) are one.
 constexpr double kSame = 1e-9;
+/// A branch that polishing moved by more than this (rad, some joint) sat near a fold of the exact
+/// chain: its partner on the fold's other side is looked for as well.
+constexpr double kFoldMove = 1e-8;
+/// Most Newton steps of one polish.
+constexpr int kPolishSteps = 16;
 /// Most branches of one target (2 x 2 x 2, plus the singular ones).
 constexpr int kMaxBranches = detail::kMaxResidualBranches;
 
@@ -147,19 +152,13 @@ void solve_wrist(const AnalyticStructure& s, const Mat3& Rw, const double* seed,
     // R5 h6 along h4: q4 and q6 turn about one line; q4 takes the seed's value.
     x[3] = seed4;
     const Angles a5 = detail::subproblem1(h5, h6, rot(h4, -x[3]) * u);
-    if (!a5.exact) {
-      out.orientation_gap = std::min(out.orientation_gap, a5.gap);
-      return;
-    }
+    if (!detail::usable(a5, out.orientation_gap)) return;
     x[4] = a5.theta[0];
     finish(true);
     return;
   }
   const detail::AnglePairs a = detail::subproblem2(h4, h5, u, h6);
-  if (!a.exact) {
-    out.orientation_gap = std::min(out.orientation_gap, a.gap);
-    return;
-  }
+  if (!detail::usable(a, out.orientation_gap)) return;
   auto gap = [&](int i) {
     return std::max(circle_gap(-a.first.theta[i], seed[3]), circle_gap(a.second.theta[i], seed[4]));
   };
@@ -176,10 +175,7 @@ void solve_spherical(const AnalyticStructure& s, const Eigen::Isometry3d& G, con
   const Vec3 Wt = G * s.centre;
   const Angles a1 = first_joint(
       detail::subproblem4(s.h[1], s.h[0], Wt - s.p[0], s.h[1].dot(s.centre - s.p[0])), seed);
-  if (!a1.exact) {
-    out.position_gap = std::min(out.position_gap, a1.gap);
-    return;
-  }
+  if (!detail::usable(a1, out.position_gap)) return;
   out.shoulder_free = a1.gap < 0.0;
   double x[6];
   const Roots r1 = follow(a1, -1.0, seed[0], out.track);
@@ -189,10 +185,7 @@ void solve_spherical(const AnalyticStructure& s, const Eigen::Isometry3d& G, con
     const Vec3 v = s.p[0] + R1.transpose() * (Wt - s.p[0]);
     const Angles a3 =
         detail::subproblem3(s.h[2], s.centre - s.p[2], s.p[1] - s.p[2], (v - s.p[1]).norm());
-    if (!a3.exact) {
-      out.position_gap = std::min(out.position_gap, a3.gap);
-      continue;
-    }
+    if (!detail::usable(a3, out.position_gap)) continue;
     const Roots r3 = follow(a3, 1.0, seed[2], out.track);
     for (int i3 = r3.begin; i3 < r3.end; ++i3) {
       x[2] = a3.theta[i3];
@@ -212,10 +205,7 @@ void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G
   const Mat3 GR = G.linear();
   const Angles a1 = first_joint(
       detail::subproblem4(h2, s.h[0], G * s.centre - s.p[0], h2.dot(s.centre - s.p[0])), seed);
-  if (!a1.exact) {
-    out.position_gap = std::min(out.position_gap, a1.gap);
-    return;
-  }
+  if (!detail::usable(a1, out.position_gap)) return;
   out.shoulder_free = a1.gap < 0.0;
   const double s3 = s.h[2].dot(h2) > 0.0 ? 1.0 : -1.0;
   const double s4 = s.h[3].dot(h2) > 0.0 ? 1.0 : -1.0;
@@ -227,10 +217,7 @@ void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G
     const Mat3 R1 = rot(s.h[0], x[0]);
     const Vec3 g2 = GR.transpose() * (R1 * h2);
     const Angles a5 = detail::subproblem4(h2, s.h[4], s.h[5], h2.dot(R1.transpose() * GR * s.h[5]));
-    if (!a5.exact) {
-      out.orientation_gap = std::min(out.orientation_gap, a5.gap);
-      continue;
-    }
+    if (!detail::usable(a5, out.orientation_gap)) continue;
     const Roots r5 = follow(a5, 1.0, seed[4], out.track);
     for (int i5 = r5.begin; i5 < r5.end; ++i5) {
       x[4] = a5.theta[i5];
@@ -254,10 +241,7 @@ void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G
       const Vec3 Y = s.p[0] + R1.transpose() * (G * b6 - s.p[0]);
       const Angles a3 =
           detail::subproblem3(s.h[2], s.p[3] - s.p[2], s.p[1] - s.p[2], (Y - s.p[1]).norm());
-      if (!a3.exact) {
-        out.position_gap = std::min(out.position_gap, a3.gap);
-        continue;
-      }
+      if (!detail::usable(a3, out.position_gap)) continue;
       const Roots r3 = follow(a3, 1.0, seed[2], out.track);
       for (int i3 = r3.begin; i3 < r3.end; ++i3) {
         x[2] = a3.theta[i3];
@@ -312,21 +296,21 @@ void residual(const AnalyticStructure& s, const double* x, const Eigen::Isometry
   }
 }
 
-/// Newton steps on the exact chain until the residual is below 1e-13 (at most 4); returns the
-/// final position and orientation residuals.
+/// Newton steps on the exact chain until the residual is below 1e-13 (at most kPolishSteps: near
+/// a fold, where two solutions meet, Newton converges linearly); returns the final position and
+/// orientation residuals.
 void polish(const AnalyticStructure& s, double* x, const Eigen::Isometry3d& T, double& pos,
             double& ori) {
   Eigen::Matrix<double, 6, 1> e;
   Eigen::Matrix<double, 6, 6> J;
-  residual(s, x, T, e, nullptr);
-  for (int it = 0; it < 4 && e.norm() > 1e-13; ++it) {
-    residual(s, x, T, e, &J);
+  residual(s, x, T, e, &J);
+  for (int it = 0; it < kPolishSteps && e.norm() > 1e-13; ++it) {
     const Eigen::Matrix<double, 6, 6> A =
         J.transpose() * J + 1e-18 * Eigen::Matrix<double, 6, 6>::Identity();
     const Eigen::Matrix<double, 6, 1> dx = A.ldlt().solve(J.transpose() * e);
     if (!dx.allFinite()) break;
     for (int i = 0; i < 6; ++i) x[i] += dx[i];
-    residual(s, x, T, e, nullptr);
+    residual(s, x, T, e, &J);
   }
   pos = e.head<3>().norm();
   ori = e.tail<3>().norm();
@@ -428,30 +412,51 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
   double pos[kMaxBranches], ori[kMaxBranches], xs[kMaxBranches][6];
   for (int b = 0; b < br.count; ++b) std::copy(br.b[b].x, br.b[b].x + 6, xs[b]);
   detail::branch_residuals({s_.h, s_.p, s_.M}, xs, br.count, T_root_tip, pos, ori);
-  detail::PolishedBranch kept[kMaxBranches];
+  detail::PolishedBranch kept[2 * kMaxBranches];
   int n_kept = 0;
   double best_miss = std::numeric_limits<double>::infinity();
-  for (int b = 0; b < br.count; ++b) {
-    double* x = br.b[b].x;
-    if (!(pos[b] * pos[b] + ori[b] * ori[b] <= 1e-26)) polish(s_, x, T_root_tip, pos[b], ori[b]);
-    best_miss = std::min(best_miss, pos[b]);
-    if (!(pos[b] <= kAcceptResidual && ori[b] <= kAcceptResidual)) continue;
+  // Keeps x (polished, residuals pos and ori) unless it misses the target or repeats a kept one.
+  auto keep = [&](double* x, double p, double o, bool singular) {
+    best_miss = std::min(best_miss, p);
+    if (!(p <= kAcceptResidual && o <= kAcceptResidual)) return;
     for (double& v : std::span(x, 6)) v = wrap(v);
-    bool repeat = false;
-    for (int k = 0; k < n_kept && !repeat; ++k) {
+    for (int k = 0; k < n_kept; ++k) {
       double d = 0.0;
       for (int i = 0; i < 6; ++i) {  // both in (-pi, pi]: the gap around the circle
         const double gap = std::abs(kept[k].x[i] - x[i]);
         d = std::max(d, std::min(gap, kTwoPi - gap));
       }
-      repeat = d < kSame;
+      if (d < kSame) return;
     }
-    if (repeat) continue;
     detail::PolishedBranch& k = kept[n_kept++];
     std::copy(x, x + 6, k.x);
-    k.position_error = pos[b];
-    k.orientation_error = ori[b];
-    k.singular = br.b[b].singular;
+    k.position_error = p;
+    k.orientation_error = o;
+    k.singular = singular;
+  };
+  for (int b = 0; b < br.count; ++b) {
+    double* x = br.b[b].x;
+    if (pos[b] * pos[b] + ori[b] * ori[b] <= 1e-26) {
+      keep(x, pos[b], ori[b], br.b[b].singular);
+      continue;
+    }
+    double start[6], mirror[6];
+    std::copy(x, x + 6, start);
+    polish(s_, x, T_root_tip, pos[b], ori[b]);
+    // Near a fold of the exact chain (an elbow almost stretched, on a geometry the closed form
+    // took as ideal within the tolerance) two solutions lie on either side of the ideal root,
+    // and Newton found one: the other lies as far on the other side.
+    double moved = 0.0;
+    for (int i = 0; i < 6; ++i) {
+      mirror[i] = 2.0 * start[i] - x[i];
+      moved = std::max(moved, std::abs(x[i] - start[i]));
+    }
+    keep(x, pos[b], ori[b], br.b[b].singular);
+    if (moved > kFoldMove) {
+      double p = 0.0, o = 0.0;
+      polish(s_, mirror, T_root_tip, p, o);
+      keep(mirror, p, o, br.b[b].singular);
+    }
   }
 
   if (n_kept == 0) {

@@ -27,10 +27,7 @@ void solve_intersecting_arm(const AnalyticStructure& s, const Eigen::Vector3d& W
   const Eigen::Vector3d& h3 = s.h[2];
   const Eigen::Vector3d w = W_root - s.shoulder;  // the target's wrist centre from S
   Angles a3 = subproblem3(h3, s.centre - s.p[2], s.shoulder - s.p[2], w.norm());
-  if (!a3.exact) {
-    out.gap = std::min(out.gap, a3.gap);
-    return;
-  }
+  if (!usable(a3, out.gap)) return;
   if (a3.count == 0) {  // C on axis 3 (detection rules this out): q3 is free
     a3.count = 1;
     a3.theta[0] = seed[2];
@@ -52,10 +49,7 @@ void solve_intersecting_arm(const AnalyticStructure& s, const Eigen::Vector3d& W
       out.shoulder_free = true;
       const Eigen::Vector3d target = Eigen::AngleAxisd(-seed[0], h1) * w;
       const Angles a2 = subproblem1(h2, r, target);
-      if (!a2.exact) {
-        out.gap = std::min(out.gap, a2.gap);
-        continue;
-      }
+      if (!usable(a2, out.gap)) continue;
       add(seed[0], a2.count ? a2.theta[0] : seed[1]);
       continue;
     }
@@ -64,19 +58,13 @@ void solve_intersecting_arm(const AnalyticStructure& s, const Eigen::Vector3d& W
       out.shoulder_free = true;
       const Eigen::Vector3d r2 = Eigen::AngleAxisd(seed[1], h2) * r;
       const Angles a1 = subproblem1(h1, r2, w);
-      if (!a1.exact) {
-        out.gap = std::min(out.gap, a1.gap);
-        continue;
-      }
+      if (!usable(a1, out.gap)) continue;
       add(a1.count ? a1.theta[0] : seed[0], seed[1]);
       continue;
     }
     // R(h1, -q1) w = R(h2, q2) r.
     const AnglePairs a12 = subproblem2(h1, h2, w, r);
-    if (!a12.exact) {
-      out.gap = std::min(out.gap, a12.gap);
-      continue;
-    }
+    if (!usable(a12, out.gap)) continue;
     for (int i = 0; i < a12.count; ++i) add(-a12.first.theta[i], a12.second.theta[i]);
   }
 }

@@ -42,4 +42,20 @@ struct AnglePairs {
 AnglePairs subproblem2(const Eigen::Vector3d& k1, const Eigen::Vector3d& k2,
                        const Eigen::Vector3d& p, const Eigen::Vector3d& q);
 
+/// Largest miss (m, or 1 for unit vectors) of a least-squares root that a closed form still
+/// follows: a chain within the detection tolerance of its family's ideal geometry can reach a
+/// target that the ideal geometry misses, near a fold (an elbow or shoulder stretched), where a
+/// miss grows as the square root of the geometry's error (axes 7e-6 rad off: 2e-4 m seen);
+/// polishing on the exact chain then decides (an unreachable target stays unreachable).
+inline constexpr double kNearMiss = 1e-3;
+
+/// Whether a closed form goes on with these roots: exact ones, or a near miss (kNearMiss); every
+/// inexact answer lowers `gap` to its own.
+template <class Roots>
+bool usable(const Roots& a, double& gap) {
+  if (a.exact) return true;
+  gap = gap < a.gap ? gap : a.gap;
+  return a.count > 0 && a.gap <= kNearMiss;
+}
+
 }  // namespace armkin::detail
