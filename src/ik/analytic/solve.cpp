@@ -133,6 +133,11 @@ Angles first_joint(Angles a, const double* seed) {
   return a;
 }
 
+/// R(k, theta) v for the unit axis k and s = sin theta, c = cos theta (Rodrigues, on a vector).
+Vec3 rotate(const Vec3& k, double s, double c, const Vec3& v) {
+  return c * v + s * k.cross(v) + ((1.0 - c) * k.dot(v)) * k;
+}
+
 /// Wrist: q4, q5, q6 with R(h4, q4) R(h5, q5) R(h6, q6) = Rw; x[0..2] set already.
 void solve_wrist(const AnalyticStructure& s, const Mat3& Rw, const double* seed, double* x,
                  Branches& out) {
@@ -142,16 +147,22 @@ void solve_wrist(const AnalyticStructure& s, const Mat3& Rw, const double* seed,
   const Vec3& h6 = s.h[5];
   const Vec3 u = Rw * h6;
   const Vec3 w6 = perpendicular(h6);
+  const Vec3 v = Rw * w6;  // R6 w6 = R5^T R4^T v
+  // q6 once q4 and q5 are set: the angle about h6 from w6 to R5^T R4^T v.
   auto finish = [&](bool singular) {
-    const Mat3 R45 = rot(h4, x[3]) * rot(h5, x[4]);
-    const Angles a6 = detail::subproblem1(h6, w6, R45.transpose() * Rw * w6);
-    x[5] = a6.count ? a6.theta[0] : 0.0;
+    double s4, c4, s5, c5;
+    detail::sincos_fast(x[3], s4, c4);
+    detail::sincos_fast(x[4], s5, c5);
+    const Vec3 v6 = rotate(h5, -s5, c5, rotate(h4, -s4, c4, v));
+    x[5] = detail::atan2_fast(h6.dot(w6.cross(v6)), w6.dot(v6));
     out.add(x, singular);
   };
   if (h4.cross(u).norm() < kSingular) {
     // R5 h6 along h4: q4 and q6 turn about one line; q4 takes the seed's value.
     x[3] = seed4;
-    const Angles a5 = detail::subproblem1(h5, h6, rot(h4, -x[3]) * u);
+    double s4, c4;
+    detail::sincos_fast(x[3], s4, c4);
+    const Angles a5 = detail::subproblem1(h5, h6, rotate(h4, -s4, c4, u));
     if (!detail::usable(a5, out.orientation_gap)) return;
     x[4] = a5.theta[0];
     finish(true);

@@ -88,11 +88,15 @@ AnglePairs subproblem2(const Eigen::Vector3d& k1, const Eigen::Vector3d& k2,
   out.exact = out.gap <= 1e-9 * std::sqrt(scale);
   const double c = std::sqrt(c2);
   const int branches = c > 1e-12 * std::sqrt(scale) ? 2 : 1;
+  // theta about k taking p to x: the angle between their parts across k (atan2 needs no norms;
+  // 0 when p lies on the axis, as subproblem 1's free case here).
+  auto angle = [](const Eigen::Vector3d& k, const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+    return atan2_fast(k.dot(from.cross(to)), from.dot(to) - k.dot(from) * k.dot(to));
+  };
   for (int i = 0; i < branches; ++i) {
     const Eigen::Vector3d x = a * k1 + b * k2 + (i == 0 ? c : -c) * n;
-    const Angles t1 = subproblem1(k1, p, x), t2 = subproblem1(k2, q, x);
-    out.first.theta[i] = t1.count ? t1.theta[0] : 0.0;
-    out.second.theta[i] = t2.count ? t2.theta[0] : 0.0;
+    out.first.theta[i] = angle(k1, p, x);
+    out.second.theta[i] = angle(k2, q, x);
   }
   out.count = branches;
   out.first.count = out.second.count = branches;
