@@ -81,6 +81,13 @@ inline int test_count(int fallback) {
   return count > 0 ? count : fallback;
 }
 
+/// Configurations per arm of a closed-form proof: 100,000 with ARMKIN_LONG_TESTS=1, else
+/// test_count(fallback).
+inline int proof_count(int fallback) {
+  const char* long_tests = std::getenv("ARMKIN_LONG_TESTS");
+  return long_tests != nullptr && std::string(long_tests) == "1" ? 100000 : test_count(fallback);
+}
+
 /// A configuration drawn uniformly within the joint limits; unlimited (continuous) angles and
 /// angle ranges wider than [-2 pi, 2 pi] are drawn from that range.
 inline Eigen::VectorXd random_configuration(const Model& model, std::mt19937_64& rng) {

@@ -211,12 +211,6 @@ TEST(AnalyticDetection, InsideTheToleranceIsPolishedOutsideItIsNumerical) {
 // ---------------------------------------------------------------------------------------------
 // The proof
 
-int configurations_per_arm() {
-  const char* long_tests = std::getenv("ARMKIN_LONG_TESTS");
-  return long_tests != nullptr && std::string(long_tests) == "1" ? 100000
-                                                                 : testing::test_count(2000);
-}
-
 /// True when some solution equals q within `tolerance` (joints without limits modulo 2 pi: the
 /// solver gives their copy nearest the seed; every other joint exactly).
 bool contains(const IkResult& r, const Eigen::VectorXd& q, double tolerance,
@@ -239,7 +233,7 @@ bool within_limits(const Model& m, const Eigen::VectorXd& q) {
 }
 
 TEST(AnalyticIkProof, RoundTripClosureAndFkOnEveryArm) {
-  const int count = configurations_per_arm();
+  const int count = testing::proof_count(2000);
   for (const Arm& arm : six_axis_arms()) {
     IkSolver solver(arm.model, arm.tip);
     ASSERT_EQ(solver.method(), IkMethod::analytic) << arm.name;

@@ -2,7 +2,8 @@
 // closed form when it has a family (the iiwa and an SRS DH arm: spherical wrist, intersecting
 // shoulder), numerically otherwise (the Panda), with solutions in full model q and the locked
 // values in place; seeds and batches in full q; every bad lock an Error naming the joint.
-// Counts: 150 configurations per locked arm (~0.1 s in Release); ARMKIN_TEST_COUNT=N runs N.
+// Counts: 150 configurations per locked arm (~0.1 s in Release); ARMKIN_TEST_COUNT=N runs N,
+// ARMKIN_LONG_TESTS=1 100,000 (the iiwa's proof, ~6 s).
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
@@ -137,7 +138,7 @@ void round_trip(const Model& model, int tip, const JointLock& lock, bool closed_
 
 TEST(JointLock, LockedIiwaIsAClosedFormAtAnyValueOfJoint3) {
   const Model model = iiwa();
-  const int count = testing::test_count(150);
+  const int count = testing::proof_count(150);
   for (double q3 : {-2.5, -1.0, -0.3, 0.0, 0.3, 1.2, 2.9}) {
     const JointLock lock = lock_joint(model, "iiwa_joint_3", q3);
     IkSolverOptions o;
