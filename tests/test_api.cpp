@@ -547,7 +547,7 @@ TEST(ServeHttp, ServesTheMeshesOfTheUrdfAndNoOtherFile) {
   }
   // Only the URLs of the mesh table, matched whole: no path reaches any other file.
   const std::string first = "/" + visuals[0]["url"].get<std::string>();
-  for (const std::string path :
+  for (const std::string& path :
        {std::string("/mesh/0/../../../CMakeLists.txt"),
         std::string("/mesh/%2e%2e/%2e%2e/CMakeLists.txt"),
         std::string("/mesh/0/..%2f..%2fur5.urdf"), std::string("/mesh/99/base.dae"),
