@@ -238,6 +238,11 @@ TEST(AnalyticIkProof, RoundTripClosureAndFkOnEveryArm) {
     IkSolver solver(arm.model, arm.tip);
     ASSERT_EQ(solver.method(), IkMethod::analytic) << arm.name;
     Data data(arm.model);
+    Eigen::VectorXd mid(arm.model.dof());
+    for (int i = 0; i < arm.model.dof(); ++i) {
+      const double lo = arm.model.lower_limits()[i], hi = arm.model.upper_limits()[i];
+      mid[i] = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi) : 0.0;
+    }
     std::mt19937_64 rng(testing::test_seed());
     for (int n = 0; n < count; ++n) {
       const Eigen::VectorXd q = testing::random_configuration(arm.model, rng);
@@ -284,7 +289,11 @@ TEST(AnalyticIkProof, RoundTripClosureAndFkOnEveryArm) {
       }
       // Sorted: valid first, then by distance to mid-limits (the default reference).
       for (std::size_t i = 1; i < r.solutions.size(); ++i) {
-        ASSERT_TRUE(r.solutions[i - 1].valid || !r.solutions[i].valid);
+        const IkSolution &a = r.solutions[i - 1], &b = r.solutions[i];
+        ASSERT_TRUE(a.valid || !b.valid);
+        if (a.valid == b.valid) {
+          ASSERT_LE((a.q - mid).squaredNorm(), (b.q - mid).squaredNorm()) << arm.name << " " << n;
+        }
       }
     }
   }

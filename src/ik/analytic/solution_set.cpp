@@ -88,6 +88,40 @@ bool lexicographic_less(const double* a, const double* b) {
   return false;
 }
 
+/// One solution's place in the order: rank, then (on equal ranks) its joint values.
+struct Key {
+  std::uint64_t rank;
+  std::uint32_t index;
+};
+
+/// Up to this many solutions std::sort orders them; more (the UR family's +-2 pi copies: ~220)
+/// go through radix_sort, 1.6x faster there.
+constexpr std::size_t kComparisonSortMax = 64;
+
+/// keys in the order `before`, which must agree with the ranks: radix passes on the rank's top
+/// 32 bits (branch-free: a comparison sort of a few hundred random keys is bound by mispredicted
+/// branches), then an insertion pass with `before`, which only moves the rare keys that share
+/// those bits.
+template <class Before>
+void radix_sort(std::vector<Key>& keys, Before&& before) {
+  thread_local std::vector<Key> scratch;
+  scratch.resize(keys.size());
+  for (int shift = 32; shift < 64; shift += 8) {
+    std::uint32_t count[257] = {};
+    for (const Key& k : keys) ++count[((k.rank >> shift) & 0xff) + 1];
+    if (count[((keys.front().rank >> shift) & 0xff) + 1] == keys.size()) continue;  // one digit
+    for (int d = 0; d < 256; ++d) count[d + 1] += count[d];
+    for (const Key& k : keys) scratch[count[(k.rank >> shift) & 0xff]++] = k;
+    keys.swap(scratch);
+  }
+  for (std::size_t i = 1; i < keys.size(); ++i) {
+    const Key k = keys[i];
+    std::size_t j = i;
+    for (; j > 0 && before(k, keys[j - 1]); --j) keys[j] = keys[j - 1];
+    keys[j] = k;
+  }
+}
+
 void fill(IkSolution& sol, const double* q, const PolishedBranch& b, const BranchCopies& c,
           const ChainJoints& joints, const Eigen::VectorXd& base) {
   sol.q = base;
@@ -109,10 +143,6 @@ void write_all_solutions(std::span<const PolishedBranch> branches, const ChainJo
   struct Entry {
     double q[6];
     int branch;
-  };
-  struct Key {
-    std::uint64_t rank;
-    std::uint32_t index;
   };
   // Per-thread scratch, grown to the largest solve seen (no allocation once warm).
   thread_local std::vector<Entry> entries;
@@ -137,14 +167,19 @@ void write_all_solutions(std::span<const PolishedBranch> branches, const ChainJo
       if (j == 6) break;
     }
   }
-  std::sort(keys.begin(), keys.end(), [&](const Key& a, const Key& b) {
+  auto before = [&](const Key& a, const Key& b) {
     if (a.rank != b.rank) return a.rank < b.rank;
     const double* qa = entries[a.index].q;
     const double* qb = entries[b.index].q;
     if (lexicographic_less(qa, qb)) return true;
     if (lexicographic_less(qb, qa)) return false;
     return a.index < b.index;
-  });
+  };
+  if (keys.size() <= kComparisonSortMax) {
+    std::sort(keys.begin(), keys.end(), before);
+  } else {
+    radix_sort(keys, before);
+  }
   out.resize(keys.size());
   for (std::size_t i = 0; i < keys.size(); ++i) {
     const Entry& e = entries[keys[i].index];
