@@ -1,7 +1,8 @@
 // The threaded batch APIs on 1 and 2 threads (BatchOptions::threads = the benchmark argument),
-// wall-clock items per second: UR5 numerical IK of many pose targets (IkSolver, numerical), UR5 FK
-// of one frame (fk_batch), and the RRP closed-form IK kernel (threaded rrp_ik_batch). The ratio of
-// the /2 and /1 lines is the 2-thread speed-up; run it when the machine is otherwise idle.
+// wall-clock items per second: UR5 IK of many pose targets (IkSolver, numerical and closed
+// form), UR5 FK of one frame (fk_batch), and the RRP closed-form IK kernel (threaded
+// rrp_ik_batch). The ratio of the /2 and /1 lines is the 2-thread speed-up; run it when the
+// machine is otherwise idle.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -45,7 +46,10 @@ armkin::BatchOptions threads_of(const benchmark::State& state) {
   return options;
 }
 
-void BM_BatchIkUr5Numeric(benchmark::State& state) {
+/// The UR5's IK of 4,000 random pose targets through IkSolver's batch entry point, with the
+/// solver `choice`: items per second over the whole batch (the closed form gives each target's
+/// preferred solution, as the numerical solver does).
+void batch_ik_ur5(benchmark::State& state, armkin::IkSolverChoice choice) {
   constexpr std::size_t n = 4000;
   const armkin::Model& model = ur5();
   static const std::vector<armkin::IkTarget> targets = [&] {
@@ -60,7 +64,7 @@ void BM_BatchIkUr5Numeric(benchmark::State& state) {
     return out;
   }();
   armkin::IkSolverOptions solver_options;
-  solver_options.choice = armkin::IkSolverChoice::numeric;
+  solver_options.choice = choice;
   armkin::IkSolver ik(model, model.tool_frame(), solver_options);
   std::vector<double> q(n * 6);
   std::vector<armkin::IkStatus> status(n);
@@ -71,7 +75,15 @@ void BM_BatchIkUr5Numeric(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * n));
 }
+
+void BM_BatchIkUr5Numeric(benchmark::State& state) {
+  batch_ik_ur5(state, armkin::IkSolverChoice::numeric);
+}
+void BM_BatchIkUr5Analytic(benchmark::State& state) {
+  batch_ik_ur5(state, armkin::IkSolverChoice::analytic);
+}
 BENCHMARK(BM_BatchIkUr5Numeric)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BatchIkUr5Analytic)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_BatchFkUr5Pose(benchmark::State& state) {
   constexpr std::size_t n = 200'000;
