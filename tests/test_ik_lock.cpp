@@ -6,9 +6,8 @@
 // ARMKIN_LONG_TESTS=1 100,000 (the iiwa's proof, ~6 s).
 #include <gtest/gtest.h>
 
-#include <Eigen/SVD>
-
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <cmath>
 #include <limits>
 #include <numbers>

@@ -90,7 +90,8 @@ AnglePairs subproblem2(const Eigen::Vector3d& k1, const Eigen::Vector3d& k2,
   const int branches = c > 1e-12 * std::sqrt(scale) ? 2 : 1;
   // theta about k taking p to x: the angle between their parts across k (atan2 needs no norms;
   // 0 when p lies on the axis, as subproblem 1's free case here).
-  auto angle = [](const Eigen::Vector3d& k, const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+  auto angle = [](const Eigen::Vector3d& k, const Eigen::Vector3d& from,
+                  const Eigen::Vector3d& to) {
     return atan2_fast(k.dot(from.cross(to)), from.dot(to) - k.dot(from) * k.dot(to));
   };
   for (int i = 0; i < branches; ++i) {
