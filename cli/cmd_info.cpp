@@ -198,8 +198,11 @@ int run_info(const InfoOptions& o) {
                          closed_form ? fmt::format("yes ({})", setup.ik_solver_name()) : "no"));
   const bool explain = setup.ik && !closed_form && !setup.ik->analytic_reason().empty() &&
                        setup.ik->method() == IkMethod::numeric;
+  const bool asked = setup.ik && setup.ik->options().choice == IkSolverChoice::numeric;
   print_line(fmt::format("IK solver: {}{}", setup.ik_solver_name(),
-                         explain ? "; no closed form: " + setup.ik->analytic_reason() : ""));
+                         !explain ? ""
+                         : asked  ? "; " + setup.ik->analytic_reason()
+                                  : "; no closed form: " + setup.ik->analytic_reason()));
   return kExitOk;
 }
 

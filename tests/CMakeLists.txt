@@ -18,6 +18,7 @@ set(ARMKIN_TEST_SOURCES
   test_cli_models.cpp
   test_cli_lock.cpp
   test_cli_run.cpp
+  test_cli_solver_choice.cpp
   test_cli_trajectory.cpp
   test_csv.cpp
   test_data_model.cpp

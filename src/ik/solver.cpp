@@ -80,15 +80,23 @@ IkSolver::IkSolver(const Model& model, int tip_frame, IkSolverOptions options)
     throw Error(fmt::format("lock: model '{}' with its locked joints has no chain to solve: {}",
                             model_.name(), no_numeric_reason_));
   }
-  if (options_.choice != IkSolverChoice::numeric) {
-    if (auto structure = detect_rrp(chain_model, tip_frame_)) rrp_.emplace(*structure);
-  }
-  if (!rrp_ && no_numeric_reason_.empty()) {
+  const bool forced_numeric = options_.choice == IkSolverChoice::numeric;
+  std::optional<RrpStructure> rrp = detect_rrp(chain_model, tip_frame_);
+  if (rrp && !forced_numeric) rrp_.emplace(*rrp);
+  if (!rrp && no_numeric_reason_.empty()) {
     AnalyticDetection detection = detect_analytic(chain_model, tip_frame_);
     analytic_reason_ = std::move(detection.reason);
-    if (detection.structure && options_.choice != IkSolverChoice::numeric) {
+    if (detection.structure && !forced_numeric) {
       analytic_ = std::make_shared<const AnalyticIk>(chain_model, *detection.structure);
+    } else if (detection.structure) {
+      analytic_reason_ = fmt::format(
+          "the numerical solver was asked for, although the chain has a closed form: {}",
+          AnalyticIk(chain_model, *detection.structure).description());
     }
+  } else if (rrp && forced_numeric) {
+    analytic_reason_ =
+        "the numerical solver was asked for, although the chain has a closed form: closed form "
+        "(spherical RRP arm)";
   }
   if (rrp_) {
     method_ = IkMethod::rrp;

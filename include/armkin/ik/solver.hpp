@@ -116,8 +116,9 @@ class IkSolver {
   /// A few words naming the solver: "closed form (spherical RRP arm)", "analytic (spherical
   /// wrist ...)", "numerical (Levenberg-Marquardt ...)" or "none".
   std::string description() const;
-  /// Why the chain has no 6R closed form (which axes failed which test, by how much); "" when it
-  /// has one.
+  /// Why the chain has no 6R closed form (which axes failed which test, by how much), or, when
+  /// the numerical solver was asked for (IkSolverChoice::numeric), the closed form it has; ""
+  /// when a closed form serves it.
   const std::string& analytic_reason() const { return analytic_reason_; }
   /// The closed-form solver when the chain is an RRP arm (and the choice allows it), else null.
   const RrpIk* rrp() const { return rrp_ ? &*rrp_ : nullptr; }
