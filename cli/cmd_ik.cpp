@@ -386,7 +386,8 @@ Subcommand add_ik_command(CLI::App& parent) {
   app->add_option("--rpy", o->rpy,
                   "target orientation as roll pitch yaw (fixed axes x, y, z, in --angle units)")
       ->type_name("R P Y")
-      ->expected(3);
+      ->expected(3)
+      ->allow_extra_args(false);  // exactly three: the target may follow
   app->add_flag(
       "--all", o->all,
       "print every solution with its validity and position error (preferred first; the numerical "

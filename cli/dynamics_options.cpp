@@ -16,6 +16,7 @@ void add_dynamics_options(CLI::App& app, DynamicsOptions& options) {
   app.add_option("--gravity", options.gravity,
                  "gravity in the root frame, m/s^2 (default 0 0 -9.81)")
       ->expected(3)
+      ->allow_extra_args(false)  // exactly three: joint values may follow
       ->type_name("GX GY GZ");
 }
 
@@ -24,6 +25,7 @@ void add_wrench_option(CLI::App& app, std::vector<double>& wrench) {
                  "what the environment applies to the tool: force FX FY FZ (N) and moment TX TY "
                  "TZ (N m) about the tool origin, root axes (default none)")
       ->expected(6)
+      ->allow_extra_args(false)  // exactly six: joint values may follow
       ->type_name("F T");
 }
 

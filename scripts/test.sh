@@ -57,7 +57,7 @@ fi
 # test_api.cpp).
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-asan_skip='^(Cli|CliBatch|CliDynamics|CliHostile|CliMessages|CliModels|CliRun|CliSolverChoice|CliTrajectory|RenderCli|ServeHttp|ServeLimits|IkFrontDoors|LongModels)\.|^HugeInput\.(MillionRow|Overlong)'
+asan_skip='^(Cli|CliBatch|CliDynamics|CliHostile|CliMessages|CliModels|CliOptions|CliRun|CliSolverChoice|CliTrajectory|RenderCli|ServeHttp|ServeLimits|IkFrontDoors|LongModels)\.|^HugeInput\.(MillionRow|Overlong)'
 asan_skip+='|^(viewer|example|install|package|readme)\.'
 # DynamicsKdl (the first pass runs it): vectors that KDL's library allocates (JntArray, built
 # without the sanitizer) are freed by Eigen code built with it, which ASan reports as a

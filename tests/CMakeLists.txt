@@ -16,6 +16,7 @@ set(ARMKIN_TEST_SOURCES
   test_cli_hostile.cpp
   test_cli_messages.cpp
   test_cli_models.cpp
+  test_cli_options.cpp
   test_cli_lock.cpp
   test_cli_run.cpp
   test_cli_solver_choice.cpp

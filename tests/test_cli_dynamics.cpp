@@ -169,14 +169,14 @@ TEST_F(CliDynamics, BuiltinPumaPayloadAndModelsWithoutMasses) {
 }
 
 TEST_F(CliDynamics, SimulateLogsAFallingArmAsTheLibraryDoes) {
-  const Outcome r = armkin("simulate --robot puma560 --q0 0 45 180 0 45 0 --duration 0.05");
+  const Outcome r = armkin("simulate --robot puma560 --q0 0 45 -180 0 45 0 --duration 0.05");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto lines = lines_of(r.out);
   ASSERT_EQ(lines.size(), 52u);  // header + t = 0, 0.001, ..., 0.05
   EXPECT_EQ(split(lines[0], ',').size(), 1u + 4 * 6 + 7);
   const Model puma = make_builtin_robot("puma560");
   Eigen::VectorXd q0(6);
-  q0 << 0, 45, 180, 0, 45, 0;
+  q0 << 0, 45, -180, 0, 45, 0;
   SimulationSample last;
   simulate(puma, q0 * kDeg, Eigen::VectorXd::Zero(6), zero_torque(), SimulationOptions{},
            [&](const SimulationSample& s) {
@@ -266,7 +266,7 @@ TEST_F(CliDynamics, TorquesAlongATrajectoryAndASimulationLog) {
 
   // PUMA 560 falling under no torque: the inverse dynamics of every logged state is zero (the
   // log's qdd is forward dynamics of q, qd at zero torque).
-  r = armkin("simulate --robot puma560 --q0 0 45 180 0 45 0 --duration 0.05 --every 10");
+  r = armkin("simulate --robot puma560 --q0 0 45 -180 0 45 0 --duration 0.05 --every 10");
   ASSERT_EQ(r.code, 0) << r.err;
   const size_t logged = lines_of(r.out).size();
   const std::string fall = write("fall.csv", r.out);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numbers>
 
 #include "armkin/dynamics/algorithms.hpp"
 #include "armkin/error.hpp"
@@ -111,6 +112,41 @@ struct State {
   Eigen::VectorXd q, qd;
 };
 
+/// The error of a step that lost the state (an explicit step too long for the arm's stiffness or
+/// damping: a light wrist joint with much damping).
+Error diverged(double t_s, double dt_s) {
+  return Error(fmt::format(
+      "simulation: the state is no longer finite at t = {} s: expected a smaller step than {} s "
+      "(or less damping)",
+      t_s, dt_s));
+}
+
+/// With stops, each joint must start within its limits (else the first step would move it there
+/// at once); the message offers the in-limit +-2 pi copy of a revolute value when there is one.
+void check_start_within_stops(const Model& model, const Eigen::VectorXd& q0) {
+  const Eigen::VectorXd lower = model.lower_limits(), upper = model.upper_limits();
+  for (Eigen::Index i = 0; i < q0.size(); ++i) {
+    if (q0[i] >= lower[i] && q0[i] <= upper[i]) continue;
+    const Joint& joint =
+        model.joints()[static_cast<std::size_t>(model.dof_joint(static_cast<int>(i)))];
+    std::string copy;
+    if (joint.type != JointType::prismatic) {
+      for (double turns : {-2.0, -1.0, 1.0, 2.0}) {
+        const double c = q0[i] + turns * 2.0 * std::numbers::pi;
+        if (c >= lower[i] && c <= upper[i]) {
+          copy = fmt::format(" ({:.6g} rad is the same angle within them)", c);
+          break;
+        }
+      }
+    }
+    throw Error(fmt::format(
+        "simulation: initial q: joint '{}' = {:.6g} {} lies outside its limits [{:.6g}, {:.6g}]{}: "
+        "expected a start within the limits, which are stops (or joint stops off)",
+        joint.name, q0[i], joint.type == JointType::prismatic ? "m" : "rad", lower[i], upper[i],
+        copy));
+  }
+}
+
 class Stepper {
  public:
   Stepper(const Model& model, const TorqueLaw& law, const SimulationOptions& options)
@@ -122,6 +158,7 @@ class Stepper {
   /// qdd at (t, q, qd); the law's torque is left in tau().
   const Eigen::VectorXd& acceleration(double t, const Eigen::VectorXd& q,
                                       const Eigen::VectorXd& qd) {
+    if (!q.allFinite() || !qd.allFinite()) throw diverged(t, options_.dt_s);
     law_(t, q, qd, tau_);
     if (tau_.size() != model_.dof() || !tau_.allFinite()) {
       throw Error(
@@ -167,6 +204,7 @@ void simulate(const Model& model, const Eigen::VectorXd& q0, const Eigen::Vector
               const std::function<void(const SimulationSample&)>& on_sample) {
   check_configuration(model, q0, "simulation: initial q");
   check_configuration(model, qd0, "simulation: initial qd");
+  if (options.joint_stops) check_start_within_stops(model, q0);
   if (!(options.dt_s > 0) || !std::isfinite(options.dt_s) || !(options.duration_s >= 0) ||
       !std::isfinite(options.duration_s)) {
     throw Error(
@@ -211,12 +249,8 @@ void simulate(const Model& model, const Eigen::VectorXd& q0, const Eigen::Vector
         }
       }
     }
-    if (!s.q.allFinite() || !s.qd.allFinite()) {
-      throw Error(
-          fmt::format("simulation: the state is no longer finite at t = {} s: expected a "
-                      "smaller step than {} s",
-                      sample.t_s + options.dt_s, options.dt_s));
-    }
+    if (!s.q.allFinite() || !s.qd.allFinite())
+      throw diverged(sample.t_s + options.dt_s, options.dt_s);
   }
 }
 
