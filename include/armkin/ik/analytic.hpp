@@ -3,8 +3,9 @@
 // wrist (axes 4, 5, 6 meet in a point, axes 2 and 3 parallel: PUMA, KUKA, ABB, Fanuc) or three
 // consecutive parallel axes (2, 3, 4, with axes 5 and 6 meeting: the UR family) or a spherical
 // wrist with an intersecting shoulder (axes 1 and 2 meet: an SRS 7-DoF arm such as the iiwa with
-// one joint locked, IkSolverOptions::locks). Every branch,
-// every in-limit +-2 pi copy, each polished by Newton steps on the exact model.
+// one joint locked, IkSolverOptions::locks), each also read from the tip (the Panda or the iiwa
+// with joint 7 locked: T^-1 solved on the reversed chain). Every branch, every in-limit +-2 pi
+// copy, each polished by Newton steps on the exact model.
 #include <Eigen/Geometry>
 #include <optional>
 #include <string>
@@ -33,6 +34,10 @@ inline constexpr double kAnalyticAxisTolerance = 1e-6;
 /// The chain as a product of exponentials at q = 0, in the root frame.
 struct AnalyticStructure {
   AnalyticFamily family = AnalyticFamily::spherical_wrist;
+  /// The family fits the chain read from the tip (reversed_chain), not this one: solved for
+  /// T_root_tip^-1 there. centre and shoulder are then the reversed chain's (in the tip frame at
+  /// q = 0); h, p, M, q_index and the limits stay this chain's.
+  bool reversed = false;
   Eigen::Vector3d h[6];  ///< unit axis of each joint
   Eigen::Vector3d p[6];  ///< a point on each axis (the joint origin), m
   Eigen::Isometry3d M = Eigen::Isometry3d::Identity();  ///< T_root_tip at q = 0
@@ -42,6 +47,12 @@ struct AnalyticStructure {
   double lower[6] = {}, upper[6] = {};                  ///< limits, rad (+-inf: continuous)
 };
 
+/// The chain read from the tip: T^-1(q) = e^[S'1 q6] ... e^[S'6 q1] M^-1, so its joint i is
+/// joint 7 - i of s (its q index and limits) with axis -R_M^T h and point M^-1 p (in the tip
+/// frame at q = 0), and its M is s.M^-1. family, reversed, centre and shoulder are copied.
+/// Applied twice it gives s back (to rounding).
+AnalyticStructure reversed_chain(const AnalyticStructure& s);
+
 /// What detection found: the structure, or why no family applies (which axes failed which test,
 /// by how much).
 struct AnalyticDetection {
@@ -50,7 +61,8 @@ struct AnalyticDetection {
 };
 
 /// Detects a closed-form family in the chain root -> tip_frame from its axis lines (not the link
-/// origins; fixed joints anywhere, any tool offset after the last joint).
+/// origins; fixed joints anywhere, any tool offset after the last joint); when none fits, in the
+/// chain read from the tip (AnalyticStructure::reversed). The reason says why both failed.
 AnalyticDetection detect_analytic(const Model& model, int tip_frame,
                                   double tolerance = kAnalyticAxisTolerance);
 
@@ -84,7 +96,7 @@ class AnalyticIk {
 
   AnalyticFamily family() const { return s_.family; }
   const AnalyticStructure& structure() const { return s_; }
-  /// "analytic (" + to_string(family()) + ")".
+  /// "analytic (" + to_string(family()) + ")", with ", read from the tip" when reversed.
   std::string description() const;
   /// Pose of the tip for the six joint values x (rad), by the product of exponentials.
   Eigen::Isometry3d tip_pose(const double* x) const;
@@ -93,11 +105,15 @@ class AnalyticIk {
   enum class Answer { all, nearest, tracking };
   void solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed,
                   IkResult& result, Answer answer) const;
+  /// The status message of a singular answer, naming the joints (shoulder: a free joint of the
+  /// arm's first two; else of the wrist).
+  void singular_message(bool shoulder, std::string& message) const;
 
   AnalyticStructure s_;
+  AnalyticStructure family_chain_;  ///< s_, or reversed_chain(s_): what the closed form solves
   int dof_ = 0;
   Eigen::VectorXd default_q_;  ///< model q for the joints off the chain, and the default seed
-  std::string names_[6];       ///< joint names, for messages
+  std::string names_[6];            ///< joint names (chain order), for messages
 };
 
 }  // namespace armkin

@@ -57,45 +57,127 @@ Eigen::Vector3d meeting_point(const AnalyticStructure& s, std::initializer_list<
   return c;
 }
 
-std::string check_parallel(const AnalyticStructure& s, int a, int b, double tolerance, bool want) {
+/// How reasons number the axes: as the chain has them, or (read from the tip) axis i of the
+/// reversed chain as the original axis 7 - i, so that the user reads the model's numbers.
+struct Numbering {
+  bool reversed = false;
+  /// 1-based number of chain axis i (0-based) of the chain being tested.
+  int operator()(int i) const { return reversed ? 6 - i : i + 1; }
+  /// "axes a, b, c" of chain axes i, j, k.
+  std::string axes(int i, int j, int k) const {
+    return fmt::format("axes {}, {}, {}", (*this)(i), (*this)(j), (*this)(k));
+  }
+  /// Name of the meeting point of chain axes 1 and 2 (the shoulder) or 4, 5, 6 (the centre).
+  std::string shoulder() const {
+    return reversed ? fmt::format("point where axes {} and {} meet", (*this)(0), (*this)(1))
+                    : "shoulder point";
+  }
+  std::string centre() const {
+    return reversed ? "point where " + axes(3, 4, 5) + " meet" : "wrist centre";
+  }
+};
+
+std::string check_parallel(const AnalyticStructure& s, int a, int b, double tolerance, bool want,
+                           const Numbering& n) {
   const double d = off_parallel(s.h[a], s.h[b]);
   if (want && d > tolerance) {
     return fmt::format("axes {} and {} are not parallel (sine of their angle {:.3g} > {:.0e})",
-                       a + 1, b + 1, d, tolerance);
+                       n(a), n(b), d, tolerance);
   }
   if (!want && d <= tolerance) {
-    return fmt::format("axes {} and {} are parallel (sine {:.3g})", a + 1, b + 1, d);
+    return fmt::format("axes {} and {} are parallel (sine {:.3g})", n(a), n(b), d);
   }
+  return "";
+}
+
+/// Runs check_parallel over `tests` until one fails; "" when all pass.
+template <std::size_t N>
+std::string check_all(const AnalyticStructure& s, const std::tuple<int, int, bool> (&tests)[N],
+                      double tolerance, const Numbering& n) {
+  for (auto [a, b, want] : tests) {
+    if (std::string r = check_parallel(s, a, b, tolerance, want, n); !r.empty()) return r;
+  }
+  return "";
+}
+
+/// Axes 4, 5, 6 through one point (sets s.centre); "" when they are.
+std::string check_wrist_point(AnalyticStructure& s, double tolerance, const Numbering& n) {
+  double worst = 0.0;
+  s.centre = meeting_point(s, {3, 4, 5}, worst);
+  if (worst <= tolerance) return "";
+  return fmt::format("{} miss a common point by {:.4g} m (> {:.0e} m)", n.axes(3, 4, 5), worst,
+                     tolerance);
+}
+
+/// Spherical wrist: axes 4, 5, 6 through one point; axes 2 and 3 parallel; 1 not parallel to 2;
+/// 4 not parallel to 5, nor 5 to 6. Sets s.centre; "" when it applies.
+std::string check_spherical(AnalyticStructure& s, double tolerance, const Numbering& n) {
+  if (std::string r = check_wrist_point(s, tolerance, n); !r.empty()) return r;
+  const std::tuple<int, int, bool> tests[] = {
+      {1, 2, true}, {0, 1, false}, {3, 4, false}, {4, 5, false}};
+  return check_all(s, tests, tolerance, n);
+}
+
+/// Three parallel: axes 2, 3, 4 parallel, 5 and 6 meet (s.centre), 1 and 5 not parallel to 2.
+std::string check_three_parallel(AnalyticStructure& s, double tolerance, const Numbering& n) {
+  const std::tuple<int, int, bool> tests[] = {
+      {1, 2, true}, {1, 3, true}, {0, 1, false}, {1, 4, false}, {4, 5, false}};
+  if (std::string r = check_all(s, tests, tolerance, n); !r.empty()) return r;
+  const double d = line_distance(s.p[4], s.h[4], s.p[5], s.h[5]);
+  if (d > tolerance) {
+    return fmt::format("axes {} and {} miss each other by {:.4g} m (> {:.0e} m)", n(4), n(5), d,
+                       tolerance);
+  }
+  double worst = 0.0;
+  s.centre = meeting_point(s, {4, 5}, worst);
   return "";
 }
 
 /// Spherical wrist with intersecting shoulder (solve_intersecting.cpp): axes 4, 5, 6 meet in the
 /// wrist centre, axes 1 and 2 in the shoulder point, and neither point lies on axis 3 (else q3
 /// could not change their distance). Sets s.centre and s.shoulder; "" when it applies.
-std::string check_intersecting(AnalyticStructure& s, double tolerance) {
-  double worst = 0.0;
-  s.centre = meeting_point(s, {3, 4, 5}, worst);
-  if (worst > tolerance) {
-    return fmt::format("axes 4, 5, 6 miss a common point by {:.4g} m (> {:.0e} m)", worst,
-                       tolerance);
-  }
+std::string check_intersecting(AnalyticStructure& s, double tolerance, const Numbering& n) {
+  if (std::string r = check_wrist_point(s, tolerance, n); !r.empty()) return r;
   const std::tuple<int, int, bool> tests[] = {{0, 1, false}, {3, 4, false}, {4, 5, false}};
-  for (auto [a, b, want] : tests) {
-    if (std::string r = check_parallel(s, a, b, tolerance, want); !r.empty()) return r;
-  }
+  if (std::string r = check_all(s, tests, tolerance, n); !r.empty()) return r;
   const double d = line_distance(s.p[0], s.h[0], s.p[1], s.h[1]);
   if (d > tolerance) {
-    return fmt::format("axes 1 and 2 miss each other by {:.4g} m (> {:.0e} m)", d, tolerance);
+    return fmt::format("axes {} and {} miss each other by {:.4g} m (> {:.0e} m)", n(0), n(1), d,
+                       tolerance);
   }
+  double worst = 0.0;
   s.shoulder = meeting_point(s, {0, 1}, worst);
   const double off_shoulder = (s.shoulder - s.p[2]).cross(s.h[2]).norm();
   const double off_centre = (s.centre - s.p[2]).cross(s.h[2]).norm();
   if (std::min(off_shoulder, off_centre) <= tolerance) {
-    return fmt::format("axis 3 passes through the {} ({:.3g} m <= {:.0e} m)",
-                       off_shoulder <= off_centre ? "shoulder point" : "wrist centre",
+    return fmt::format("axis {} passes through the {} ({:.3g} m <= {:.0e} m)", n(2),
+                       off_shoulder <= off_centre ? n.shoulder() : n.centre(),
                        std::min(off_shoulder, off_centre), tolerance);
   }
   return "";
+}
+
+/// Tries the families in order on s (setting s.family and its points); "" when one fits, else
+/// each family's failed test.
+std::string find_family(AnalyticStructure& s, double tolerance, const Numbering& n) {
+  const std::string spherical = check_spherical(s, tolerance, n);
+  if (spherical.empty()) {
+    s.family = AnalyticFamily::spherical_wrist;
+    return "";
+  }
+  const std::string parallel = check_three_parallel(s, tolerance, n);
+  if (parallel.empty()) {
+    s.family = AnalyticFamily::three_parallel;
+    return "";
+  }
+  const std::string intersecting = check_intersecting(s, tolerance, n);
+  if (intersecting.empty()) {
+    s.family = AnalyticFamily::intersecting_shoulder;
+    return "";
+  }
+  return fmt::format("spherical wrist: {}; three parallel axes: {}; spherical wrist, "
+                     "intersecting shoulder: {}",
+                     spherical, parallel, intersecting);
 }
 
 }  // namespace
@@ -137,59 +219,39 @@ AnalyticDetection detect_analytic(const Model& model, int tip_frame, double tole
   }
   s.M = data.T_root_frame[static_cast<size_t>(tip_frame)];
 
-  // Spherical wrist: axes 4, 5, 6 through one point; axes 2 and 3 parallel; 1 not parallel to 2;
-  // 4 not parallel to 5, nor 5 to 6.
-  std::string spherical;
-  {
-    double worst = 0.0;
-    s.centre = meeting_point(s, {3, 4, 5}, worst);
-    if (worst > tolerance) {
-      spherical = fmt::format("axes 4, 5, 6 miss a common point by {:.4g} m (> {:.0e} m)", worst,
-                              tolerance);
-    }
-    const std::tuple<int, int, bool> tests[] = {
-        {1, 2, true}, {0, 1, false}, {3, 4, false}, {4, 5, false}};
-    for (auto [a, b, want] : tests) {
-      if (!spherical.empty()) break;
-      spherical = check_parallel(s, a, b, tolerance, want);
-    }
-    if (spherical.empty()) {
-      s.family = AnalyticFamily::spherical_wrist;
-      out.structure = s;
-      return out;
-    }
-  }
-  // Three parallel: axes 2, 3, 4 parallel, 5 and 6 meet, 1 and 5 not parallel to 2.
-  std::string parallel;
-  const std::tuple<int, int, bool> tests[] = {
-      {1, 2, true}, {1, 3, true}, {0, 1, false}, {1, 4, false}, {4, 5, false}};
-  for (auto [a, b, want] : tests) {
-    if (!parallel.empty()) break;
-    parallel = check_parallel(s, a, b, tolerance, want);
-  }
-  if (parallel.empty()) {
-    const double d = line_distance(s.p[4], s.h[4], s.p[5], s.h[5]);
-    if (d > tolerance) {
-      parallel = fmt::format("axes 5 and 6 miss each other by {:.4g} m (> {:.0e} m)", d, tolerance);
-    } else {
-      double worst = 0.0;
-      s.centre = meeting_point(s, {4, 5}, worst);
-      s.family = AnalyticFamily::three_parallel;
-      out.structure = s;
-      return out;
-    }
-  }
-  const std::string intersecting = check_intersecting(s, tolerance);
-  if (intersecting.empty()) {
-    s.family = AnalyticFamily::intersecting_shoulder;
+  const std::string forward = find_family(s, tolerance, Numbering{false});
+  if (forward.empty()) {
     out.structure = s;
     return out;
   }
-  out.reason = fmt::format(
-      "no closed-form family: spherical wrist: {}; three parallel axes: {}; spherical wrist, "
-      "intersecting shoulder: {}",
-      spherical, parallel, intersecting);
+  // Read from the tip: the same tests on the reversed chain, reported in this chain's numbers.
+  AnalyticStructure r = reversed_chain(s);
+  const std::string backward = find_family(r, tolerance, Numbering{true});
+  if (backward.empty()) {
+    s.family = r.family;
+    s.reversed = true;
+    s.centre = r.centre;
+    s.shoulder = r.shoulder;
+    out.structure = s;
+    return out;
+  }
+  out.reason = fmt::format("no closed-form family, read from the base: {}; nor read from the tip: {}",
+                           forward, backward);
   return out;
+}
+
+AnalyticStructure reversed_chain(const AnalyticStructure& s) {
+  AnalyticStructure r = s;
+  const Eigen::Isometry3d M_inv = s.M.inverse(Eigen::Isometry);
+  for (int i = 0; i < 6; ++i) {
+    r.h[i] = -(M_inv.linear() * s.h[5 - i]);
+    r.p[i] = M_inv * s.p[5 - i];
+    r.q_index[i] = s.q_index[5 - i];
+    r.lower[i] = s.lower[5 - i];
+    r.upper[i] = s.upper[5 - i];
+  }
+  r.M = M_inv;
+  return r;
 }
 
 }  // namespace armkin

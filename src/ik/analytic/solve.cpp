@@ -334,15 +334,22 @@ void polish(const AnalyticStructure& s, double* x, const Eigen::Isometry3d& T, d
 }  // namespace
 
 AnalyticIk::AnalyticIk(const Model& model, const AnalyticStructure& structure)
-    : s_(structure), dof_(model.dof()), default_q_(model.dof()) {
+    : s_(structure),
+      family_chain_(structure.reversed ? reversed_chain(structure) : structure),
+      dof_(model.dof()),
+      default_q_(model.dof()) {
   const Eigen::VectorXd lo = model.lower_limits(), hi = model.upper_limits();
   for (int i = 0; i < dof_; ++i) {
     default_q_[i] = std::isfinite(lo[i]) && std::isfinite(hi[i]) ? 0.5 * (lo[i] + hi[i]) : 0.0;
   }
+  for (int i = 0; i < 6; ++i) {
+    names_[i] = model.joints()[static_cast<size_t>(model.dof_joint(s_.q_index[i]))].name;
+  }
 }
 
 std::string AnalyticIk::description() const {
-  return fmt::format("analytic ({})", to_string(s_.family));
+  return fmt::format("analytic ({}{})", to_string(s_.family),
+                     s_.reversed ? ", read from the tip" : "");
 }
 
 Eigen::Isometry3d AnalyticIk::tip_pose(const double* x) const {
@@ -391,6 +398,38 @@ void AnalyticIk::solve_tracking(const Eigen::Isometry3d& T_root_tip, const Eigen
   }
 }
 
+void AnalyticIk::singular_message(bool shoulder, std::string& message) const {
+  // Chain joint k (1-based) of the family is joint k here, or 7 - k read from the tip.
+  auto name = [&](int k) -> const std::string& { return names_[s_.reversed ? 6 - k : k - 1]; };
+  const bool parallel = s_.family == AnalyticFamily::three_parallel;
+  const std::string centre =
+      !s_.reversed ? std::string("wrist centre")
+      : parallel   ? fmt::format("meeting point of the axes of '{}' and '{}'", name(5), name(6))
+                   : fmt::format("meeting point of the axes of '{}', '{}' and '{}'", name(4),
+                                 name(5), name(6));
+  if (shoulder && s_.family == AnalyticFamily::intersecting_shoulder) {
+    message = fmt::format(
+        "shoulder singular: the {} lies on the axis of '{}' or '{}'; that joint takes the seed's "
+        "value (or mid-limits)",
+        centre, name(1), name(2));
+  } else if (shoulder) {
+    message = fmt::format(
+        "shoulder singular: the {} lies on the axis of '{}'; that joint takes the seed's value "
+        "(or mid-limits)",
+        centre, name(1));
+  } else if (!parallel) {
+    message = fmt::format(
+        "wrist singular: the axes of '{}' and '{}' are aligned; '{}' takes the seed's value (or "
+        "mid-limits) and '{}' makes up the rest",
+        name(4), name(6), name(4), name(6));
+  } else {
+    message = fmt::format(
+        "wrist singular: the axis of '{}' is parallel to those of '{}', '{}' and '{}'; '{}' takes "
+        "the seed's value (or mid-limits)",
+        name(6), name(2), name(3), name(4), name(6));
+  }
+}
+
 void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::VectorXd* seed,
                             IkResult& result, Answer answer) const {
   result.iterations = 0;
@@ -408,15 +447,25 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
   for (int i = 0; i < 6; ++i) {
     ref[i] = seed != nullptr ? (*seed)[s_.q_index[i]] : default_q_[s_.q_index[i]];
   }
-  const Eigen::Isometry3d G = T_root_tip * s_.M.inverse(Eigen::Isometry);
+  // A family read from the tip solves T^-1 on the reversed chain (its joint i is joint 5 - i
+  // here); its branches come back in this chain's order.
+  const AnalyticStructure& f = family_chain_;
+  const bool reversed = s_.reversed;
+  double ref_f[6];
+  for (int i = 0; i < 6; ++i) ref_f[i] = ref[reversed ? 5 - i : i];
+  const Eigen::Isometry3d G = reversed ? T_root_tip.inverse(Eigen::Isometry) * s_.M
+                                       : T_root_tip * s_.M.inverse(Eigen::Isometry);
   Branches br;
   br.track = answer == Answer::tracking;
-  if (s_.family == AnalyticFamily::spherical_wrist) {
-    solve_spherical(s_, G, ref, br);
-  } else if (s_.family == AnalyticFamily::intersecting_shoulder) {
-    solve_intersecting(s_, G, ref, br);
+  if (f.family == AnalyticFamily::spherical_wrist) {
+    solve_spherical(f, G, ref_f, br);
+  } else if (f.family == AnalyticFamily::intersecting_shoulder) {
+    solve_intersecting(f, G, ref_f, br);
   } else {
-    solve_three_parallel(s_, G, ref, br);
+    solve_three_parallel(f, G, ref_f, br);
+  }
+  if (reversed) {
+    for (int b = 0; b < br.count; ++b) std::reverse(br.b[b].x, br.b[b].x + 6);
   }
 
   // Check every branch on the exact model; polish those the closed form left off (an ideal
@@ -481,32 +530,17 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
     detail::write_nearest_solution(branches, joints, ref, base, result.solutions);
   }
   const IkSolution& best = result.solutions.front();
-  auto limit_name = [&](int q_index) -> const std::string& {
-    for (int i = 0; i < 5; ++i) {
-      if (s_.q_index[i] == q_index) return names_[i];
-    }
-    return names_[5];
-  };
   if (!best.valid) {
+    int i = 0;
+    while (i < 5 && s_.q_index[i] != best.limit_joint) ++i;
     result.status = IkStatus::outside_limits;
     result.message = fmt::format(
         "reachable only outside the joint limits: the closest solution has joint '{}' {:.6g} rad "
         "outside its limits",
-        limit_name(best.limit_joint), best.limit_excess);
-  } else if (best.singular && br.shoulder_free) {
-    result.status = IkStatus::singular;
-    result.message = s_.family == AnalyticFamily::intersecting_shoulder
-                         ? "shoulder singular: the wrist centre lies on axis 1 or 2; that joint "
-                           "takes the seed's value (or mid-limits)"
-                         : "shoulder singular: the wrist centre lies on axis 1; joint 1 takes the "
-                           "seed's value (or mid-limits)";
+        names_[i], best.limit_excess);
   } else if (best.singular) {
     result.status = IkStatus::singular;
-    result.message = s_.family != AnalyticFamily::three_parallel
-                         ? "wrist singular: axes 4 and 6 are aligned; joint 4 takes the seed's "
-                           "value (or mid-limits) and joint 6 makes up the rest"
-                         : "wrist singular: axis 6 is parallel to axes 2, 3, 4; joint 6 takes the "
-                           "seed's value (or mid-limits)";
+    singular_message(br.shoulder_free, result.message);
   } else {
     result.status = IkStatus::solved;
   }
