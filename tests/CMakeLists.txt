@@ -29,6 +29,7 @@ set(ARMKIN_TEST_SOURCES
   test_huge_input.cpp
   test_ik_analytic.cpp
   test_ik_lock.cpp
+  test_ik_reversed.cpp
   test_ik_budgets.cpp
   test_ik_front_doors.cpp
   test_ik_numeric.cpp

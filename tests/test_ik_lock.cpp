@@ -1,6 +1,7 @@
 // Locked joints (IkSolverOptions::locks): a 7-DoF arm with one joint held is a 6R chain, solved in
 // closed form when it has a family (the iiwa and an SRS DH arm: spherical wrist, intersecting
-// shoulder), numerically otherwise (the Panda), with solutions in full model q and the locked
+// shoulder; read from the tip: tests/test_ik_reversed.cpp), numerically otherwise (the Panda's
+// elbow), with solutions in full model q and the locked
 // values in place; seeds and batches in full q; every bad lock an Error naming the joint.
 // Counts: 150 configurations per locked arm (~0.1 s in Release); ARMKIN_TEST_COUNT=N runs N.
 #include <gtest/gtest.h>
@@ -176,20 +177,20 @@ TEST(JointLock, LockedSrsDhArmIsAClosedForm) {
       << elbow.analytic_reason();
 }
 
-TEST(JointLock, LockedPandaStaysNumericalAndHonoursTheLock) {
+TEST(JointLock, LockedPandaElbowStaysNumericalAndHonoursTheLock) {
   const Model model =
       load_urdf_file(robot_file("panda.urdf"), {.base = "", .tip = "panda_hand_tcp"});
-  const JointLock lock = lock_joint(model, "panda_joint7", 0.6);
+  const JointLock lock = lock_joint(model, "panda_joint4", -2.0);
   round_trip(model, model.tool_frame(), lock, false, 1e-5, testing::test_count(40), "panda");
   // solve_all: several distinct solutions, each with the lock in place.
-  IkSolver solver(model, model.tool_frame(), locked(model, "panda_joint7", 0.6));
+  IkSolver solver(model, model.tool_frame(), locked(model, "panda_joint4", -2.0));
   Data data(model);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
   q << 0.3, -0.4, 0.2, -2.0, 0.1, 1.7, 0.6;
   forward_kinematics(model, data, q);
   const IkResult all = solver.solve_all(IkTarget::pose(data.T_root_frame.back()));
   ASSERT_TRUE(all.ok()) << all.message;
-  for (const IkSolution& s : all.solutions) EXPECT_EQ(s.q[6], 0.6);
+  for (const IkSolution& s : all.solutions) EXPECT_EQ(s.q[3], -2.0);
 }
 
 TEST(JointLock, SeedsAndBatchesAreFullModelQ) {

@@ -276,13 +276,14 @@ void solve_intersecting(const AnalyticStructure& s, const Eigen::Isometry3d& G, 
   detail::ArmBranches arm;
   detail::solve_intersecting_arm(s, G * s.centre, seed, arm);
   out.position_gap = std::min(out.position_gap, arm.gap);
-  out.shoulder_free = arm.shoulder_free;
   double x[6];
   for (int i = 0; i < arm.count; ++i) {
+    out.shoulder_free = arm.free[i];  // marks this arm branch's solutions singular
     std::copy(arm.q[i], arm.q[i] + 3, x);
     const Mat3 R123 = rot(s.h[0], x[0]) * rot(s.h[1], x[1]) * rot(s.h[2], x[2]);
     solve_wrist(s, R123.transpose() * G.linear(), seed, x, out);
   }
+  out.shoulder_free = arm.shoulder_free;
 }
 
 /// Position and orientation residual of x against T, and the 6 x 6 Jacobian when asked.

@@ -40,35 +40,35 @@ void solve_intersecting_arm(const AnalyticStructure& s, const Eigen::Vector3d& W
     const double q3 = a3.theta[i3];
     const Eigen::Vector3d r =
         s.p[2] + Eigen::AngleAxisd(q3, h3) * (s.centre - s.p[2]) - s.shoulder;  // e3 C from S
-    auto add = [&](double q1, double q2) {
+    auto add = [&](double q1, double q2, bool free = false) {
       if (out.count == 4) return;
       out.q[out.count][0] = q1;
       out.q[out.count][1] = q2;
       out.q[out.count][2] = q3;
+      out.free[out.count] = free;
+      out.shoulder_free = out.shoulder_free || free;
       ++out.count;
     };
     if (on_axis1) {
       // W on axis 1: q1 takes the seed's value, q2 brings e3 C onto R1^T w.
-      out.shoulder_free = true;
       const Eigen::Vector3d target = Eigen::AngleAxisd(-seed[0], h1) * w;
       const Angles a2 = subproblem1(h2, r, target);
       if (!a2.exact) {
         out.gap = std::min(out.gap, a2.gap);
         continue;
       }
-      add(seed[0], a2.count ? a2.theta[0] : seed[1]);
+      add(seed[0], a2.count ? a2.theta[0] : seed[1], true);
       continue;
     }
     if (r.cross(h2).norm() <= kOnAxis) {
-      // e3 C on axis 2: q2 takes the seed's value, q1 turns e3 C onto w.
-      out.shoulder_free = true;
+      // e3 C on axis 2 (for this q3 only): q2 takes the seed's value, q1 turns e3 C onto w.
       const Eigen::Vector3d r2 = Eigen::AngleAxisd(seed[1], h2) * r;
       const Angles a1 = subproblem1(h1, r2, w);
       if (!a1.exact) {
         out.gap = std::min(out.gap, a1.gap);
         continue;
       }
-      add(a1.count ? a1.theta[0] : seed[0], seed[1]);
+      add(a1.count ? a1.theta[0] : seed[0], seed[1], true);
       continue;
     }
     // R(h1, -q1) w = R(h2, q2) r.
