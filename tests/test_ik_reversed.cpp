@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "armkin/data.hpp"
+#include "armkin/jacobian.hpp"
 #include "armkin/ik/analytic.hpp"
 #include "armkin/ik/joint_lock.hpp"
 #include "armkin/ik/numeric.hpp"
@@ -53,7 +55,13 @@ Model srs7(bool wide_elbow = false) {
 /// .p, tip pose .M), with the limits of the joints it reverses: a 6R arm of a forward family,
 /// built backwards.
 Model backwards(const AnalyticStructure& s, const std::string& name) {
-  const AnalyticStructure r = reversed_chain(s);
+  AnalyticStructure r = reversed_chain(s);
+  // Components left by rounding (~5e-12 from a URDF's rpy) set to 0: ModelBuilder takes an axis
+  // with a component of exactly +-1 as that coordinate axis, and FK would drop the rest.
+  for (Eigen::Vector3d& h : r.h) {
+    for (double& v : h) v = std::abs(v) < 1e-9 ? 0.0 : v;
+    h.normalize();
+  }
   ModelBuilder b(name, "base");
   std::string parent = "base";
   Eigen::Vector3d at = Eigen::Vector3d::Zero();
@@ -159,8 +167,26 @@ void check_solutions(const Case& c, Fk& fk, const IkResult& r, const Eigen::Isom
   }
 }
 
+/// How far (rad) IK may place a configuration q of the case's chain: 1e-7, more where q is
+/// near a singularity (a pose that rounding moves by 1e-16 moves the joints by 1e-16 / the
+/// smallest singular value of the chain's Jacobian: a solution 2e-7 rad from q with FK within
+/// 5e-16, as an iiwa 7e-4 rad from the stretched elbow).
+double placement_tolerance(const Case& c, Fk& fk, const Eigen::VectorXd& q) {
+  fk.pose(q);
+  const Jacobian J = frame_jacobian(c.model, fk.data, c.model.tool_frame());
+  Eigen::MatrixXd chain(6, 6);
+  int k = 0;
+  for (int i = 0; i < c.model.dof(); ++i) {
+    bool locked = false;
+    for (const auto& [joint, value] : c.locks) locked = locked || q_index(c.model, joint) == i;
+    if (!locked) chain.col(k++) = J.col(i);
+  }
+  const double sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(chain).singularValues()[5];
+  return 1e-7 + 1e-14 / std::max(sigma, 1e-300);
+}
+
 /// FK then IK on `count` random in-limit configurations (the locks in place): the structure is
-/// read from the tip; the generating q is among the solutions (none missed); check_solutions
+/// read from the tip; the generating q is among the solutions (within placement_tolerance); check_solutions
 /// without a seed and with one; the set is closed under the flip of the family's wrist (joints 3,
 /// 2, 1 here; not for the three-parallel family) where it is within limits; solve_preferred is solve()'s first solution, the q/status
 /// batch too; solve_tracking from a seed near q stays on q's branch.
@@ -202,7 +228,12 @@ void round_trip(const Case& c, int count) {
     check_solutions(c, fk, all, T, ref, what);
     double closest = std::numeric_limits<double>::infinity();
     for (const IkSolution& sol : all.solutions) closest = std::min(closest, max_difference(sol.q, q));
-    if (closest >= 1e-7) ++misses;
+    const double tolerance = placement_tolerance(c, fk, q);
+    if (closest >= tolerance) {
+      ++misses;
+      ADD_FAILURE() << what << ": q = " << q.transpose() << " missing (nearest solution "
+                    << closest << " rad away, " << all.solutions.size() << " solutions)";
+    }
     // The wrist flip, when it is within the limits.
     Eigen::VectorXd flip = q;
     flip[wrist[0]] += kPi, flip[wrist[1]] = -flip[wrist[1]], flip[wrist[2]] += kPi;
@@ -214,7 +245,7 @@ void round_trip(const Case& c, int count) {
         limit_excess(c.model, flip, outside) == 0.0 && fk.error(flip, T) < 1e-9) {
       double d = std::numeric_limits<double>::infinity();
       for (const IkSolution& sol : all.solutions) d = std::min(d, max_difference(sol.q, flip));
-      EXPECT_LT(d, 1e-7) << what << ": the wrist flip is missing";
+      EXPECT_LT(d, tolerance) << what << ": the wrist flip is missing";
       ++flips;
     }
     // A seed near q (its locked entries anything): sorted nearer the seed; the preferred and
@@ -235,7 +266,7 @@ void round_trip(const Case& c, int count) {
     const Eigen::VectorXd& t = tracked.solutions.front().q;
     EXPECT_LT(fk.error(t, T), 1e-10) << what;
     // q's branch, or one at least as near the seed (where branches meet near a singularity).
-    EXPECT_TRUE(max_difference(t, q) < 1e-7 ||
+    EXPECT_TRUE(max_difference(t, q) < tolerance ||
                 (t - seed_ref).squaredNorm() <= (q - seed_ref).squaredNorm() + 1e-12)
         << what << ": tracking left the seed's branch";
     targets.push_back(target);
@@ -392,15 +423,15 @@ TEST(ReversedChain, ANumericalMultiStartFindsNothingTheClosedFormLacks) {
   ASSERT_NE(solver.analytic(), nullptr);
   NumericIkOptions options;
   options.all_solutions = true;
-  options.max_restarts = 100;  // raise (and max_iterations) for a deeper search
-  options.max_iterations = 3000;
+  options.max_restarts = 300;  // raise (and max_iterations) for a deeper search
+  options.max_iterations = 20000;
   options.max_time_s = std::numeric_limits<double>::infinity();
   NumericIk numeric(solver.chain_model(), m.tool_frame(), options);
   const LockedModel reduced = lock_joints(m, solver.options().locks);
   Fk fk(m);
   std::mt19937_64 rng(23);
   int found_total = 0;
-  for (int n = 0; n < 3; ++n) {
+  for (int n = 0; n < 5; ++n) {
     Eigen::VectorXd q = testing::random_configuration(m, rng);
     q[6] = 0.6;
     const IkTarget target = IkTarget::pose(fk.pose(q));
@@ -416,7 +447,7 @@ TEST(ReversedChain, ANumericalMultiStartFindsNothingTheClosedFormLacks) {
       EXPECT_LT(d, 1e-4) << "target " << n;
     }
   }
-  EXPECT_GE(found_total, 3);
+  EXPECT_GE(found_total, 5);
 }
 
 /// Solves T from `seed` with the case's solver: every solution finite and on T.
