@@ -1,10 +1,14 @@
 // --lock JOINT=VALUE on the command line (info, ik, ik --all, ik --csv) and the viewer API's
-// "lock": the locked iiwa and an SRS DH arm name the intersecting-shoulder family, every solution
+// "lock": the locked iiwa and an SRS DH arm name the intersecting-shoulder family, the Panda with
+// joint 7 locked the same family read from the tip, every solution
 // keeps the locked value, and every bad lock is exit 2 (a 400 for the API) with its message.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "api.hpp"
 #include "cli_fixture.hpp"
@@ -89,6 +93,79 @@ TEST_F(CliLock, IkAllAndCsvKeepTheLockedValue) {
   EXPECT_EQ(split(lines_of(r.out).at(1), ',')[3], "20");
 }
 
+const std::string kPanda = std::string(ARMKIN_SOURCE_DIR) + "/data/robots/panda.urdf";
+const std::string kPandaOptions = "--urdf " + quoted(kPanda);
+const char* const kFromTheTip =
+    "analytic (spherical wrist, intersecting shoulder, read from the tip)";
+
+TEST_F(CliLock, PandaJoint7LockedIsAClosedFormReadFromTheTip) {
+  // The pose (mm, quaternion x y z w) of q (deg) by `armkin fk --json`.
+  auto pose_of = [&](const std::string& q) {
+    const Outcome fk = armkin("fk --json " + kPandaOptions + " " + q);
+    EXPECT_EQ(fk.code, 0) << fk.err;
+    const json pose_json = json::parse(fk.out);
+    std::string pose;
+    for (const json& v : pose_json["position"]) pose += fmt::format("{:.17g} ", v.get<double>());
+    for (const json& v : pose_json["quaternion"]) pose += fmt::format("{:.17g} ", v.get<double>());
+    return pose;
+  };
+  Outcome r = armkin("info " + kPandaOptions + " --lock panda_joint7=0");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(solver_line(r.out), std::string("IK solver: ") + kFromTheTip);
+  r = armkin("info --json " + kPandaOptions + " --lock panda_joint7=160");
+  EXPECT_EQ(json::parse(r.out)["ik_solver"], kFromTheTip);
+  EXPECT_EQ(json::parse(r.out)["ik_method"], "analytic");
+  // The iiwa 7's rounded URDF misses by 1.1e-6 m read from the tip too: the reason says both.
+  r = armkin("info --urdf " + quoted(std::string(ARMKIN_SOURCE_DIR) + "/data/robots/iiwa7.urdf") +
+             " --lock joint_7=20");
+  EXPECT_NE(solver_line(r.out).find("no closed form: no closed-form family, read from the base: "
+                                    "spherical wrist: axes 4, 5, 6 miss a common point by 0.2 m"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(solver_line(r.out).find("; nor read from the tip: spherical wrist: axes 3, 2, 1 miss "
+                                    "a common point by 1.098e-06 m (> 1e-06 m)"),
+            std::string::npos)
+      << r.out;
+  // ik --all at a lock value of 0 and one near the limit (166 deg): every branch, the generating
+  // q among them, the locked value in place, outside-limit ones naming the joint.
+  for (const char* q7 : {"0", "160"}) {
+    const std::string q = std::string("20 -40 30 -100 25 80 ") + q7;
+    const std::string pose = pose_of(q);
+    r = armkin("ik --json --all " + kPandaOptions + " --lock panda_joint7=" + q7 + " " + pose);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json answer = json::parse(r.out);
+    EXPECT_EQ(answer["solver"], kFromTheTip);
+    EXPECT_EQ(answer["status"], "solved");
+    EXPECT_EQ(answer["iterations"], 0);
+    ASSERT_EQ(answer["solutions"].size(), 8u) << q7;
+    bool generating = false;
+    for (const json& s : answer["solutions"]) {
+      EXPECT_EQ(s["q"][6].get<double>(), std::stod(q7));
+      const std::vector<double> got = s["q"].get<std::vector<double>>();
+      const std::vector<double> want = {20, -40, 30, -100, 25, 80, std::stod(q7)};
+      double d = 0.0;
+      for (std::size_t j = 0; j < 7; ++j) d = std::max(d, std::abs(got[j] - want[j]));
+      generating = generating || d < 1e-6;
+      EXPECT_LT(s["position_error"].get<double>(), 1e-7);  // mm
+      if (!s["valid"].get<bool>()) {
+        EXPECT_EQ(s["outside_limits"]["joint"].get<std::string>().rfind("panda_joint", 0), 0u);
+      }
+    }
+    EXPECT_TRUE(generating) << q7;
+    // The CSV batch: the preferred row is the generating q (the nearest to mid-limits here).
+    std::string csv = "x,y,z,qx,qy,qz,qw\n" + pose + "\n";
+    for (char& c : csv) c = c == ' ' ? ',' : c;
+    for (std::size_t at; (at = csv.find(",\n")) != std::string::npos;) csv.erase(at, 1);
+    const std::string file = write("panda.csv", csv);
+    r = armkin("ik " + kPandaOptions + " --lock panda_joint7=" + q7 + " --csv " + quoted(file) +
+               " --all");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto rows = lines_of(r.out);
+    ASSERT_GE(rows.size(), 3u) << r.out;  // the header and the valid solutions
+    for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_EQ(split(rows[i], ',')[8], q7) << rows[i];
+  }
+}
+
 TEST_F(CliLock, EveryBadLockIsExit2WithItsMessage) {
   const std::pair<std::string, std::string> cases[] = {
       {"--lock iiwa_jiont_3=20",
@@ -149,6 +226,28 @@ TEST(ApiLock, TheRequestLockHoldsTheJointAndBadOnesAre400) {
       {R"({"iiwa_jiont_3": 1})", "(did you mean 'iiwa_joint_3'?)"},
       {R"({"iiwa_joint_3": 500})", "lock iiwa_joint_3: value 8.72664625997164"},
   };
+  // The Panda with joint 7 locked: the closed form read from the tip, every branch.
+  RobotOptions panda;
+  panda.urdf = kPanda;
+  const ViewerApi panda_api(make_robot_setup(panda, deg), deg);
+  r = panda_api.ik(
+      R"({"target": [85.21727584749173, 378.04581258355904, 669.625615157172], "quaternion": )"
+      R"([-0.6434220448787504, -0.7541521652169034, -0.12365668571321012, 0.04440279204203401], )"
+      R"("all": true, "lock": {"panda_joint7": 0}})");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json from_tip = json::parse(r.body);
+  EXPECT_EQ(from_tip["solver"], kFromTheTip);
+  ASSERT_EQ(from_tip["solutions"].size(), 8u);
+  const std::vector<double> want = {20, -40, 30, -100, 25, 80, 0};  // the pose's q, deg
+  bool generating = false;
+  for (const json& s : from_tip["solutions"]) {
+    EXPECT_EQ(s["q"][6].get<double>(), 0.0);
+    const std::vector<double> got = s["q"].get<std::vector<double>>();
+    double d = 0.0;
+    for (std::size_t j = 0; j < 7; ++j) d = std::max(d, std::abs(got[j] - want[j]));
+    generating = generating || d < 1e-6;
+  }
+  EXPECT_TRUE(generating);
   for (const auto& [lock, message] : bad) {
     r = api.ik("{" + target + R"(, "lock": )" + lock + "}");
     EXPECT_EQ(r.status, 400) << lock << ": " << r.body;
