@@ -1,6 +1,7 @@
 """Locked joints: Robot.ik(lock=...) and Robot.ik_batch(lock=...) hold joints at their values; a
-7-DoF SRS arm (iiwa) with one joint locked is solved in closed form (every branch), a Panda
-numerically; every solution keeps the locked value. 30 configurations (raise N_CONFIGS)."""
+7-DoF SRS arm (iiwa) with one joint locked is solved in closed form (every branch), a Panda with
+joint 7 locked too (the family read from the tip), a Panda with its elbow locked numerically;
+every solution keeps the locked value. 30 configurations (raise N_CONFIGS)."""
 
 import math
 
@@ -52,12 +53,42 @@ def test_ik_batch_with_a_lock_matches_ik(iiwa):
     assert iiwa.ik(poses[0]).ok
 
 
-def test_locked_panda_stays_numerical_and_keeps_the_value():
-    panda = armkin.load_urdf(ROBOTS_DIR / "panda.urdf", tip="panda_hand_tcp")
+@pytest.fixture
+def panda():
+    return armkin.load_urdf(ROBOTS_DIR / "panda.urdf", tip="panda_hand_tcp")
+
+
+def test_locked_panda_elbow_stays_numerical_and_keeps_the_value(panda):
     q = np.array([0.3, -0.4, 0.2, -2.0, 0.1, 1.7, 0.6])
-    result = panda.ik(panda.fk(q), lock={"panda_joint7": 0.6}, seed=q)
+    result = panda.ik(panda.fk(q), lock={"panda_joint4": -2.0}, seed=q)
     assert result.ok, result.message
-    assert result.solutions[0].q[6] == 0.6
+    assert result.iterations > 0  # numerical
+    assert result.solutions[0].q[3] == -2.0
+
+
+@pytest.mark.filterwarnings("ignore:Robot.fk:UserWarning")  # FK of the out-of-limit solutions
+@pytest.mark.parametrize("q7", [0.0, 0.7, 2.85])
+def test_locked_panda_joint7_is_a_closed_form_read_from_the_tip(panda, q7):
+    lock = {"panda_joint7": q7}
+    lower, upper = np.array(panda.lower_limits), np.array(panda.upper_limits)
+    for q in random_configurations(panda, N_CONFIGS, rng(11)):
+        q = np.array(q)
+        q[6] = q7
+        T = panda.fk(q)
+        result = panda.ik(T, all=True, lock=lock)
+        assert result.ok, result.message
+        assert result.iterations == 0  # the closed form
+        solutions = np.array([s.q for s in result.solutions])
+        assert np.all(solutions[:, 6] == q7)
+        assert np.min(np.max(np.abs(solutions - q), axis=1)) < 1e-6
+        for s in result.solutions:
+            F = panda.fk(s.q)
+            assert np.linalg.norm(F.position - T.position) < 1e-10
+            assert np.linalg.norm(F.rotation - T.rotation) < 1e-10
+            inside = bool(np.all(s.q >= lower) and np.all(s.q <= upper))
+            assert s.valid == inside
+        # The preferred solution alone (no all=True) is the first of the full set.
+        assert np.array_equal(panda.ik(T, lock=lock).solutions[0].q, solutions[0])
 
 
 @pytest.mark.parametrize(
