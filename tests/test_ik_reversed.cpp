@@ -393,7 +393,7 @@ TEST(ReversedChain, WhichLockedJointsGetAClosedForm) {
   const Arm arms[] = {
       {"panda.urdf", {"", "", "", "", "", I + " <", I + " <"}},
       {"iiwa14.urdf", {I, I, I, "", I + " <", I + " <", I + " <"}},
-      {"iiwa7.urdf", {"", I, I, I, "", "", ""}},
+      {"iiwa7.urdf", {"", I, I, "", "", "", ""}},
       {"kinova_gen3.urdf", {"", "", "", "", "", "", ""}},
       {"jaco2_j2s7s300.urdf", {I, "", I, I, "", "", ""}},
       {"srs7.dh", {I, I, I, "", I + " <", I + " <", I + " <"}},
@@ -415,6 +415,16 @@ TEST(ReversedChain, WhichLockedJointsGetAClosedForm) {
       EXPECT_EQ(got, arm.expected[static_cast<size_t>(j)]) << arm.file << " " << name;
     }
   }
+  // The iiwa 7's elbow locked: its rounded axis 3 passes 1.7e-6 m from the shoulder point, where
+  // joint 3 could not set the shoulder-wrist distance (the iiwa 14's passes through it exactly):
+  // no closed form (it lost 3 of 4 reachable targets as one).
+  const Model iiwa7 = load_urdf_file(robot_file("iiwa7.urdf"), {.base = "", .tip = ""});
+  const IkSolver elbow(iiwa7, iiwa7.tool_frame(), options_of({"", iiwa7, {{"joint_4", 0.3}}, {}}));
+  EXPECT_EQ(elbow.method(), IkMethod::numeric);
+  EXPECT_NE(elbow.analytic_reason().find("spherical wrist, intersecting shoulder: axis 3 passes "
+                                         "through the shoulder point (1.72e-06 m <= 1e-03 m)"),
+            std::string::npos)
+      << elbow.analytic_reason();
 }
 
 TEST(ReversedChain, ANumericalMultiStartFindsNothingTheClosedFormLacks) {

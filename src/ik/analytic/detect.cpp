@@ -133,6 +133,9 @@ std::string check_three_parallel(AnalyticStructure& s, double tolerance, const N
   return "";
 }
 
+/// Smallest distance, in tolerances, of axis 3 from the shoulder point and the wrist centre.
+constexpr double kLeverFactor = 1000.0;
+
 /// Spherical wrist with intersecting shoulder (solve_intersecting.cpp): axes 4, 5, 6 meet in the
 /// wrist centre, axes 1 and 2 in the shoulder point, and neither point lies on axis 3 (else q3
 /// could not change their distance). Sets s.centre and s.shoulder; "" when it applies.
@@ -149,10 +152,13 @@ std::string check_intersecting(AnalyticStructure& s, double tolerance, const Num
   s.shoulder = meeting_point(s, {0, 1}, worst);
   const double off_shoulder = (s.shoulder - s.p[2]).cross(s.h[2]).norm();
   const double off_centre = (s.centre - s.p[2]).cross(s.h[2]).norm();
-  if (std::min(off_shoulder, off_centre) <= tolerance) {
+  // Joint 3 sets |C - S| through these lever arms: one within kLeverFactor tolerances of 0 (a
+  // rounded URDF's axis through the point) would make that subproblem ill-conditioned.
+  const double lever = std::min(off_shoulder, off_centre);
+  if (lever <= kLeverFactor * tolerance) {
     return fmt::format("axis {} passes through the {} ({:.3g} m <= {:.0e} m)", n(2),
-                       off_shoulder <= off_centre ? n.shoulder() : n.centre(),
-                       std::min(off_shoulder, off_centre), tolerance);
+                       off_shoulder <= off_centre ? n.shoulder() : n.centre(), lever,
+                       kLeverFactor * tolerance);
   }
   return "";
 }
