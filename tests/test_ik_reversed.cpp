@@ -415,9 +415,10 @@ TEST(ReversedChain, WhichLockedJointsGetAClosedForm) {
       EXPECT_EQ(got, arm.expected[static_cast<size_t>(j)]) << arm.file << " " << name;
     }
   }
-  // The iiwa 7's elbow locked: its rounded axis 3 passes 1.7e-6 m from the shoulder point, where
-  // joint 3 could not set the shoulder-wrist distance (the iiwa 14's passes through it exactly):
-  // no closed form (it lost 3 of 4 reachable targets as one).
+  // The tests that want axes apart ask for 1000 tolerances. The iiwa 7's elbow locked: its
+  // rounded axis 3 passes 1.7e-6 m from the shoulder point, where joint 3 could not set the
+  // shoulder-wrist distance (the iiwa 14's passes through it exactly): no closed form (as one it
+  // lost 3 of 4 reachable targets).
   const Model iiwa7 = load_urdf_file(robot_file("iiwa7.urdf"), {.base = "", .tip = ""});
   const IkSolver elbow(iiwa7, iiwa7.tool_frame(), options_of({"", iiwa7, {{"joint_4", 0.3}}, {}}));
   EXPECT_EQ(elbow.method(), IkMethod::numeric);
@@ -425,6 +426,13 @@ TEST(ReversedChain, WhichLockedJointsGetAClosedForm) {
                                          "through the shoulder point (1.72e-06 m <= 1e-03 m)"),
             std::string::npos)
       << elbow.analytic_reason();
+  // Its joint 2 locked at 0: axes 1 and 3 nearly collinear (7e-6 rad apart), no closed form.
+  const IkSolver folded(iiwa7, iiwa7.tool_frame(), options_of({"", iiwa7, {{"joint_2", 0.0}}, {}}));
+  EXPECT_EQ(folded.method(), IkMethod::numeric);
+  EXPECT_NE(folded.analytic_reason().find("spherical wrist, intersecting shoulder: axes 1 and 2 "
+                                          "are parallel (sine 7.35e-06 <= 1e-03)"),
+            std::string::npos)
+      << folded.analytic_reason();
 }
 
 TEST(ReversedChain, ANumericalMultiStartFindsNothingTheClosedFormLacks) {

@@ -77,6 +77,11 @@ struct Numbering {
   }
 };
 
+/// What a test that wants axes apart (not parallel, a line off a point) asks, in tolerances: the
+/// sine of their angle or the distance (m) at least this many (a chain within it would be solved
+/// by ill-conditioned subproblems: a rounded URDF's nearly collinear or concurrent axes).
+constexpr double kLeverFactor = 1000.0;
+
 std::string check_parallel(const AnalyticStructure& s, int a, int b, double tolerance, bool want,
                            const Numbering& n) {
   const double d = off_parallel(s.h[a], s.h[b]);
@@ -84,8 +89,9 @@ std::string check_parallel(const AnalyticStructure& s, int a, int b, double tole
     return fmt::format("axes {} and {} are not parallel (sine of their angle {:.3g} > {:.0e})",
                        n(a), n(b), d, tolerance);
   }
-  if (!want && d <= tolerance) {
-    return fmt::format("axes {} and {} are parallel (sine {:.3g})", n(a), n(b), d);
+  if (!want && d <= kLeverFactor * tolerance) {  // nearly parallel: ill-conditioned subproblems
+    return fmt::format("axes {} and {} are parallel (sine {:.3g} <= {:.0e})", n(a), n(b), d,
+                       kLeverFactor * tolerance);
   }
   return "";
 }
@@ -133,9 +139,6 @@ std::string check_three_parallel(AnalyticStructure& s, double tolerance, const N
   return "";
 }
 
-/// Smallest distance, in tolerances, of axis 3 from the shoulder point and the wrist centre.
-constexpr double kLeverFactor = 1000.0;
-
 /// Spherical wrist with intersecting shoulder (solve_intersecting.cpp): axes 4, 5, 6 meet in the
 /// wrist centre, axes 1 and 2 in the shoulder point, and neither point lies on axis 3 (else q3
 /// could not change their distance). Sets s.centre and s.shoulder; "" when it applies.
@@ -152,8 +155,7 @@ std::string check_intersecting(AnalyticStructure& s, double tolerance, const Num
   s.shoulder = meeting_point(s, {0, 1}, worst);
   const double off_shoulder = (s.shoulder - s.p[2]).cross(s.h[2]).norm();
   const double off_centre = (s.centre - s.p[2]).cross(s.h[2]).norm();
-  // Joint 3 sets |C - S| through these lever arms: one within kLeverFactor tolerances of 0 (a
-  // rounded URDF's axis through the point) would make that subproblem ill-conditioned.
+  // Joint 3 sets |C - S| through these lever arms (kLeverFactor).
   const double lever = std::min(off_shoulder, off_centre);
   if (lever <= kLeverFactor * tolerance) {
     return fmt::format("axis {} passes through the {} ({:.3g} m <= {:.0e} m)", n(2),
