@@ -1,7 +1,9 @@
 // The analytic 6R solvers against the numerical solver and KDL's LMA on the same targets, one
 // run: all solutions of one pose target (AnalyticIk into a reused result), the nearest one alone
 // (solve_nearest), the numerical solver's
-// first solution, KDL LMA's solution, and the detection of the family per model.
+// first solution, KDL LMA's solution, and the detection of the family per model. The Panda with
+// joint 7 locked (its family read from the tip) on its locked chain: the analytic and numerical
+// solvers and the detection (KDL and EAIK have no locked chain).
 // build-bench/bench/compare_analytic --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
 
@@ -17,6 +19,7 @@
 
 #include "armkin/data.hpp"
 #include "armkin/ik/analytic.hpp"
+#include "armkin/ik/joint_lock.hpp"
 #include "armkin/ik/numeric.hpp"
 #include "armkin/io/urdf.hpp"
 #include "armkin/kinematics.hpp"
@@ -31,6 +34,8 @@ constexpr int kTargets = 256;
 
 struct Arm {
   std::string name, file, base, tip;
+  std::string lock = "";  ///< a joint held at lock_value (rad): the chain that is left
+  double lock_value = 0.0;
 };
 
 struct Setup {
@@ -41,10 +46,15 @@ struct Setup {
 
 std::shared_ptr<Setup> load(const Arm& arm) {
   const std::string path = std::string(ARMKIN_DATA_DIR) + "/robots/" + arm.file;
-  auto s =
-      std::make_shared<Setup>(Setup{armkin::load_urdf_file(path, {arm.base, arm.tip}), {}, {}});
+  armkin::Model model = armkin::load_urdf_file(path, {arm.base, arm.tip});
+  if (!arm.lock.empty()) {
+    const armkin::JointLock lock[] = {armkin::lock_joint(model, arm.lock, arm.lock_value)};
+    model = armkin::lock_joints(model, lock).model;
+  }
+  auto s = std::make_shared<Setup>(Setup{std::move(model), {}, {}});
   KDL::Tree tree;
-  if (!kdl_parser::treeFromFile(path, tree) || !tree.getChain(arm.base, arm.tip, s->chain)) {
+  if (arm.lock.empty() &&
+      (!kdl_parser::treeFromFile(path, tree) || !tree.getChain(arm.base, arm.tip, s->chain))) {
     throw std::runtime_error("KDL cannot read the chain of " + path);
   }
   std::mt19937_64 rng(7);
@@ -122,6 +132,13 @@ void register_arm(const Arm& arm) {
           benchmark::DoNotOptimize(result.solutions.data());
         }
       });
+  benchmark::RegisterBenchmark(("detect/" + arm.name).c_str(), [s, tip](benchmark::State& st) {
+    for (auto _ : st) {
+      armkin::AnalyticDetection d = armkin::detect_analytic(s->model, tip);
+      benchmark::DoNotOptimize(d.structure);
+    }
+  });
+  if (!arm.lock.empty()) return;
 #ifdef ARMKIN_HAVE_EAIK
   // EAIK's C++ solver on the same chain: H (axes) and P (offsets from joint to joint) of the
   // detected structure at q = 0, in the root frame; R6T the tip's rotation at q = 0.
@@ -173,18 +190,14 @@ void register_arm(const Arm& arm) {
       benchmark::DoNotOptimize(ik.CartToJnt(q0, kdl_frame(s->targets[i++ % kTargets]), q));
     }
   });
-  benchmark::RegisterBenchmark(("detect/" + arm.name).c_str(), [s, tip](benchmark::State& st) {
-    for (auto _ : st) {
-      armkin::AnalyticDetection d = armkin::detect_analytic(s->model, tip);
-      benchmark::DoNotOptimize(d.structure);
-    }
-  });
 }
 
 const bool registered = [] {
   for (const Arm& arm : {Arm{"ur5", "ur5.urdf", "base_link", "tool0"},
                          Arm{"kr210", "kuka_kr210.urdf", "base_link", "tool0"},
-                         Arm{"irb2400", "abb_irb2400.urdf", "base_link", "tool0"}}) {
+                         Arm{"irb2400", "abb_irb2400.urdf", "base_link", "tool0"},
+                         Arm{"panda_q7_locked", "panda.urdf", "panda_link0", "panda_hand_tcp",
+                             "panda_joint7", 0.6}}) {
     register_arm(arm);
   }
   return true;
