@@ -2,9 +2,8 @@
 // "lock": the locked iiwa and an SRS DH arm name the intersecting-shoulder family, the Panda with
 // joint 7 locked the same family read from the tip, every solution
 // keeps the locked value, and every bad lock is exit 2 (a 400 for the API) with its message.
-#include <gtest/gtest.h>
-
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 #include <string>

@@ -18,13 +18,13 @@
 #include <vector>
 
 #include "armkin/data.hpp"
-#include "armkin/jacobian.hpp"
 #include "armkin/ik/analytic.hpp"
 #include "armkin/ik/joint_lock.hpp"
 #include "armkin/ik/numeric.hpp"
 #include "armkin/ik/solver.hpp"
 #include "armkin/io/dh.hpp"
 #include "armkin/io/urdf.hpp"
+#include "armkin/jacobian.hpp"
 #include "armkin/kinematics.hpp"
 #include "armkin/pose.hpp"
 #include "robot_catalog.hpp"
@@ -38,7 +38,9 @@ constexpr double kPi = std::numbers::pi;
 Model panda() {
   return load_urdf_file(robot_file("panda.urdf"), {.base = "", .tip = "panda_hand_tcp"});
 }
-Model iiwa14() { return load_urdf_file(robot_file("iiwa14.urdf"), {.base = "", .tip = ""}); }
+Model iiwa14() {
+  return load_urdf_file(robot_file("iiwa14.urdf"), {.base = "", .tip = ""});
+}
 
 /// The SRS DH arm of the catalogue, with its elbow's limits widened to +-170 deg (for the folded
 /// singular pose below) when `wide_elbow`.
@@ -73,8 +75,7 @@ Model backwards(const AnalyticStructure& s, const std::string& name) {
     parent = child;
     at = r.p[i];
   }
-  b.add_joint("tool_joint", JointType::fixed, parent, "tool",
-              Eigen::Translation3d(-at) * r.M);
+  b.add_joint("tool_joint", JointType::fixed, parent, "tool", Eigen::Translation3d(-at) * r.M);
   return std::move(b).build();
 }
 
@@ -186,10 +187,11 @@ double placement_tolerance(const Case& c, Fk& fk, const Eigen::VectorXd& q) {
 }
 
 /// FK then IK on `count` random in-limit configurations (the locks in place): the structure is
-/// read from the tip; the generating q is among the solutions (within placement_tolerance); check_solutions
-/// without a seed and with one; the set is closed under the flip of the family's wrist (joints 3,
-/// 2, 1 here; not for the three-parallel family) where it is within limits; solve_preferred is solve()'s first solution, the q/status
-/// batch too; solve_tracking from a seed near q stays on q's branch.
+/// read from the tip; the generating q is among the solutions (within placement_tolerance);
+/// check_solutions without a seed and with one; the set is closed under the flip of the family's
+/// wrist (joints 3, 2, 1 here; not for the three-parallel family) where it is within limits;
+/// solve_preferred is solve()'s first solution, the q/status batch too; solve_tracking from a seed
+/// near q stays on q's branch.
 void round_trip(const Case& c, int count) {
   IkSolver solver(c.model, c.model.tool_frame(), options_of(c));
   ASSERT_EQ(solver.method(), IkMethod::analytic) << c.name << ": " << solver.analytic_reason();
@@ -227,12 +229,13 @@ void round_trip(const Case& c, int count) {
     for (const auto& [joint, value] : c.locks) ref[q_index(c.model, joint)] = value;
     check_solutions(c, fk, all, T, ref, what);
     double closest = std::numeric_limits<double>::infinity();
-    for (const IkSolution& sol : all.solutions) closest = std::min(closest, max_difference(sol.q, q));
+    for (const IkSolution& sol : all.solutions)
+      closest = std::min(closest, max_difference(sol.q, q));
     const double tolerance = placement_tolerance(c, fk, q);
     if (closest >= tolerance) {
       ++misses;
-      ADD_FAILURE() << what << ": q = " << q.transpose() << " missing (nearest solution "
-                    << closest << " rad away, " << all.solutions.size() << " solutions)";
+      ADD_FAILURE() << what << ": q = " << q.transpose() << " missing (nearest solution " << closest
+                    << " rad away, " << all.solutions.size() << " solutions)";
     }
     // The wrist flip, when it is within the limits.
     Eigen::VectorXd flip = q;
@@ -241,8 +244,8 @@ void round_trip(const Case& c, int count) {
       if (flip[f] > c.model.upper_limits()[f]) flip[f] -= 2.0 * kPi;
     }
     int outside = 0;
-    if (c.family != AnalyticFamily::three_parallel &&
-        limit_excess(c.model, flip, outside) == 0.0 && fk.error(flip, T) < 1e-9) {
+    if (c.family != AnalyticFamily::three_parallel && limit_excess(c.model, flip, outside) == 0.0 &&
+        fk.error(flip, T) < 1e-9) {
       double d = std::numeric_limits<double>::infinity();
       for (const IkSolution& sol : all.solutions) d = std::min(d, max_difference(sol.q, flip));
       EXPECT_LT(d, tolerance) << what << ": the wrist flip is missing";
@@ -286,8 +289,8 @@ void round_trip(const Case& c, int count) {
   std::vector<IkStatus> status(targets.size());
   solver.solve(targets, q_out, status, two, seeds);
   for (std::size_t i = 0; i < targets.size(); ++i) {
-    const Eigen::VectorXd seed = Eigen::Map<const Eigen::VectorXd>(seeds.data() + dof * i,
-                                                                    static_cast<Eigen::Index>(dof));
+    const Eigen::VectorXd seed =
+        Eigen::Map<const Eigen::VectorXd>(seeds.data() + dof * i, static_cast<Eigen::Index>(dof));
     const IkResult single = solver.solve(targets[i], seed);
     ASSERT_EQ(results[i].solutions.size(), single.solutions.size()) << c.name << " " << i;
     EXPECT_EQ(results[i].solutions.front().q, single.solutions.front().q) << c.name << " " << i;
@@ -331,7 +334,9 @@ TEST(ReversedChain, LockedPandaJoint7IsAClosedFormFromTheTip) {
   // Lock values across the range, the limit-near 2.85 (upper 2.8973) and -2.85 included.
   const int count = testing::test_count(100);
   for (double q7 : {0.0, 0.6, -1.2, 2.85, -2.85}) {
-    round_trip({"panda q7 = " + std::to_string(q7), panda(), {{"panda_joint7", q7}},
+    round_trip({"panda q7 = " + std::to_string(q7),
+                panda(),
+                {{"panda_joint7", q7}},
                 AnalyticFamily::intersecting_shoulder},
                count);
   }
@@ -340,7 +345,9 @@ TEST(ReversedChain, LockedPandaJoint7IsAClosedFormFromTheTip) {
 TEST(ReversedChain, LockedIiwaJoint7AndTheSrsArmAreClosedFormsFromTheTip) {
   const int count = testing::test_count(100);
   for (double q7 : {0.0, 0.5, -2.9}) {
-    round_trip({"iiwa14 q7 = " + std::to_string(q7), iiwa14(), {{"iiwa_joint_7", q7}},
+    round_trip({"iiwa14 q7 = " + std::to_string(q7),
+                iiwa14(),
+                {{"iiwa_joint_7", q7}},
                 AnalyticFamily::intersecting_shoulder},
                count);
   }
@@ -349,8 +356,7 @@ TEST(ReversedChain, LockedIiwaJoint7AndTheSrsArmAreClosedFormsFromTheTip) {
   // The iiwa 7's URDF rounds its angles (1.5708, 3.1416): its axes 1, 2, 3 miss a common point
   // by 1.1e-6 m, just outside the tolerance: numerical, and the reason says so for both ways.
   const Model iiwa7 = load_urdf_file(robot_file("iiwa7.urdf"), {.base = "", .tip = ""});
-  const IkSolver seven(iiwa7, iiwa7.tool_frame(),
-                       options_of({"", iiwa7, {{"joint_7", 0.5}}, {}}));
+  const IkSolver seven(iiwa7, iiwa7.tool_frame(), options_of({"", iiwa7, {{"joint_7", 0.5}}, {}}));
   EXPECT_EQ(seven.method(), IkMethod::numeric);
   const std::string& reason = seven.analytic_reason();
   EXPECT_EQ(reason.rfind("no closed-form family, read from the base: spherical wrist: axes 4, "
@@ -370,16 +376,16 @@ TEST(ReversedChain, OtherFamiliesFromTheTip) {
   // (axes 4 and 6 parallel: the spherical family from the tip); a UR5 and a KR210 built
   // backwards: the three-parallel and the spherical family read from the tip.
   const int count = testing::test_count(100);
-  round_trip({"panda q6 = 1.9", panda(), {{"panda_joint6", 1.9}},
-              AnalyticFamily::intersecting_shoulder},
-             count);
+  round_trip(
+      {"panda q6 = 1.9", panda(), {{"panda_joint6", 1.9}}, AnalyticFamily::intersecting_shoulder},
+      count);
   round_trip({"panda q5 = 0", panda(), {{"panda_joint5", 0.0}}, AnalyticFamily::spherical_wrist},
              count);
   round_trip({"ur5 backwards", backwards_urdf("ur5.urdf"), {}, AnalyticFamily::three_parallel},
              count);
-  round_trip({"kr210 backwards", backwards_urdf("kuka_kr210.urdf"), {},
-              AnalyticFamily::spherical_wrist},
-             count);
+  round_trip(
+      {"kr210 backwards", backwards_urdf("kuka_kr210.urdf"), {}, AnalyticFamily::spherical_wrist},
+      count);
 }
 
 TEST(ReversedChain, WhichLockedJointsGetAClosedForm) {

@@ -113,7 +113,7 @@ class AnalyticIk {
   AnalyticStructure family_chain_;  ///< s_, or reversed_chain(s_): what the closed form solves
   int dof_ = 0;
   Eigen::VectorXd default_q_;  ///< model q for the joints off the chain, and the default seed
-  std::string names_[6];            ///< joint names (chain order), for messages
+  std::string names_[6];       ///< joint names (chain order), for messages
 };
 
 }  // namespace armkin

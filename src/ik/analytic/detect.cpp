@@ -183,9 +183,10 @@ std::string find_family(AnalyticStructure& s, double tolerance, const Numbering&
     s.family = AnalyticFamily::intersecting_shoulder;
     return "";
   }
-  return fmt::format("spherical wrist: {}; three parallel axes: {}; spherical wrist, "
-                     "intersecting shoulder: {}",
-                     spherical, parallel, intersecting);
+  return fmt::format(
+      "spherical wrist: {}; three parallel axes: {}; spherical wrist, "
+      "intersecting shoulder: {}",
+      spherical, parallel, intersecting);
 }
 
 }  // namespace
@@ -243,8 +244,9 @@ AnalyticDetection detect_analytic(const Model& model, int tip_frame, double tole
     out.structure = s;
     return out;
   }
-  out.reason = fmt::format("no closed-form family, read from the base: {}; nor read from the tip: {}",
-                           forward, backward);
+  out.reason =
+      fmt::format("no closed-form family, read from the base: {}; nor read from the tip: {}",
+                  forward, backward);
   return out;
 }
 

@@ -406,8 +406,8 @@ void AnalyticIk::singular_message(bool shoulder, std::string& message) const {
   const std::string centre =
       !s_.reversed ? std::string("wrist centre")
       : parallel   ? fmt::format("meeting point of the axes of '{}' and '{}'", name(5), name(6))
-                   : fmt::format("meeting point of the axes of '{}', '{}' and '{}'", name(4),
-                                 name(5), name(6));
+                 : fmt::format("meeting point of the axes of '{}', '{}' and '{}'", name(4), name(5),
+                               name(6));
   if (shoulder && s_.family == AnalyticFamily::intersecting_shoulder) {
     message = fmt::format(
         "shoulder singular: the {} lies on the axis of '{}' or '{}'; that joint takes the seed's "
