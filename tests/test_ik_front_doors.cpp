@@ -30,6 +30,8 @@ struct Case {
   std::vector<double> target;      ///< x y z [qx qy qz qw], m
   std::string lock;                ///< a joint held during IK ("": none), at lock_value
   double lock_value = 0.0;         ///< rad or m
+  int lock_q = 2;                  ///< its q index
+  std::string solver = "analytic (spherical wrist, intersecting shoulder)";  ///< with the lock
 };
 
 std::vector<Case> cases() {
@@ -42,6 +44,11 @@ std::vector<Case> cases() {
   RobotOptions iiwa_options;
   iiwa_options.urdf = iiwa;
   const std::string iiwa_py = "armkin.load_urdf('" + iiwa + "')";
+  const std::string panda = robot_file("panda.urdf");
+  RobotOptions panda_options;
+  panda_options.urdf = panda;
+  panda_options.tip = "panda_hand_tcp";
+  const std::string panda_py = "armkin.load_urdf('" + panda + "', tip='panda_hand_tcp')";
   return {
       // UR5 pose: the analytic family; UR5 position: the numerical solver's distinct solutions.
       {{"--urdf", ur5, "--tip", "tool0"}, ur5_options, ur5_py, {0.4, 0.1, 0.3, 0.0, 1.0, 0.0, 0.0}},
@@ -57,6 +64,17 @@ std::vector<Case> cases() {
         0.3726756170747652, 0.27515702987278373, 0.8720439047362282},
        "iiwa_joint_3",
        20.0 * 3.14159265358979323846 / 180.0},
+      // The Panda with joint 7 locked: that family read from the tip (the pose of q = 20, -40,
+      // 30, -100, 25, 80, 0 deg).
+      {{"--urdf", panda, "--tip", "panda_hand_tcp"},
+       panda_options,
+       panda_py,
+       {0.08521727584749173, 0.37804581258355904, 0.669625615157172, -0.6434220448787504,
+        -0.7541521652169034, -0.12365668571321012, 0.04440279204203401},
+       "panda_joint7",
+       0.0,
+       6,
+       "analytic (spherical wrist, intersecting shoulder, read from the tip)"},
   };
 }
 
@@ -122,9 +140,9 @@ TEST(IkFrontDoors, CliApiAndPythonGiveTheSameSolutions) {
     const auto cli_q = q_of(cli["solutions"]);
     ASSERT_FALSE(cli_q.empty()) << what;
     if (!c.lock.empty()) {
-      EXPECT_EQ(cli["solver"], "analytic (spherical wrist, intersecting shoulder)");
+      EXPECT_EQ(cli["solver"], c.solver);
       EXPECT_EQ(cli_q.size(), 8u) << what;
-      for (const auto& q : cli_q) EXPECT_NEAR(q[2], c.lock_value, 1e-15) << what;
+      for (const auto& q : cli_q) EXPECT_NEAR(q[c.lock_q], c.lock_value, 1e-15) << what;
     }
 
     // The viewer's API handler, in process.

@@ -140,8 +140,9 @@ std::string check_three_parallel(AnalyticStructure& s, double tolerance, const N
 }
 
 /// Spherical wrist with intersecting shoulder (solve_intersecting.cpp): axes 4, 5, 6 meet in the
-/// wrist centre, axes 1 and 2 in the shoulder point, and neither point lies on axis 3 (else q3
-/// could not change their distance). Sets s.centre and s.shoulder; "" when it applies.
+/// wrist centre, axes 1 and 2 in the shoulder point, and axis 3 passes kLeverFactor tolerances
+/// from both (on it, q3 could not change their distance). Sets s.centre and s.shoulder; "" when
+/// it applies.
 std::string check_intersecting(AnalyticStructure& s, double tolerance, const Numbering& n) {
   if (std::string r = check_wrist_point(s, tolerance, n); !r.empty()) return r;
   const std::tuple<int, int, bool> tests[] = {{0, 1, false}, {3, 4, false}, {4, 5, false}};

@@ -14,8 +14,8 @@ struct ArmBranches {
   double q[4][3] = {};
   int count = 0;
   double gap = std::numeric_limits<double>::infinity();  ///< smallest miss when none is exact, m
-  bool shoulder_free = false;  ///< W on axis 1 or 2 for some branch: that joint took the seed's
-  bool free[4] = {};           ///< per branch: a joint took the seed's value
+  bool shoulder_free = false;  ///< some branch's joint 1 or 2 took the seed's value (W on its axis)
+  bool free[4] = {};           ///< per branch: its joint 1 or 2 took the seed's value
 };
 
 /// Every (q1, q2, q3) with e1 e2 e3 (centre) = W_root (m, root frame), s.family
