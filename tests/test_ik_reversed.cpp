@@ -3,8 +3,10 @@
 // from the tip), the Panda with joint 6 or 5 locked, an SRS DH arm, and a UR5 and a KR210 built
 // backwards (the three-parallel and spherical families from the tip): FK then IK, statuses in the
 // model's joints, nearest, tracking, batches, a numerical multi-start, the reversed family's
-// singular targets, and which locked joints of which arms get a closed form.
-// Counts: 100 configurations per case (~0.1 s in all in Release); ARMKIN_TEST_COUNT=N runs N.
+// singular targets, a warm solve without allocation, and which locked joints of which arms get a
+// closed form.
+// Counts: 100 configurations per case (~0.15 s in all in Release); ARMKIN_TEST_COUNT=N runs N
+// (5,000 pass).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -17,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "alloc_counter.hpp"
 #include "armkin/data.hpp"
 #include "armkin/ik/analytic.hpp"
 #include "armkin/ik/joint_lock.hpp"
@@ -472,6 +475,33 @@ TEST(ReversedChain, ANumericalMultiStartFindsNothingTheClosedFormLacks) {
     }
   }
   EXPECT_GE(found_total, 5);
+}
+
+TEST(ReversedChain, AWarmSolveAllocatesNothing) {
+  if (!testing::counts_allocations()) GTEST_SKIP() << "allocations are not counted in this build";
+  const Model m = panda();
+  IkSolver solver(m, m.tool_frame(), options_of({"", m, {{"panda_joint7", 0.6}}, {}}));
+  ASSERT_TRUE(solver.analytic() && solver.analytic()->structure().reversed);
+  Fk fk(m);
+  std::mt19937_64 rng(5);
+  std::vector<IkTarget> targets;
+  for (int i = 0; i < 8; ++i) {
+    Eigen::VectorXd q = testing::random_configuration(m, rng);
+    q[6] = 0.6;
+    targets.push_back(IkTarget::pose(fk.pose(q)));
+  }
+  std::vector<double> q_out(targets.size() * 7), seed(7, 0.1);
+  std::vector<IkStatus> status(targets.size());
+  BatchOptions one;
+  one.threads = 1;
+  solver.solve(targets, q_out, status, one, seed);  // warm
+  const AnalyticIk& ik = *solver.analytic();
+  IkResult all;
+  ik.solve(targets[0].T_root_tip, nullptr, all);  // warm
+  const long before = testing::thread_allocations();
+  for (int i = 0; i < 20; ++i) solver.solve(targets, q_out, status, one, seed);
+  for (int i = 0; i < 20; ++i) ik.solve(targets[0].T_root_tip, nullptr, all);
+  EXPECT_EQ(testing::thread_allocations() - before, 0);
 }
 
 /// Solves T from `seed` with the case's solver: every solution finite and on T.
