@@ -5,8 +5,8 @@
 // model's joints, nearest, tracking, batches, a numerical multi-start, the reversed family's
 // singular targets, a warm solve without allocation, and which locked joints of which arms get a
 // closed form.
-// Counts: 100 configurations per case (~0.15 s in all in Release); ARMKIN_TEST_COUNT=N runs N
-// (5,000 pass).
+// Counts: 100 configurations per case (~0.15 s in all in Release); ARMKIN_TEST_COUNT=N runs N,
+// ARMKIN_LONG_TESTS=1 100,000.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -335,7 +335,7 @@ TEST(ReversedChain, IsTheChainReadFromTheTip) {
 
 TEST(ReversedChain, LockedPandaJoint7IsAClosedFormFromTheTip) {
   // Lock values across the range, the limit-near 2.85 (upper 2.8973) and -2.85 included.
-  const int count = testing::test_count(100);
+  const int count = testing::proof_count(100);
   for (double q7 : {0.0, 0.6, -1.2, 2.85, -2.85}) {
     round_trip({"panda q7 = " + std::to_string(q7),
                 panda(),
@@ -346,7 +346,7 @@ TEST(ReversedChain, LockedPandaJoint7IsAClosedFormFromTheTip) {
 }
 
 TEST(ReversedChain, LockedIiwaJoint7AndTheSrsArmAreClosedFormsFromTheTip) {
-  const int count = testing::test_count(100);
+  const int count = testing::proof_count(100);
   for (double q7 : {0.0, 0.5, -2.9}) {
     round_trip({"iiwa14 q7 = " + std::to_string(q7),
                 iiwa14(),
@@ -378,7 +378,7 @@ TEST(ReversedChain, OtherFamiliesFromTheTip) {
   // The Panda with joint 6 locked (axes 5 and 7 meet in its plane) and joint 5 locked at 0
   // (axes 4 and 6 parallel: the spherical family from the tip); a UR5 and a KR210 built
   // backwards: the three-parallel and the spherical family read from the tip.
-  const int count = testing::test_count(100);
+  const int count = testing::proof_count(100);
   round_trip(
       {"panda q6 = 1.9", panda(), {{"panda_joint6", 1.9}}, AnalyticFamily::intersecting_shoulder},
       count);
