@@ -6,7 +6,7 @@
 // singular targets, a warm solve without allocation, and which locked joints of which arms get a
 // closed form.
 // Counts: 100 configurations per case (~0.15 s in all in Release); ARMKIN_TEST_COUNT=N runs N,
-// ARMKIN_LONG_TESTS=1 100,000.
+// ARMKIN_LONG_TESTS=1 100,000 for the locked Panda, iiwa and SRS arm (~50 s).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -172,9 +172,10 @@ void check_solutions(const Case& c, Fk& fk, const IkResult& r, const Eigen::Isom
 }
 
 /// How far (rad) IK may place a configuration q of the case's chain: 1e-7, more where q is
-/// near a singularity (a pose that rounding moves by 1e-16 moves the joints by 1e-16 / the
-/// smallest singular value of the chain's Jacobian: a solution 2e-7 rad from q with FK within
-/// 5e-16, as an iiwa 7e-4 rad from the stretched elbow).
+/// near a singularity or a fold, as tests/test_ik_lock.cpp allows: where the smallest singular
+/// value s of the chain's Jacobian is below 1e-2, Newton's stop at a residual of 1e-13 leaves q
+/// determined only to about sqrt(1e-13 / s) (an iiwa 7e-4 rad from the stretched elbow, or with
+/// q2 = -2.7e-6, had a solution 2e-7 and 6e-7 rad from q with FK within 5e-16).
 double placement_tolerance(const Case& c, Fk& fk, const Eigen::VectorXd& q) {
   fk.pose(q);
   const Jacobian J = frame_jacobian(c.model, fk.data, c.model.tool_frame());
@@ -186,7 +187,7 @@ double placement_tolerance(const Case& c, Fk& fk, const Eigen::VectorXd& q) {
     if (!locked) chain.col(k++) = J.col(i);
   }
   const double sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(chain).singularValues()[5];
-  return 1e-7 + 1e-14 / std::max(sigma, 1e-300);
+  return sigma < 1e-2 ? 10.0 * std::sqrt(1e-13 / sigma) : 1e-7;
 }
 
 /// FK then IK on `count` random in-limit configurations (the locks in place): the structure is
@@ -378,7 +379,7 @@ TEST(ReversedChain, OtherFamiliesFromTheTip) {
   // The Panda with joint 6 locked (axes 5 and 7 meet in its plane) and joint 5 locked at 0
   // (axes 4 and 6 parallel: the spherical family from the tip); a UR5 and a KR210 built
   // backwards: the three-parallel and the spherical family read from the tip.
-  const int count = testing::proof_count(100);
+  const int count = testing::test_count(100);  // 5,000 pass
   round_trip(
       {"panda q6 = 1.9", panda(), {{"panda_joint6", 1.9}}, AnalyticFamily::intersecting_shoulder},
       count);
