@@ -547,14 +547,18 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
     detail::write_nearest_solution(branches, joints, ref, base, result.solutions);
   }
   const IkSolution& best = result.solutions.front();
+  auto limit_name = [&](int q_index) -> const std::string& {
+    for (int i = 0; i < 5; ++i) {
+      if (s_.q_index[i] == q_index) return names_[i];
+    }
+    return names_[5];
+  };
   if (!best.valid) {
-    int i = 0;
-    while (i < 5 && s_.q_index[i] != best.limit_joint) ++i;
     result.status = IkStatus::outside_limits;
     result.message = fmt::format(
         "reachable only outside the joint limits: the closest solution has joint '{}' {:.6g} rad "
         "outside its limits",
-        names_[i], best.limit_excess);
+        limit_name(best.limit_joint), best.limit_excess);
   } else if (best.singular) {
     result.status = IkStatus::singular;
     singular_message(br.shoulder_free, result.message);
