@@ -151,7 +151,7 @@ TEST_F(CliLock, PandaJoint7LockedIsAClosedFormReadFromTheTip) {
       }
     }
     EXPECT_TRUE(generating) << q7;
-    // The CSV batch: the preferred row is the generating q (the nearest to mid-limits here).
+    // The CSV batch with --all: every row keeps the locked value.
     std::string csv = "x,y,z,qx,qy,qz,qw\n" + pose + "\n";
     for (char& c : csv) c = c == ' ' ? ',' : c;
     for (std::size_t at; (at = csv.find(",\n")) != std::string::npos;) csv.erase(at, 1);
