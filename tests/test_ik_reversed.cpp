@@ -446,36 +446,40 @@ TEST(ReversedChain, WhichLockedJointsGetAClosedForm) {
 }
 
 TEST(ReversedChain, ANumericalMultiStartFindsNothingTheClosedFormLacks) {
-  const Model m = panda();
-  IkSolver solver(m, m.tool_frame(), options_of({"", m, {{"panda_joint7", 0.6}}, {}}));
-  ASSERT_NE(solver.analytic(), nullptr);
-  NumericIkOptions options;
-  options.all_solutions = true;
-  options.max_restarts = 300;  // raise (and max_iterations) for a deeper search
-  options.max_iterations = 20000;
-  options.max_time_s = std::numeric_limits<double>::infinity();
-  NumericIk numeric(solver.chain_model(), m.tool_frame(), options);
-  const LockedModel reduced = lock_joints(m, solver.options().locks);
-  Fk fk(m);
-  std::mt19937_64 rng(23);
-  int found_total = 0;
-  for (int n = 0; n < 5; ++n) {
-    Eigen::VectorXd q = testing::random_configuration(m, rng);
-    q[6] = 0.6;
-    const IkTarget target = IkTarget::pose(fk.pose(q));
-    const IkResult closed = solver.solve_all(target);
-    const IkResult found = numeric.solve(target);
-    for (const IkSolution& s : found.solutions) {
-      if (!s.valid) continue;
-      ++found_total;
-      Eigen::VectorXd full;
-      expand_locked_q(reduced, s.q, full);
-      double d = std::numeric_limits<double>::infinity();
-      for (const IkSolution& c : closed.solutions) d = std::min(d, max_difference(c.q, full));
-      EXPECT_LT(d, 1e-4) << "target " << n;
+  // The Panda and the iiwa 14 with joint 7 locked, 5 targets each: every valid solution of a
+  // numerical multi-start (300 restarts) is in the closed form's set.
+  for (const Case& c : {Case{"panda", panda(), {{"panda_joint7", 0.6}}, {}},
+                        Case{"iiwa14", iiwa14(), {{"iiwa_joint_7", -0.4}}, {}}}) {
+    IkSolver solver(c.model, c.model.tool_frame(), options_of(c));
+    ASSERT_NE(solver.analytic(), nullptr) << c.name;
+    NumericIkOptions options;
+    options.all_solutions = true;
+    options.max_restarts = 300;  // raise (and max_iterations) for a deeper search
+    options.max_iterations = 20000;
+    options.max_time_s = std::numeric_limits<double>::infinity();
+    NumericIk numeric(solver.chain_model(), c.model.tool_frame(), options);
+    const LockedModel reduced = lock_joints(c.model, solver.options().locks);
+    Fk fk(c.model);
+    std::mt19937_64 rng(23);
+    int found_total = 0;
+    for (int n = 0; n < 5; ++n) {
+      Eigen::VectorXd q = testing::random_configuration(c.model, rng);
+      q[6] = c.locks.front().second;
+      const IkTarget target = IkTarget::pose(fk.pose(q));
+      const IkResult closed = solver.solve_all(target);
+      const IkResult found = numeric.solve(target);
+      for (const IkSolution& s : found.solutions) {
+        if (!s.valid) continue;
+        ++found_total;
+        Eigen::VectorXd full;
+        expand_locked_q(reduced, s.q, full);
+        double d = std::numeric_limits<double>::infinity();
+        for (const IkSolution& k : closed.solutions) d = std::min(d, max_difference(k.q, full));
+        EXPECT_LT(d, 1e-4) << c.name << " target " << n;
+      }
     }
+    EXPECT_GE(found_total, 5) << c.name;
   }
-  EXPECT_GE(found_total, 5);
 }
 
 TEST(ReversedChain, AWarmSolveAllocatesNothing) {
