@@ -379,7 +379,7 @@ TEST(ReversedChain, OtherFamiliesFromTheTip) {
   // The Panda with joint 6 locked (axes 5 and 7 meet in its plane) and joint 5 locked at 0
   // (axes 4 and 6 parallel: the spherical family from the tip); a UR5 and a KR210 built
   // backwards: the three-parallel and the spherical family read from the tip.
-  const int count = testing::test_count(100);  // 5,000 pass
+  const int count = testing::proof_count(100);
   round_trip(
       {"panda q6 = 1.9", panda(), {{"panda_joint6", 1.9}}, AnalyticFamily::intersecting_shoulder},
       count);

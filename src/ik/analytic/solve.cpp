@@ -37,6 +37,9 @@ constexpr double kSingular = 1e-9;
 constexpr double kSingularFromRoot = 1e-7;
 /// Two base solutions closer than this (rad, every joint) are one.
 constexpr double kSame = 1e-9;
+/// ... or closer than this many times their larger residual (m + rad): a solution with residual
+/// r is known only to about r / (the chain's conditioning).
+constexpr double kSameResidualFactor = 10.0;
 /// A branch that polishing moved by more than this (rad, some joint) sat near a fold of the exact
 /// chain: its partner on the fold's other side is looked for as well.
 constexpr double kFoldMove = 1e-8;
@@ -478,15 +481,23 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
     best_miss = std::min(best_miss, p);
     if (!(p <= kAcceptResidual && o <= kAcceptResidual)) return;
     for (double& v : std::span(x, 6)) v = wrap(v);
+    int slot = n_kept;
     for (int k = 0; k < n_kept; ++k) {
       double d = 0.0;
       for (int i = 0; i < 6; ++i) {  // both in (-pi, pi]: the gap around the circle
         const double gap = std::abs(kept[k].x[i] - x[i]);
         d = std::max(d, std::min(gap, kTwoPi - gap));
       }
-      if (d < kSame) return;
+      // One solution, when closer than its residuals determine it (a polish that stopped near
+      // one): the one with the smaller residual stays.
+      const double worse = std::max(p + o, kept[k].position_error + kept[k].orientation_error);
+      if (d >= kSame + kSameResidualFactor * worse) continue;
+      if (p + o >= kept[k].position_error + kept[k].orientation_error) return;
+      slot = k;
+      break;
     }
-    detail::PolishedBranch& k = kept[n_kept++];
+    if (slot == n_kept) ++n_kept;
+    detail::PolishedBranch& k = kept[slot];
     std::copy(x, x + 6, k.x);
     k.position_error = p;
     k.orientation_error = o;
