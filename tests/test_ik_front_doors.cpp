@@ -51,10 +51,14 @@ std::vector<Case> cases() {
   const std::string panda_py = "armkin.load_urdf('" + panda + "', tip='panda_hand_tcp')";
   return {
       // UR5 pose: the analytic family; UR5 position: the numerical solver's distinct solutions.
-      {{"--urdf", ur5, "--tip", "tool0"}, ur5_options, ur5_py, {0.4, 0.1, 0.3, 0.0, 1.0, 0.0, 0.0}},
-      {{"--urdf", ur5, "--tip", "tool0"}, ur5_options, ur5_py, {0.3, -0.2, 0.4}},
+      {{"--urdf", ur5, "--tip", "tool0"},
+       ur5_options,
+       ur5_py,
+       {0.4, 0.1, 0.3, 0.0, 1.0, 0.0, 0.0},
+       ""},
+      {{"--urdf", ur5, "--tip", "tool0"}, ur5_options, ur5_py, {0.3, -0.2, 0.4}, ""},
       // The RRP arm: its closed form, for a position and for a pose.
-      {{}, RobotOptions{}, "armkin.robots.rrp()", {0.0684, 0.012, 0.7039}},
+      {{}, RobotOptions{}, "armkin.robots.rrp()", {0.0684, 0.012, 0.7039}, ""},
       // The iiwa with joint 3 locked: the closed form of the intersecting-shoulder family (the
       // pose of q = 10, 30, 20, -60, 15, 40, 5 deg).
       {{"--urdf", iiwa},
