@@ -153,7 +153,13 @@ ModelBuilder& ModelBuilder::add_joint(std::string name, JointType type,
     }
     joint.axis = axis / norm;
     for (int i = 0; i < 3; ++i) {
-      if (std::abs(joint.axis[i]) == 1.0) joint.axis_index = i;
+      if (std::abs(joint.axis[i]) != 1.0) continue;
+      // A coordinate axis to rounding (the others below ~1e-8): exactly that axis, as the fast
+      // rotations of FK and dynamics use it (else they and joint.axis differed by the rest).
+      joint.axis_index = i;
+      const double sign = joint.axis[i];
+      joint.axis = Eigen::Vector3d::Zero();
+      joint.axis[i] = sign;
     }
   }
   joint.origin_is_translation = origin.linear() == Eigen::Matrix3d::Identity();

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -40,6 +41,24 @@ TEST(Model, AssignsDofsAndLimits) {
   EXPECT_DOUBLE_EQ(m.joints()[2].axis.norm(), 1.0);
   EXPECT_TRUE(std::isinf(m.upper_limits()[1]));
   EXPECT_EQ(m.joints()[3].q_index, -1);
+}
+
+TEST(Model, AnAxisThatRoundsToACoordinateAxisIsThatAxis) {
+  // (5e-12, 0, 1) normalises to a z component of exactly 1: the joint's axis is then exactly z,
+  // the one FK's fast rotation turns about (the rest once made the two differ by ~5e-12).
+  ModelBuilder b("near_z", "root");
+  b.add_joint("j", JointType::revolute, "root", "a", translation(0, 0, 0),
+              Eigen::Vector3d(5e-12, 0, 1), -3.0, 3.0)
+      .add_joint("k", JointType::revolute, "a", "b", translation(0.5, 0, 0),
+                 Eigen::Vector3d(0, 0.6, 0.8), -3.0, 3.0);
+  const Model m = std::move(b).build();
+  EXPECT_EQ(m.joints()[0].axis, Eigen::Vector3d::UnitZ());
+  EXPECT_NEAR(m.joints()[1].axis.y(), 0.6, 1e-16);  // a general axis is only normalised
+  Data data(m);
+  forward_kinematics(m, data, Eigen::Vector2d(1.1, 0.0));
+  const Eigen::Vector3d expected =
+      Eigen::AngleAxisd(1.1, m.joints()[0].axis) * Eigen::Vector3d(0.5, 0, 0);
+  EXPECT_NEAR((data.T_root_frame[2].translation() - expected).norm(), 0.0, 1e-16);
 }
 
 TEST(Model, ForwardKinematicsOfTreeAndMimic) {
