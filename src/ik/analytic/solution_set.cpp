@@ -148,20 +148,26 @@ void write_all_solutions(std::span<const PolishedBranch> branches, const ChainJo
   thread_local std::vector<Entry> entries;
   thread_local std::vector<Key> keys;
   thread_local std::vector<BranchCopies> copies;
-  entries.clear();
-  keys.clear();
   copies.resize(branches.size());
+  std::size_t total = 0;
   for (std::size_t b = 0; b < branches.size(); ++b) {
-    BranchCopies& c = copies[b];
-    branch_copies(branches[b], joints, ref, c);
+    branch_copies(branches[b], joints, ref, copies[b]);
+    std::size_t combinations = 1;
+    for (const JointCopies& j : copies[b].joint) combinations *= static_cast<std::size_t>(j.count);
+    total += combinations;
+  }
+  entries.resize(total);
+  keys.resize(total);
+  std::uint32_t n = 0;
+  for (std::size_t b = 0; b < branches.size(); ++b) {
+    const BranchCopies& c = copies[b];
     int index[6] = {0, 0, 0, 0, 0, 0};
     while (true) {  // every combination, joint 0 fastest
-      Entry e;
+      Entry& e = entries[n];
       e.branch = static_cast<int>(b);
       for (int i = 0; i < 6; ++i) e.q[i] = c.joint[i].v[index[i]];
-      keys.push_back(
-          {rank(c.worst < 0, distance2(e.q, ref)), static_cast<std::uint32_t>(entries.size())});
-      entries.push_back(e);
+      keys[n] = {rank(c.worst < 0, distance2(e.q, ref)), n};
+      ++n;
       int j = 0;
       while (j < 6 && ++index[j] == c.joint[j].count) index[j++] = 0;
       if (j == 6) break;
