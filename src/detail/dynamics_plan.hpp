@@ -2,7 +2,9 @@
 // DynamicsPlan: a model's moving joints as rigid bodies for the dynamics algorithms, built once
 // with the model. Fixed joints are folded away: each frame belongs rigidly to the body of its
 // nearest moving ancestor joint (or to the root), and its inertia is merged into that body's.
-// Internal to armkin.
+// Each body's axes are its joint's child link axes turned so that the joint axis is +z (a
+// signed permutation for a coordinate axis): every joint then moves along or about z, and the
+// algorithms pick components instead of multiplying by an axis. Internal to armkin.
 #include <Eigen/Geometry>
 #include <vector>
 
@@ -12,14 +14,12 @@ class Model;
 
 namespace armkin::detail {
 
-/// One moving joint and the rigid body it carries (its child frame and every frame fixed to it).
+/// One moving joint and the rigid body it carries (its child frame and every frame fixed to it),
+/// in body axes (z = the joint axis).
 struct DynamicsBody {
-  Eigen::Matrix3d R_parent_joint = Eigen::Matrix3d::Identity();  ///< parent body -> joint, q = 0
+  Eigen::Matrix3d R_parent_joint = Eigen::Matrix3d::Identity();  ///< parent body -> body, q = 0
   Eigen::Vector3d p_parent_joint = Eigen::Vector3d::Zero();      ///< m, in the parent body
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();               ///< unit, joint (= body) frame
-  bool prismatic = false;
-  int axis_index = -1;     ///< 0, 1, 2 when the axis is +-x, +-y, +-z (a faster rotation), else -1
-  double axis_sign = 1.0;  ///< the sign of that coordinate axis
+  bool prismatic = false;  ///< moves along z (else turns about z)
   int parent = -1;         ///< parent body, -1 for the root
   int q_index = -1;        ///< entry of q that drives the joint (its source's for a mimic)
   double gain = 1.0;       ///< joint value = gain * q[q_index] + offset (1 and 0 unless mimic)
@@ -35,7 +35,7 @@ struct DynamicsBody {
 struct DynamicsPlan {
   std::vector<DynamicsBody> bodies;  ///< topological order (parent before child)
   std::vector<int> frame_body;       ///< per frame: the body it is fixed to, -1 for the root
-  std::vector<Eigen::Isometry3d> T_body_frame;  ///< per frame: its pose in that body
+  std::vector<Eigen::Isometry3d> T_body_frame;  ///< per frame: its pose in that body's axes
   double base_mass = 0.0;  ///< kg fixed to the root (moves with no joint: no torque)
 };
 

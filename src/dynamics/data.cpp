@@ -13,14 +13,20 @@ DynamicsData::DynamicsData(const Model& model) {
   L = M;
   qdd = tau;
   zeros = tau;
-  for (auto* rotations : {&R_parent_body, &R_root_body, &Ic_rot}) {
-    rotations->assign(n_bodies, Eigen::Matrix3d::Identity());
+  BodyState body;
+  body.R_parent_body.setIdentity();
+  for (auto* x : {&body.p_parent_body, &body.w, &body.v, &body.dw, &body.dv, &body.n, &body.f}) {
+    x->setZero();
   }
-  for (auto* vectors :
-       {&p_parent_body, &w, &v, &dw, &dv, &n, &f, &Ic_h, &p_root_body, &S_w_root, &S_v_root}) {
-    vectors->assign(n_bodies, Eigen::Vector3d::Zero());
+  bodies.assign(n_bodies, body);
+  CompositeState composite;
+  composite.R_root_body.setIdentity();
+  composite.Ic_rot.setZero();
+  for (auto* x : {&composite.p_root_body, &composite.S_w_root, &composite.S_v_root,
+                  &composite.Ic_h}) {
+    x->setZero();
   }
-  Ic_mass.assign(n_bodies, 0.0);
+  composites.assign(n_bodies, composite);
   model_id = &plan;
 }
 

@@ -25,16 +25,26 @@ struct DynamicsData {
   Eigen::MatrixXd L;      ///< forward dynamics: the Cholesky factor of M (lower)
   Eigen::VectorXd zeros;  ///< dof zeros, for the terms that leave qd or qdd out
 
-  // Per body (moving joint), in body axes: placement in the parent body, spatial velocity,
-  // acceleration and force (angular part, linear part), composite inertia (mass, first moment,
-  // rotational inertia about the body origin; the mass matrix keeps them about the root origin in
-  // root axes), rotation in the root frame.
-  std::vector<Eigen::Matrix3d> R_parent_body, R_root_body, Ic_rot;
-  std::vector<Eigen::Vector3d> p_parent_body, w, v, dw, dv, n, f, Ic_h;
-  std::vector<double> Ic_mass;
-  // Per body, in root axes (the mass matrix works there): the body origin (m) and the joint's
-  // unit motion about the root origin, angular (1/s per unit rate) and linear (m/s per unit).
-  std::vector<Eigen::Vector3d> p_root_body, S_w_root, S_v_root;
+  /// One body (moving joint) in recursive Newton-Euler, in body axes (the joint's child link
+  /// axes turned so that the joint axis is z): placement in the parent body, spatial velocity,
+  /// acceleration and the force the body needs (angular part, linear part). One struct per body,
+  /// so that a body's state is one block of memory.
+  struct BodyState {
+    Eigen::Matrix3d R_parent_body;  ///< body axes in the parent body's
+    Eigen::Vector3d p_parent_body;  ///< body origin in the parent body, m
+    Eigen::Vector3d w, v, dw, dv;   ///< rad/s, m/s, rad/s^2, m/s^2
+    Eigen::Vector3d n, f;           ///< N m about the body origin, N
+  };
+  /// One body in the mass matrix, in root axes about the root origin: its pose, the joint's unit
+  /// motion (angular 1/s and linear m/s per unit rate) and its composite inertia (rotational
+  /// kg m^2, first moment kg m, mass kg).
+  struct CompositeState {
+    Eigen::Matrix3d R_root_body, Ic_rot;
+    Eigen::Vector3d p_root_body, S_w_root, S_v_root, Ic_h;
+    double Ic_mass = 0.0;
+  };
+  std::vector<BodyState> bodies;           ///< per body, in the plan's order
+  std::vector<CompositeState> composites;  ///< per body, in the plan's order
   const void* model_id = nullptr;  ///< the plan it was built for (a cheap identity check)
 };
 
