@@ -33,6 +33,24 @@ Eigen::Matrix3d z_along(const Eigen::Vector3d& axis, int axis_index) {
   return A;
 }
 
+/// The 4-padded copies of the body's placement and inertia (DynamicsBody's *_lanes).
+void fill_lanes(DynamicsBody& body) {
+  const Eigen::Matrix3d& R0 = body.R_parent_joint;
+  for (int k = 0; k < 3; ++k) {
+    for (int i = 0; i < 3; ++i) {
+      body.R0_lanes[4 * k + i] = R0(i, k);
+      body.I_lanes[4 * k + i] = body.I_origin(i, k);
+    }
+    body.rows_cos[4 * k + 0] = R0(k, 0);
+    body.rows_cos[4 * k + 1] = R0(k, 1);
+    body.rows_sin[4 * k + 0] = R0(k, 1);
+    body.rows_sin[4 * k + 1] = -R0(k, 0);
+    body.rows_fixed[4 * k + 2] = R0(k, 2);
+    body.h_lanes[k] = body.h[k];
+    body.p0_lanes[k] = body.p_parent_joint[k];
+  }
+}
+
 }  // namespace
 
 DynamicsPlan make_dynamics_plan(const Model& model) {
@@ -103,6 +121,7 @@ DynamicsPlan make_dynamics_plan(const Model& model) {
           "too heavy or too far from it): expected finite inertias",
           model.name(), model.joints()[static_cast<size_t>(plan.bodies[b].joint)].name));
     }
+    fill_lanes(plan.bodies[b]);
   }
   return plan;
 }

@@ -30,6 +30,17 @@ struct DynamicsBody {
   double mass = 0.0;
   Eigen::Vector3d h = Eigen::Vector3d::Zero();
   Eigen::Matrix3d I_origin = Eigen::Matrix3d::Zero();
+  // The same for the vector code (vec3_lanes.hpp): 4 doubles a vector (the 4th zero), matrices
+  // by columns. R = R0 Rot_z(angle) has the columns (c a0 + s a1, c a1 - s a0, a2) (a_k R0's) and
+  // the rows c P_i + s Q_i + Z_i, P_i = (R0_i0, R0_i1, 0), Q_i = (R0_i1, -R0_i0, 0),
+  // Z_i = (0, 0, R0_i2): rows_cos, rows_sin and rows_fixed hold P, Q and Z as their columns.
+  alignas(32) double R0_lanes[12] = {};
+  alignas(32) double rows_cos[12] = {};
+  alignas(32) double rows_sin[12] = {};
+  alignas(32) double rows_fixed[12] = {};
+  alignas(32) double I_lanes[12] = {};
+  alignas(32) double h_lanes[4] = {};
+  alignas(32) double p0_lanes[4] = {};
 };
 
 struct DynamicsPlan {

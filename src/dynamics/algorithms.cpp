@@ -11,6 +11,7 @@
 #include "../detail/dynamics_plan.hpp"
 #include "../detail/lanes.hpp"
 #include "../detail/sincos.hpp"
+#include "../detail/vec3_lanes.hpp"
 #include "armkin/error.hpp"
 #include "armkin/kinematics.hpp"
 
@@ -37,13 +38,15 @@ void check_vector(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& x
   }
 }
 
-/// The placement of every body in its parent for q, into data.bodies: R = R0 Rot_z(value) for
-/// a revolute joint (columns 0 and 1 of R0 mixed), p = p0 + value z0 for a prismatic one. The
-/// sines and cosines come 8 at a time from the kinematics' branch-free sincos_batch (a block on
-/// the stack, zero-padded, filled in one loop: a separate padding loop stalls its vector loads),
-/// not from libm's sin and cos.
+/// The placement of every body in its parent for q, into data.bodies: R = R0 Rot_z(value) and
+/// its transpose for a revolute joint (see DynamicsBody's *_lanes), R = R0 and p = p0 + value z0
+/// for a prismatic one. The sines and cosines come 8 at a time from the kinematics' branch-free
+/// sincos_batch (a block on the stack, zero-padded, filled in one loop: a separate padding loop
+/// stalls its vector loads), not from libm's sin and cos.
 [[gnu::always_inline]] inline void place_bodies(const DynamicsPlan& plan, DynamicsData& data,
                                                 const Eigen::Ref<const Eigen::VectorXd>& q) {
+  using detail::Lane4;
+  using detail::load4;
   constexpr size_t kBlock = 8;
   alignas(64) double values[kBlock], sin[kBlock], cos[kBlock];
   const size_t n_bodies = plan.bodies.size();
@@ -56,18 +59,20 @@ void check_vector(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& x
     detail::sincos_batch(values, sin, cos, static_cast<int>(kBlock));
     for (size_t i = 0; i < count; ++i) {
       const DynamicsBody& body = plan.bodies[first + i];
-      DynamicsData::BodyState& state = data.bodies[first + i];
-      const Matrix3d& R0 = body.R_parent_joint;
-      if (body.prismatic) {
-        state.R_parent_body = R0;
-        state.p_parent_body = body.p_parent_joint + values[i] * R0.col(2);
-      } else {
-        const double s = sin[i], c = cos[i];
-        state.R_parent_body.col(0) = c * R0.col(0) + s * R0.col(1);
-        state.R_parent_body.col(1) = c * R0.col(1) - s * R0.col(0);
-        state.R_parent_body.col(2) = R0.col(2);
-        state.p_parent_body = body.p_parent_joint;
-      }
+      DynamicsData::BodyState& st = data.bodies[first + i];
+      // A prismatic joint turns by nothing (c = 1, s = 0) and shifts by its value along z.
+      const double c = body.prismatic ? 1.0 : cos[i], s = body.prismatic ? 0.0 : sin[i];
+      const double shift = body.prismatic ? values[i] : 0.0;
+      const detail::Mat3Lanes R0 = detail::load_mat3(body.R0_lanes);
+      const detail::Mat3Lanes P = detail::load_mat3(body.rows_cos);
+      const detail::Mat3Lanes Q = detail::load_mat3(body.rows_sin);
+      const detail::Mat3Lanes Z = detail::load_mat3(body.rows_fixed);
+      detail::store_mat3(st.R_parent_body.data(),
+                         {R0.c0 * c + R0.c1 * s, R0.c1 * c - R0.c0 * s, R0.c2});
+      detail::store_mat3(
+          st.Rt_parent_body.data(),
+          {P.c0 * c + Q.c0 * s + Z.c0, P.c1 * c + Q.c1 * s + Z.c1, P.c2 * c + Q.c2 * s + Z.c2});
+      detail::store4(st.p_parent_body.data(), load4(body.p0_lanes) + R0.c2 * shift);
     }
   }
 }
@@ -75,11 +80,6 @@ void check_vector(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& x
 /// What recursive Newton-Euler computes: everything, the bias C qd + g (qdd = 0) or gravity
 /// alone (qd = qdd = 0: no velocities, so no velocity products).
 enum class Terms { all, bias, gravity };
-
-/// x x (0, 0, r): the cross product with a motion along z.
-[[gnu::always_inline]] inline Vector3d cross_z(const Vector3d& x, double r) {
-  return Vector3d(x.y() * r, -x.x() * r, 0.0);
-}
 
 /// Recursive Newton-Euler into data.tau (placements already in data); `qd` is unused for
 /// Terms::gravity, `qdd` unless Terms::all. The root moves with acceleration a_root (minus
@@ -89,62 +89,73 @@ template <Terms kTerms>
                                         const Eigen::Ref<const Eigen::VectorXd>& qd,
                                         const Eigen::Ref<const Eigen::VectorXd>& qdd,
                                         const Vector3d& a_root, bool wrench) {
+  using detail::cross;
+  using detail::cross_z;
+  using detail::Lane4;
+  using detail::load4;
+  using detail::load_mat3;
+  using detail::mul;
+  using detail::store4;
   constexpr bool kVelocity = kTerms != Terms::gravity;
   const DynamicsPlan& plan = model.dynamics_plan();
   const size_t n_bodies = plan.bodies.size();
   DynamicsData::BodyState* states = data.bodies.data();
+  const Lane4 zero = {0.0, 0.0, 0.0, 0.0};
+  const Lane4 dv_root = {a_root.x(), a_root.y(), a_root.z(), 0.0};
+  const Lane4 e_z = {0.0, 0.0, 1.0, 0.0};
   // Forward: velocities, accelerations and the force each body needs (Newton-Euler).
   for (size_t b = 0; b < n_bodies; ++b) {
     const DynamicsBody& body = plan.bodies[b];
     DynamicsData::BodyState& st = states[b];
-    const Matrix3d& R = st.R_parent_body;
-    const Vector3d& p = st.p_parent_body;
     const double rate = kVelocity ? body.gain * qd[body.q_index] : 0.0;
     const double accel = kTerms == Terms::all ? body.gain * qdd[body.q_index] : 0.0;
-    Vector3d w, v, dw, dv;
+    const detail::Mat3Lanes Rt = load_mat3(st.Rt_parent_body.data());
+    Lane4 w = zero, v = zero, dw = zero, dv;
     if (body.parent < 0) {  // the root: still, accelerating by a_root
-      w.setZero();
-      v.setZero();
-      dw.setZero();
-      dv.noalias() = R.transpose() * a_root;
+      dv = mul(Rt, dv_root);
     } else {
       const DynamicsData::BodyState& parent = states[body.parent];
+      const Lane4 p = load4(st.p_parent_body.data());
+      const Lane4 dwp = load4(parent.dw.data());
       if constexpr (kVelocity) {
-        w.noalias() = R.transpose() * parent.w;
-        v.noalias() = R.transpose() * (parent.v + parent.w.cross(p));
+        const Lane4 wp = load4(parent.w.data());
+        w = mul(Rt, wp);
+        v = mul(Rt, load4(parent.v.data()) + cross(wp, p));
       }
-      dw.noalias() = R.transpose() * parent.dw;
-      dv.noalias() = R.transpose() * (parent.dv + parent.dw.cross(p));
+      dw = mul(Rt, dwp);
+      dv = mul(Rt, load4(parent.dv.data()) + cross(dwp, p));
     }
     if (body.prismatic) {
       if constexpr (kVelocity) {
-        v.z() += rate;
+        v += e_z * rate;
         dv += cross_z(w, rate);
       }
-      dv.z() += accel;
+      dv += e_z * accel;
     } else {
       if constexpr (kVelocity) {
-        w.z() += rate;
+        w += e_z * rate;
         dw += cross_z(w, rate);
         dv += cross_z(v, rate);
       }
-      dw.z() += accel;
+      dw += e_z * accel;
     }
     // The force I a + v x* (I v), with the momentum I v = (I w + h x v, m v - h x w).
-    const Vector3d& h = body.h;
+    const detail::Mat3Lanes I = load_mat3(body.I_lanes);
+    const Lane4 h = load4(body.h_lanes);
+    const double m = body.mass;
     if constexpr (kVelocity) {
-      const Vector3d hv = body.I_origin * w + h.cross(v);
-      const Vector3d lv = body.mass * v - h.cross(w);
-      st.n.noalias() = body.I_origin * dw + h.cross(dv) + w.cross(hv) + v.cross(lv);
-      st.f.noalias() = body.mass * dv - h.cross(dw) + w.cross(lv);
-      st.w = w;
-      st.v = v;
+      const Lane4 hv = mul(I, w) + cross(h, v);
+      const Lane4 lv = v * m - cross(h, w);
+      store4(st.n.data(), mul(I, dw) + cross(h, dv) + cross(w, hv) + cross(v, lv));
+      store4(st.f.data(), dv * m - cross(h, dw) + cross(w, lv));
+      store4(st.w.data(), w);
+      store4(st.v.data(), v);
     } else {
-      st.n.noalias() = body.I_origin * dw + h.cross(dv);
-      st.f.noalias() = body.mass * dv - h.cross(dw);
+      store4(st.n.data(), mul(I, dw) + cross(h, dv));
+      store4(st.f.data(), dv * m - cross(h, dw));
     }
-    st.dw = dw;
-    st.dv = dv;
+    store4(st.dw.data(), dw);
+    store4(st.dv.data(), dv);
   }
   const int tool_body = plan.frame_body[static_cast<size_t>(model.tool_frame())];
   if (wrench && tool_body >= 0 && !data.wrench_tool_root.isZero(0.0)) {
@@ -152,13 +163,13 @@ template <Terms kTerms>
     const auto tb = static_cast<size_t>(tool_body);
     Matrix3d R_root_body = Matrix3d::Identity();
     for (int b = tool_body; b >= 0; b = plan.bodies[static_cast<size_t>(b)].parent) {
-      R_root_body = states[b].R_parent_body * R_root_body;
+      R_root_body = states[b].R_parent_body.topRows<3>() * R_root_body;
     }
     const Vector3d t = plan.T_body_frame[static_cast<size_t>(model.tool_frame())].translation();
     const Vector3d F = R_root_body.transpose() * data.wrench_tool_root.head<3>();
     const Vector3d N = R_root_body.transpose() * data.wrench_tool_root.tail<3>() + t.cross(F);
-    states[tb].f -= F;
-    states[tb].n -= N;
+    states[tb].f.head<3>() -= F;
+    states[tb].n.head<3>() -= N;
   }
   // Backward: joint forces (the z components), each body's force passed on to its parent.
   data.tau.setZero();
@@ -166,12 +177,15 @@ template <Terms kTerms>
   for (size_t b = n_bodies; b-- > 0;) {
     const DynamicsBody& body = plan.bodies[b];
     const DynamicsData::BodyState& st = states[b];
-    tau[body.q_index] += body.gain * (body.prismatic ? st.f.z() : st.n.z());
+    const Lane4 f = load4(st.f.data()), n = load4(st.n.data());
+    tau[body.q_index] += body.gain * (body.prismatic ? f[2] : n[2]);
     if (body.parent < 0) continue;
     DynamicsData::BodyState& parent = states[body.parent];
-    const Vector3d Rf = st.R_parent_body * st.f;
-    parent.f += Rf;
-    parent.n += st.R_parent_body * st.n + st.p_parent_body.cross(Rf);
+    const detail::Mat3Lanes R = load_mat3(st.R_parent_body.data());
+    const Lane4 Rf = mul(R, f);
+    store4(parent.f.data(), load4(parent.f.data()) + Rf);
+    store4(parent.n.data(),
+           load4(parent.n.data()) + mul(R, n) + cross(load4(st.p_parent_body.data()), Rf));
   }
 }
 
@@ -183,12 +197,12 @@ template <Terms kTerms>
     DynamicsData::CompositeState& c = data.composites[b];
     const int parent = plan.bodies[b].parent;
     if (parent < 0) {
-      c.R_root_body = st.R_parent_body;
-      c.p_root_body = st.p_parent_body;
+      c.R_root_body = st.R_parent_body.topRows<3>();
+      c.p_root_body = st.p_parent_body.head<3>();
     } else {
       const DynamicsData::CompositeState& cp = data.composites[static_cast<size_t>(parent)];
-      c.R_root_body.noalias() = cp.R_root_body * st.R_parent_body;
-      c.p_root_body.noalias() = cp.p_root_body + cp.R_root_body * st.p_parent_body;
+      c.R_root_body.noalias() = cp.R_root_body * st.R_parent_body.topRows<3>();
+      c.p_root_body.noalias() = cp.p_root_body + cp.R_root_body * st.p_parent_body.head<3>();
     }
   }
 }
@@ -199,9 +213,10 @@ template <Terms kTerms>
 /// carried up the chain body by body).
 [[gnu::always_inline]] inline void crba(const DynamicsPlan& plan, DynamicsData& data) {
   const size_t n_bodies = plan.bodies.size();
-  // Root to tip: the pose in the root, the joint motion S (z of the body in root axes), the body's inertia about the root origin.
-  // Shifting an inertia (m, h, I) by p: h' = h + m p and I' = I - ([h][p] + [p][h] + m [p][p]);
-  // as [a][b] = b a^T - (a . b) 1, the bracket is p g^T + g p^T - 2 (p . g) 1, g = h + m p / 2.
+  // Root to tip: the pose in the root, the joint motion S (z of the body in root axes), the body's
+  // inertia about the root origin. Shifting an inertia (m, h, I) by p: h' = h + m p and I' = I -
+  // ([h][p] + [p][h] + m [p][p]); as [a][b] = b a^T - (a . b) 1, the bracket is p g^T + g p^T - 2
+  // (p . g) 1, g = h + m p / 2.
   for (size_t b = 0; b < n_bodies; ++b) {
     const DynamicsBody& body = plan.bodies[b];
     DynamicsData::CompositeState& c = data.composites[b];
@@ -209,12 +224,12 @@ template <Terms kTerms>
     Matrix3d& R = c.R_root_body;
     Vector3d& p = c.p_root_body;
     if (body.parent < 0) {
-      R = st.R_parent_body;
-      p = st.p_parent_body;
+      R = st.R_parent_body.topRows<3>();
+      p = st.p_parent_body.head<3>();
     } else {
       const DynamicsData::CompositeState& cp = data.composites[static_cast<size_t>(body.parent)];
-      R.noalias() = cp.R_root_body * st.R_parent_body;
-      p.noalias() = cp.p_root_body + cp.R_root_body * st.p_parent_body;
+      R.noalias() = cp.R_root_body * st.R_parent_body.topRows<3>();
+      p.noalias() = cp.p_root_body + cp.R_root_body * st.p_parent_body.head<3>();
     }
     const Vector3d axis_root = R.col(2);
     if (body.prismatic) {
@@ -312,10 +327,9 @@ template <Terms kTerms>
 
 // The entry points: one clone per vector unit (ARMKIN_CLONES), with the algorithms inlined.
 
-ARMKIN_CLONES const Eigen::VectorXd& inverse_dynamics(const Model& model, DynamicsData& data,
-                                                      const Eigen::Ref<const Eigen::VectorXd>& q,
-                                                      const Eigen::Ref<const Eigen::VectorXd>& qd,
-                                                      const Eigen::Ref<const Eigen::VectorXd>& qdd) {
+ARMKIN_CLONES const Eigen::VectorXd& inverse_dynamics(
+    const Model& model, DynamicsData& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+    const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& qdd) {
   constexpr const char* where = "inverse dynamics";
   check_data(model, data, where);
   check_vector(model, q, where, "q");
@@ -358,10 +372,9 @@ ARMKIN_CLONES const Eigen::MatrixXd& mass_matrix(const Model& model, DynamicsDat
   return data.M;
 }
 
-ARMKIN_CLONES const Eigen::VectorXd& forward_dynamics(const Model& model, DynamicsData& data,
-                                                      const Eigen::Ref<const Eigen::VectorXd>& q,
-                                                      const Eigen::Ref<const Eigen::VectorXd>& qd,
-                                                      const Eigen::Ref<const Eigen::VectorXd>& tau) {
+ARMKIN_CLONES const Eigen::VectorXd& forward_dynamics(
+    const Model& model, DynamicsData& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+    const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& tau) {
   constexpr const char* where = "forward dynamics";
   check_data(model, data, where);
   check_vector(model, q, where, "q");

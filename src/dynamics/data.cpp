@@ -15,6 +15,7 @@ DynamicsData::DynamicsData(const Model& model) {
   zeros = tau;
   BodyState body;
   body.R_parent_body.setIdentity();
+  body.Rt_parent_body.setIdentity();
   for (auto* x : {&body.p_parent_body, &body.w, &body.v, &body.dw, &body.dv, &body.n, &body.f}) {
     x->setZero();
   }
@@ -22,8 +23,8 @@ DynamicsData::DynamicsData(const Model& model) {
   CompositeState composite;
   composite.R_root_body.setIdentity();
   composite.Ic_rot.setZero();
-  for (auto* x : {&composite.p_root_body, &composite.S_w_root, &composite.S_v_root,
-                  &composite.Ic_h}) {
+  for (auto* x :
+       {&composite.p_root_body, &composite.S_w_root, &composite.S_v_root, &composite.Ic_h}) {
     x->setZero();
   }
   composites.assign(n_bodies, composite);

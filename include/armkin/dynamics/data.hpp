@@ -28,12 +28,14 @@ struct DynamicsData {
   /// One body (moving joint) in recursive Newton-Euler, in body axes (the joint's child link
   /// axes turned so that the joint axis is z): placement in the parent body, spatial velocity,
   /// acceleration and the force the body needs (angular part, linear part). One struct per body,
-  /// so that a body's state is one block of memory.
+  /// so that a body's state is one block of memory; each 3-vector is padded with a zero to 4
+  /// doubles (one vector register), each matrix is 4 x 3 (its last row zero).
   struct BodyState {
-    Eigen::Matrix3d R_parent_body;  ///< body axes in the parent body's
-    Eigen::Vector3d p_parent_body;  ///< body origin in the parent body, m
-    Eigen::Vector3d w, v, dw, dv;   ///< rad/s, m/s, rad/s^2, m/s^2
-    Eigen::Vector3d n, f;           ///< N m about the body origin, N
+    Eigen::Matrix<double, 4, 3> R_parent_body;   ///< body axes in the parent body's
+    Eigen::Matrix<double, 4, 3> Rt_parent_body;  ///< its transpose (the same, padded)
+    Eigen::Vector4d p_parent_body;               ///< body origin in the parent body, m
+    Eigen::Vector4d w, v, dw, dv;                ///< rad/s, m/s, rad/s^2, m/s^2
+    Eigen::Vector4d n, f;                        ///< N m about the body origin, N
   };
   /// One body in the mass matrix, in root axes about the root origin: its pose, the joint's unit
   /// motion (angular 1/s and linear m/s per unit rate) and its composite inertia (rotational
@@ -45,7 +47,7 @@ struct DynamicsData {
   };
   std::vector<BodyState> bodies;           ///< per body, in the plan's order
   std::vector<CompositeState> composites;  ///< per body, in the plan's order
-  const void* model_id = nullptr;  ///< the plan it was built for (a cheap identity check)
+  const void* model_id = nullptr;          ///< the plan it was built for (a cheap identity check)
 };
 
 }  // namespace armkin
