@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "armkin/error.hpp"
@@ -48,6 +49,11 @@ void fill_lanes(DynamicsBody& body) {
     body.rows_fixed[4 * k + 2] = R0(k, 2);
     body.h_lanes[k] = body.h[k];
     body.p0_lanes[k] = body.p_parent_joint[k];
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(body.I_origin);
+  for (int k = 0; k < 3; ++k) {
+    body.lambda[k] = eigen.eigenvalues()[k];
+    for (int i = 0; i < 3; ++i) body.U_lanes[4 * k + i] = eigen.eigenvectors()(i, k);
   }
 }
 

@@ -39,6 +39,9 @@ struct DynamicsBody {
   alignas(32) double rows_sin[12] = {};
   alignas(32) double rows_fixed[12] = {};
   alignas(32) double I_lanes[12] = {};
+  // I_origin = sum_k lambda_k u_k u_k^T (eigen decomposition): U_lanes holds u_k as columns.
+  alignas(32) double U_lanes[12] = {};
+  double lambda[3] = {};
   alignas(32) double h_lanes[4] = {};
   alignas(32) double p0_lanes[4] = {};
 };

@@ -189,21 +189,26 @@ template <Terms kTerms>
   }
 }
 
-/// Each body's pose in the root frame into data.composites (placements already in data).
-[[gnu::always_inline]] inline void place_in_root(const DynamicsPlan& plan, DynamicsData& data) {
-  const size_t n_bodies = plan.bodies.size();
-  for (size_t b = 0; b < n_bodies; ++b) {
-    const DynamicsData::BodyState& st = data.bodies[b];
-    DynamicsData::CompositeState& c = data.composites[b];
-    const int parent = plan.bodies[b].parent;
-    if (parent < 0) {
-      c.R_root_body = st.R_parent_body.topRows<3>();
-      c.p_root_body = st.p_parent_body.head<3>();
-    } else {
-      const DynamicsData::CompositeState& cp = data.composites[static_cast<size_t>(parent)];
-      c.R_root_body.noalias() = cp.R_root_body * st.R_parent_body.topRows<3>();
-      c.p_root_body.noalias() = cp.p_root_body + cp.R_root_body * st.p_parent_body.head<3>();
-    }
+/// Body b's pose in the root frame into data.composites (its parent's there already).
+[[gnu::always_inline]] inline void place_in_root(const DynamicsPlan& plan, DynamicsData& data,
+                                                 size_t b) {
+  using detail::load4;
+  using detail::load_mat3;
+  using detail::mul;
+  const DynamicsData::BodyState& st = data.bodies[b];
+  DynamicsData::CompositeState& c = data.composites[b];
+  const int parent = plan.bodies[b].parent;
+  if (parent < 0) {
+    c.R_root_body = st.R_parent_body;
+    c.p_root_body = st.p_parent_body;
+  } else {
+    const DynamicsData::CompositeState& cp = data.composites[static_cast<size_t>(parent)];
+    const detail::Mat3Lanes R_root_parent = load_mat3(cp.R_root_body.data());
+    const detail::Mat3Lanes R = load_mat3(st.R_parent_body.data());
+    detail::store_mat3(c.R_root_body.data(), {mul(R_root_parent, R.c0), mul(R_root_parent, R.c1),
+                                              mul(R_root_parent, R.c2)});
+    detail::store4(c.p_root_body.data(), load4(cp.p_root_body.data()) +
+                                             mul(R_root_parent, load4(st.p_parent_body.data())));
   }
 }
 
@@ -212,43 +217,44 @@ template <Terms kTerms>
 /// then plain sums, and each entry M_ji = S_j . (Ic_i S_i) is a 6-term dot product (no force
 /// carried up the chain body by body).
 [[gnu::always_inline]] inline void crba(const DynamicsPlan& plan, DynamicsData& data) {
+  using detail::cross;
+  using detail::dot;
+  using detail::Lane4;
+  using detail::load4;
+  using detail::load_mat3;
+  using detail::mul;
+  using detail::store4;
+  using detail::store_mat3;
   const size_t n_bodies = plan.bodies.size();
+  const Lane4 zero = {0.0, 0.0, 0.0, 0.0};
   // Root to tip: the pose in the root, the joint motion S (z of the body in root axes), the body's
-  // inertia about the root origin. Shifting an inertia (m, h, I) by p: h' = h + m p and I' = I -
-  // ([h][p] + [p][h] + m [p][p]); as [a][b] = b a^T - (a . b) 1, the bracket is p g^T + g p^T - 2
-  // (p . g) 1, g = h + m p / 2.
+  // inertia about the root origin. Rotated: R I R^T = sum_k lambda_k (R u_k) (R u_k)^T, from its
+  // eigen decomposition. Shifting an inertia (m, h, I) by p: h' = h + m p and I' = I - ([h][p] +
+  // [p][h] + m [p][p]); as [a][b] = b a^T - (a . b) 1, the bracket is p g^T + g p^T - 2 (p . g) 1,
+  // g = h + m p / 2.
   for (size_t b = 0; b < n_bodies; ++b) {
     const DynamicsBody& body = plan.bodies[b];
+    place_in_root(plan, data, b);
     DynamicsData::CompositeState& c = data.composites[b];
-    const DynamicsData::BodyState& st = data.bodies[b];
-    Matrix3d& R = c.R_root_body;
-    Vector3d& p = c.p_root_body;
-    if (body.parent < 0) {
-      R = st.R_parent_body.topRows<3>();
-      p = st.p_parent_body.head<3>();
-    } else {
-      const DynamicsData::CompositeState& cp = data.composites[static_cast<size_t>(body.parent)];
-      R.noalias() = cp.R_root_body * st.R_parent_body.topRows<3>();
-      p.noalias() = cp.p_root_body + cp.R_root_body * st.p_parent_body.head<3>();
-    }
-    const Vector3d axis_root = R.col(2);
-    if (body.prismatic) {
-      c.S_w_root.setZero();
-      c.S_v_root = axis_root;
-    } else {
-      c.S_w_root = axis_root;
-      c.S_v_root = p.cross(axis_root);
-    }
+    const detail::Mat3Lanes R = load_mat3(c.R_root_body.data());
+    const Lane4 p = load4(c.p_root_body.data());
+    const Lane4 axis = R.c2;
+    store4(c.S_w_root.data(), body.prismatic ? zero : axis);
+    store4(c.S_v_root.data(), body.prismatic ? axis : cross(p, axis));
     const double m = body.mass;
-    const Vector3d h = R * body.h;  // about the body origin, root axes
-    const Vector3d g = h + 0.5 * m * p;
-    Matrix3d RI;
-    RI.noalias() = R * body.I_origin;
-    Matrix3d& I = c.Ic_rot;
-    I.noalias() = RI * R.transpose();
-    I.noalias() -= p * g.transpose() + g * p.transpose();
-    I.diagonal().array() += 2.0 * p.dot(g);
-    c.Ic_h = h + m * p;
+    const Lane4 h = mul(R, load4(body.h_lanes));  // about the body origin, root axes
+    const Lane4 g = h + p * (0.5 * m);
+    const detail::Mat3Lanes U = load_mat3(body.U_lanes);
+    const Lane4 u0 = mul(R, U.c0), u1 = mul(R, U.c1), u2 = mul(R, U.c2);
+    const Lane4 l0 = u0 * body.lambda[0], l1 = u1 * body.lambda[1], l2 = u2 * body.lambda[2];
+    const double twice_pg = 2.0 * dot(p, g);
+    const Lane4 diag = {twice_pg, twice_pg, twice_pg, 0.0};
+    const Lane4 e0 = {1.0, 0.0, 0.0, 0.0}, e1 = {0.0, 1.0, 0.0, 0.0}, e2 = {0.0, 0.0, 1.0, 0.0};
+    store_mat3(c.Ic_rot.data(),
+               {l0 * u0[0] + l1 * u1[0] + l2 * u2[0] - p * g[0] - g * p[0] + diag * e0,
+                l0 * u0[1] + l1 * u1[1] + l2 * u2[1] - p * g[1] - g * p[1] + diag * e1,
+                l0 * u0[2] + l1 * u1[2] + l2 * u2[2] - p * g[2] - g * p[2] + diag * e2});
+    store4(c.Ic_h.data(), h + p * m);
     c.Ic_mass = m;
   }
   // Tip to root: composite inertias, all about the same point in the same axes.
@@ -257,28 +263,29 @@ template <Terms kTerms>
     if (parent < 0) continue;
     DynamicsData::CompositeState& cp = data.composites[static_cast<size_t>(parent)];
     const DynamicsData::CompositeState& c = data.composites[b];
-    cp.Ic_rot += c.Ic_rot;
-    cp.Ic_h += c.Ic_h;
+    const detail::Mat3Lanes I = load_mat3(c.Ic_rot.data()), Ip = load_mat3(cp.Ic_rot.data());
+    store_mat3(cp.Ic_rot.data(), {Ip.c0 + I.c0, Ip.c1 + I.c1, Ip.c2 + I.c2});
+    store4(cp.Ic_h.data(), load4(cp.Ic_h.data()) + load4(c.Ic_h.data()));
     cp.Ic_mass += c.Ic_mass;
   }
   data.M.setZero();
   for (size_t i = 0; i < n_bodies; ++i) {
     const DynamicsBody& body = plan.bodies[i];
     const DynamicsData::CompositeState& c = data.composites[i];
-    const Vector3d& sw = c.S_w_root;
-    const Vector3d& sv = c.S_v_root;
-    const Vector3d& h = c.Ic_h;
+    const Lane4 sw = load4(c.S_w_root.data()), sv = load4(c.S_v_root.data());
+    const Lane4 h = load4(c.Ic_h.data());
     // F = Ic S (n = I w + h x v, f = m v - h x w): the force that accelerates the composite body
     // by the joint's unit motion; its share along joint j's motion is S_j . F.
-    const Vector3d n = c.Ic_rot * sw + h.cross(sv);
-    const Vector3d f = c.Ic_mass * sv - h.cross(sw);
+    const Lane4 n = mul(load_mat3(c.Ic_rot.data()), sw) + cross(h, sv);
+    const Lane4 f = sv * c.Ic_mass - cross(h, sw);
     const int qi = body.q_index;
-    data.M(qi, qi) += body.gain * body.gain * (sw.dot(n) + sv.dot(f));
+    data.M(qi, qi) += body.gain * body.gain * dot(sw, n) + body.gain * body.gain * dot(sv, f);
     for (int j = body.parent; j >= 0; j = plan.bodies[static_cast<size_t>(j)].parent) {
       const auto jb = static_cast<size_t>(j);
       const DynamicsBody& other = plan.bodies[jb];
       const DynamicsData::CompositeState& cj = data.composites[jb];
-      const double value = body.gain * other.gain * (cj.S_w_root.dot(n) + cj.S_v_root.dot(f));
+      const Lane4 share = load4(cj.S_w_root.data()) * n + load4(cj.S_v_root.data()) * f;
+      const double value = body.gain * other.gain * (share[0] + share[1] + share[2]);
       data.M(qi, other.q_index) += value;
       data.M(other.q_index, qi) += value;
     }
@@ -405,13 +412,13 @@ double potential_energy(const Model& model, DynamicsData& data,
   check_vector(model, q, where, "q");
   const DynamicsPlan& plan = model.dynamics_plan();
   place_bodies(plan, data, q);
-  place_in_root(plan, data);
   double energy = 0.0;
   for (size_t b = 0; b < plan.bodies.size(); ++b) {
+    place_in_root(plan, data, b);
     // m g . c_root = g . (m p + R h)
     const DynamicsData::CompositeState& c = data.composites[b];
-    const Vector3d first_moment =
-        plan.bodies[b].mass * c.p_root_body + c.R_root_body * plan.bodies[b].h;
+    const Vector3d first_moment = plan.bodies[b].mass * c.p_root_body.head<3>() +
+                                  c.R_root_body.topRows<3>() * plan.bodies[b].h;
     energy -= data.gravity_root.dot(first_moment);
   }
   return energy;

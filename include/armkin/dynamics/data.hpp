@@ -39,10 +39,10 @@ struct DynamicsData {
   };
   /// One body in the mass matrix, in root axes about the root origin: its pose, the joint's unit
   /// motion (angular 1/s and linear m/s per unit rate) and its composite inertia (rotational
-  /// kg m^2, first moment kg m, mass kg).
+  /// kg m^2, first moment kg m, mass kg); padded like BodyState.
   struct CompositeState {
-    Eigen::Matrix3d R_root_body, Ic_rot;
-    Eigen::Vector3d p_root_body, S_w_root, S_v_root, Ic_h;
+    Eigen::Matrix<double, 4, 3> R_root_body, Ic_rot;
+    Eigen::Vector4d p_root_body, S_w_root, S_v_root, Ic_h;
     double Ic_mass = 0.0;
   };
   std::vector<BodyState> bodies;           ///< per body, in the plan's order
