@@ -6,8 +6,6 @@
 
 namespace armkin::detail {
 
-typedef long long Lane4Index __attribute__((vector_size(32)));
-
 /// A 3 x 3 matrix as its three columns.
 struct Mat3Lanes {
   Lane4 c0, c1, c2;
@@ -22,9 +20,10 @@ struct Mat3Lanes {
   store4(p + 8, m.c2);
 }
 
-/// (y, z, x, 0) of (x, y, z, 0).
+/// (y, z, x, 0) of (x, y, z, 0). Built from the lanes, not by __builtin_shuffle: the same
+/// permute in the AVX clone, and the baseline's SSE2 code goes through the stack far less.
 [[gnu::always_inline]] inline Lane4 yzx(Lane4 a) {
-  return __builtin_shuffle(a, Lane4Index{1, 2, 0, 3});
+  return Lane4{a[1], a[2], a[0], a[3]};
 }
 
 /// a x b.
@@ -34,7 +33,7 @@ struct Mat3Lanes {
 
 /// x x (0, 0, r) = (r y, -r x, 0).
 [[gnu::always_inline]] inline Lane4 cross_z(Lane4 x, double r) {
-  const Lane4 yx = __builtin_shuffle(x, Lane4Index{1, 0, 3, 3});
+  const Lane4 yx = {x[1], x[0], x[3], x[3]};
   return yx * (Lane4{1.0, -1.0, 1.0, 1.0} * r);
 }
 
