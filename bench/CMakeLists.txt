@@ -13,6 +13,45 @@ endforeach()
 # bench_rrp times each variant of the RRP batch kernels (src/ik/rrp_batch_kernels.hpp).
 target_include_directories(bench_rrp PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
+# armkin_pinocchio_peer: Pinocchio's headers (with the generated config, deprecated and warning
+# headers) and its URDF parser, for a source tree `dir` (a function: its variables stay here).
+function(armkin_pinocchio_peer dir)
+  foreach(name config deprecated warning)
+    if(NOT EXISTS ${dir}/cmake/${name}.hh.cmake)
+      message(FATAL_ERROR "ARMKIN_PINOCCHIO_DIR=${dir} has no cmake/${name}.hh.cmake: fetch it with "
+                          "its submodule (git clone --recursive)")
+    endif()
+  endforeach()
+  file(READ ${dir}/package.xml package)
+  string(REGEX MATCH "<version>([0-9]+)\\.([0-9]+)\\.([0-9]+)</version>" version "${package}")
+  set(PROJECT_VERSION ${CMAKE_MATCH_1}.${CMAKE_MATCH_2}.${CMAKE_MATCH_3})
+  set(PROJECT_VERSION_MAJOR_CONFIG ${CMAKE_MATCH_1})
+  set(PROJECT_VERSION_MINOR_CONFIG ${CMAKE_MATCH_2})
+  set(PROJECT_VERSION_PATCH_CONFIG ${CMAKE_MATCH_3})
+  set(PACKAGE_CPPNAME PINOCCHIO)
+  set(generated ${CMAKE_CURRENT_BINARY_DIR}/pinocchio_generated)
+  foreach(name deprecated warning)
+    configure_file(${dir}/cmake/${name}.hh.cmake ${generated}/pinocchio/${name}.hpp @ONLY)
+  endforeach()
+  # config.hpp of the core and of the parsers (Pinocchio's src/CMakeLists.txt, PINOCCHIO_CONFIG).
+  foreach(part "" parsers)
+    string(TOUPPER "PINOCCHIO_${part}" LIBRARY_NAME)
+    string(REGEX REPLACE "_$" "" LIBRARY_NAME ${LIBRARY_NAME})
+    string(REGEX REPLACE "_$" "" EXPORT_SYMBOL "pinocchio_${part}")
+    set(EXPORT_SYMBOL ${EXPORT_SYMBOL}_EXPORTS)
+    configure_file(${dir}/cmake/config.hh.cmake ${generated}/pinocchio/${part}/config.hpp @ONLY)
+  endforeach()
+  find_package(Boost REQUIRED)
+  add_library(armkin_pinocchio_peer STATIC ${dir}/src/parsers/urdf/model.cpp
+                                           ${dir}/src/parsers/urdf/utils.cpp)
+  target_include_directories(armkin_pinocchio_peer SYSTEM PUBLIC ${generated} ${dir}/include)
+  # urdfdom 3: std::shared_ptr and its own pointer typedefs (as Pinocchio's CMake sets for > 0.4.2).
+  target_compile_definitions(armkin_pinocchio_peer PUBLIC PINOCCHIO_WITH_URDFDOM
+                             PINOCCHIO_URDFDOM_TYPEDEF_SHARED_PTR PINOCCHIO_URDFDOM_USE_STD_SHARED_PTR)
+  target_link_libraries(armkin_pinocchio_peer PUBLIC Eigen3::Eigen Boost::boost urdfdom::urdfdom_model)
+  target_compile_options(armkin_pinocchio_peer PRIVATE -w)
+endfunction()
+
 # ik_eval: NumericIk against KDL's NR_JL and LMA on the same targets (needs the KDL oracle).
 if(TARGET armkin_kdl_oracle)
   add_executable(ik_eval ik_eval.cpp)
@@ -34,6 +73,16 @@ if(TARGET armkin_kdl_oracle)
   target_link_libraries(dynamics_kdl PRIVATE armkin::armkin armkin_kdl_oracle benchmark::benchmark
                                              benchmark::benchmark_main)
   target_compile_options(dynamics_kdl PRIVATE ${ARMKIN_WARNINGS})
+  # Pinocchio's RNEA, CRBA and ABA in the same run: an optional peer, header-only but for its URDF
+  # parser, from a source tree the user fetched with its cmake submodule (git clone --recursive
+  # of stack-of-tasks/pinocchio; -DARMKIN_PINOCCHIO_DIR=<checkout>), never vendored. Its three
+  # generated headers come from that submodule's templates, as Pinocchio's own CMake makes them.
+  set(ARMKIN_PINOCCHIO_DIR "" CACHE PATH "Pinocchio source tree for bench/dynamics_kdl (optional)")
+  if(ARMKIN_PINOCCHIO_DIR)
+    armkin_pinocchio_peer(${ARMKIN_PINOCCHIO_DIR})
+    target_link_libraries(dynamics_kdl PRIVATE armkin_pinocchio_peer)
+    target_compile_definitions(dynamics_kdl PRIVATE ARMKIN_HAVE_PINOCCHIO=1)
+  endif()
 endif()
 
 # compare_analytic: the 6R closed forms against the numerical solver and KDL LMA, one run.

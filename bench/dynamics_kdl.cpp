@@ -1,7 +1,9 @@
 // Dynamics speed, armkin and KDL in one run on the same chains and states: inverse dynamics
 // (armkin RNEA vs ChainIdSolver_RNE), the mass matrix (CRBA vs ChainDynParam::JntToMass) and
 // forward dynamics (RNEA bias + CRBA + Cholesky vs ChainFdSolver_RNE), for the Panda and the
-// iiwa14, one thread. Each iteration cycles through 64 random in-limit states.
+// iiwa14, one thread. Each iteration cycles through 64 random in-limit states. With
+// -DARMKIN_PINOCCHIO_DIR=<Pinocchio checkout> (bench/CMakeLists.txt), Pinocchio's RNEA, CRBA and
+// ABA join the run, on its own URDF model of the same chains (checked against armkin's torques).
 //   build/bench/dynamics_kdl --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -20,17 +22,28 @@
 #include "armkin/dynamics/algorithms.hpp"
 #include "armkin/io/urdf.hpp"
 
+#if ARMKIN_HAVE_PINOCCHIO
+#include <algorithm>
+#include <pinocchio/algorithm/aba.hpp>
+#include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/joint-configuration.hpp>
+#include <pinocchio/algorithm/model.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
+#include <pinocchio/parsers/urdf.hpp>
+#endif
+
 namespace {
 
 struct Arm {
   armkin::Model model;
   KDL::Chain chain;
   std::vector<Eigen::VectorXd> q, qd, qdd;
+  std::string path;  // the URDF file
 };
 
 Arm make_arm(const std::string& file, const std::string& base, const std::string& tip) {
   const std::string path = std::string(ARMKIN_DATA_DIR) + "/robots/" + file;
-  Arm arm{armkin::load_urdf_file(path, {base, tip}), {}, {}, {}, {}};
+  Arm arm{armkin::load_urdf_file(path, {base, tip}), {}, {}, {}, {}, path};
   std::ifstream in(path);
   std::ostringstream text;
   text << in.rdbuf();
@@ -163,6 +176,86 @@ void BM_KdlForwardDynamics(benchmark::State& state) {
   name_arm(state);
 }
 
+#if ARMKIN_HAVE_PINOCCHIO
+// Pinocchio's model of the same chain: its URDF model with every joint off armkin's chain locked
+// (buildReducedModel) and the links behind them massless first, as armkin leaves them out. Its
+// torques must match armkin's (else the benchmark stops).
+struct PinocchioArm {
+  pinocchio::Model model;
+};
+
+PinocchioArm make_pinocchio_arm(const Arm& arm) {
+  pinocchio::Model full;
+  pinocchio::urdf::buildModel(arm.path, full);
+  const std::vector<std::string>& chain = arm.model.dof_names();
+  std::vector<pinocchio::JointIndex> locked;
+  for (pinocchio::JointIndex j = 1; j < full.joints.size(); ++j) {
+    if (std::find(chain.begin(), chain.end(), full.names[j]) == chain.end()) locked.push_back(j);
+  }
+  for (const pinocchio::JointIndex j : locked) {  // the subtree behind a locked joint: no mass
+    for (const pinocchio::JointIndex k : full.subtrees[j]) full.inertias[k].setZero();
+  }
+  PinocchioArm out{pinocchio::buildReducedModel(full, locked, pinocchio::neutral(full))};
+  if (out.model.nv != arm.model.dof()) throw std::runtime_error("Pinocchio: wrong dof");
+  pinocchio::Data data(out.model);
+  armkin::DynamicsData ours(arm.model);
+  const Eigen::VectorXd& tau = pinocchio::rnea(out.model, data, arm.q[0], arm.qd[0], arm.qdd[0]);
+  const Eigen::VectorXd& expected =
+      armkin::inverse_dynamics(arm.model, ours, arm.q[0], arm.qd[0], arm.qdd[0]);
+  if (!((tau - expected).cwiseAbs().maxCoeff() <= 1e-9 * std::max(1.0, expected.norm()))) {
+    throw std::runtime_error("Pinocchio's torques differ from armkin's on " + arm.path);
+  }
+  return out;
+}
+
+const PinocchioArm& pinocchio_arm_of(const benchmark::State& state) {
+  static const PinocchioArm panda_arm = make_pinocchio_arm(panda());
+  static const PinocchioArm iiwa_arm = make_pinocchio_arm(iiwa());
+  return state.range(0) == 0 ? panda_arm : iiwa_arm;
+}
+
+void BM_PinocchioRnea(benchmark::State& state) {
+  const Arm& arm = arm_of(state);
+  const pinocchio::Model& model = pinocchio_arm_of(state).model;
+  pinocchio::Data data(model);
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(pinocchio::rnea(model, data, arm.q[k], arm.qd[k], arm.qdd[k]).data());
+    k = (k + 1) & 63;
+  }
+  name_arm(state);
+}
+
+// CRBA and ABA in Pinocchio's faster WORLD convention (its benchmark/timings.cpp times both);
+// its CRBA fills the upper triangle of M only.
+void BM_PinocchioMassMatrix(benchmark::State& state) {
+  const Arm& arm = arm_of(state);
+  const pinocchio::Model& model = pinocchio_arm_of(state).model;
+  pinocchio::Data data(model);
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        pinocchio::crba(model, data, arm.q[k], pinocchio::Convention::WORLD).data());
+    k = (k + 1) & 63;
+  }
+  name_arm(state);
+}
+
+void BM_PinocchioAba(benchmark::State& state) {
+  const Arm& arm = arm_of(state);
+  const pinocchio::Model& model = pinocchio_arm_of(state).model;
+  pinocchio::Data data(model);
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        pinocchio::aba(model, data, arm.q[k], arm.qd[k], arm.qdd[k], pinocchio::Convention::WORLD)
+            .data());
+    k = (k + 1) & 63;
+  }
+  name_arm(state);
+}
+#endif
+
 }  // namespace
 
 BENCHMARK(BM_ArmkinRnea)->Arg(0)->Arg(1);
@@ -171,3 +264,8 @@ BENCHMARK(BM_ArmkinMassMatrix)->Arg(0)->Arg(1);
 BENCHMARK(BM_KdlMassMatrix)->Arg(0)->Arg(1);
 BENCHMARK(BM_ArmkinForwardDynamics)->Arg(0)->Arg(1);
 BENCHMARK(BM_KdlForwardDynamics)->Arg(0)->Arg(1);
+#if ARMKIN_HAVE_PINOCCHIO
+BENCHMARK(BM_PinocchioRnea)->Arg(0)->Arg(1);
+BENCHMARK(BM_PinocchioMassMatrix)->Arg(0)->Arg(1);
+BENCHMARK(BM_PinocchioAba)->Arg(0)->Arg(1);
+#endif
