@@ -6,7 +6,8 @@
 #
 # Optional peers, built from source trees you fetched (never vendored): ARMKIN_RUCKIG_DIR=<ruckig
 # checkout> adds compare_ruckig to `motion`; ARMKIN_EAIK_DIR=<EAIK checkout with its ik-geo
-# submodule, git clone --recursive> adds EAIK's solver to `analytic`.
+# submodule, git clone --recursive> adds EAIK's solver to `analytic`; ARMKIN_PINOCCHIO_DIR=<Pinocchio
+# checkout with its cmake submodule, git clone --recursive> adds its RNEA, CRBA and ABA to `dynamics`.
 #
 # Builds in build-bench/ (or $ARMKIN_BENCH_BUILD_DIR) with -DARMKIN_BUILD_BENCH=ON. Timings are
 # medians of 5 repetitions of CPU time; run it on an otherwise idle machine, and name the CPU
@@ -22,7 +23,7 @@ scripts/setup.sh
 build=${ARMKIN_BENCH_BUILD_DIR:-build-bench}
 ARMKIN_BUILD_DIR=$build scripts/build.sh -DARMKIN_BUILD_BENCH=ON -DARMKIN_BUILD_TESTS=OFF \
   -DARMKIN_BUILD_PYTHON=OFF "-DARMKIN_RUCKIG_DIR=${ARMKIN_RUCKIG_DIR:-}" \
-  "-DARMKIN_EAIK_DIR=${ARMKIN_EAIK_DIR:-}"
+  "-DARMKIN_EAIK_DIR=${ARMKIN_EAIK_DIR:-}" "-DARMKIN_PINOCCHIO_DIR=${ARMKIN_PINOCCHIO_DIR:-}"
 echo "CPU: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//'), $(nproc) cores;" \
   "compiler: $(${CXX:-c++} --version | head -1)"
 repeat=(--benchmark_repetitions=5 --benchmark_report_aggregates_only=true)
