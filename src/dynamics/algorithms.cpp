@@ -1,4 +1,4 @@
-// Recursive Newton-Euler (inverse dynamics), composite rigid body (mass matrix) and Cholesky
+// Recursive Newton-Euler (inverse dynamics), composite rigid body (mass matrix) and L D L^T
 // forward dynamics, in body coordinates (Featherstone, "Rigid Body Dynamics Algorithms", 2008,
 // ch. 5-6), with spatial vectors kept as angular and linear 3-vectors.
 #include "armkin/dynamics/algorithms.hpp"
@@ -292,41 +292,46 @@ template <Terms kTerms>
   }
 }
 
-/// Solves M qdd = tau - data.tau (the bias) into data.qdd by the Cholesky factor L of data.M.
-[[gnu::always_inline]] inline void solve_cholesky(const Model& model, DynamicsData& data,
-                                                  const Eigen::Ref<const Eigen::VectorXd>& tau) {
-  const Eigen::Index dof = model.dof();
-  auto& L = data.L;
-  auto& x = data.qdd;
-  x = tau - data.tau;
-  // Cholesky M = L L^T, column by column (lower triangle only).
+/// Solves M qdd = tau - data.tau (the bias) into data.qdd by the factors M = L D L^T of data.M
+/// (L unit lower triangular, D on its diagonal, in data.L; its strict upper triangle scratch):
+/// no square roots on the chain of dependent steps, as a Cholesky factor L L^T would put there.
+[[gnu::always_inline]] inline void solve_ldlt(const Model& model, DynamicsData& data,
+                                              const Eigen::Ref<const Eigen::VectorXd>& tau) {
+  const Eigen::Index n = model.dof();
+  const double* M = data.M.data();
+  double* L = data.L.data();  // column-major, n x n: L[i + n k] = L(i, k)
+  double* x = data.qdd.data();
   const double scale = data.M.diagonal().cwiseAbs().maxCoeff();
-  for (Eigen::Index j = 0; j < dof; ++j) {
-    double d = data.M(j, j);
-    for (Eigen::Index k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    // a_k = L(j, k) D_k for k < j, kept in column j above the diagonal.
+    for (Eigen::Index k = 0; k < j; ++k) L[k + n * j] = L[j + n * k] * L[k + n * k];
+    double d = M[j + n * j];
+    for (Eigen::Index k = 0; k < j; ++k) d -= L[j + n * k] * L[k + n * j];
     if (!(d > 1e-14 * scale)) {
       throw Error(fmt::format(
           "forward dynamics of model '{}': the mass matrix is not positive definite at joint "
           "'{}' (does it move no mass? give its links <inertial>)",
           model.name(), model.dof_names()[static_cast<size_t>(j)]));
     }
-    L(j, j) = std::sqrt(d);
-    const double inv = 1.0 / L(j, j);
-    for (Eigen::Index i = j + 1; i < dof; ++i) {
-      double e = data.M(i, j);
-      for (Eigen::Index k = 0; k < j; ++k) e -= L(i, k) * L(j, k);
-      L(i, j) = e * inv;
+    L[j + n * j] = d;
+    const double inv = 1.0 / d;
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      double e = M[i + n * j];
+      for (Eigen::Index k = 0; k < j; ++k) e -= L[i + n * k] * L[k + n * j];
+      L[i + n * j] = e * inv;
     }
   }
-  for (Eigen::Index i = 0; i < dof; ++i) {  // L y = x
-    double e = x[i];
-    for (Eigen::Index k = 0; k < i; ++k) e -= L(i, k) * x[k];
-    x[i] = e / L(i, i);
+  const double* bias = data.tau.data();
+  for (Eigen::Index i = 0; i < n; ++i) {  // L y = tau - bias
+    double e = tau[i] - bias[i];
+    for (Eigen::Index k = 0; k < i; ++k) e -= L[i + n * k] * x[k];
+    x[i] = e;
   }
-  for (Eigen::Index i = dof; i-- > 0;) {  // L^T qdd = y
+  for (Eigen::Index i = 0; i < n; ++i) x[i] /= L[i + n * i];  // D z = y
+  for (Eigen::Index i = n; i-- > 0;) {                        // L^T qdd = z
     double e = x[i];
-    for (Eigen::Index k = i + 1; k < dof; ++k) e -= L(k, i) * x[k];
-    x[i] = e / L(i, i);
+    for (Eigen::Index k = i + 1; k < n; ++k) e -= L[k + n * i] * x[k];
+    x[i] = e;
   }
 }
 
@@ -387,11 +392,11 @@ ARMKIN_CLONES const Eigen::VectorXd& forward_dynamics(
   check_vector(model, q, where, "q");
   check_vector(model, qd, where, "qd");
   check_vector(model, tau, where, "tau");
-  // Placements once, the bias C qd + g (and the tool wrench), the mass matrix, then Cholesky.
+  // Placements once, the bias C qd + g (and the tool wrench), the mass matrix, then L D L^T.
   place_bodies(model.dynamics_plan(), data, q);
   rnea<Terms::bias>(model, data, qd, data.zeros, -data.gravity_root, true);
   crba(model.dynamics_plan(), data);
-  solve_cholesky(model, data, tau);
+  solve_ldlt(model, data, tau);
   return data.qdd;
 }
 

@@ -39,7 +39,7 @@ const Eigen::MatrixXd& mass_matrix(const Model& model, DynamicsData& data,
                                    const Eigen::Ref<const Eigen::VectorXd>& q);
 
 /// Accelerations qdd = M^-1 (tau - C qd - g) under torques tau at (q, qd), with gravity and the
-/// tool wrench: Cholesky of the mass matrix. Fills and returns data.qdd (data.M, data.L too).
+/// tool wrench: L D L^T of the mass matrix. Fills and returns data.qdd (data.M, data.L too).
 /// Throws Error when M is not positive definite (a joint that moves no mass).
 const Eigen::VectorXd& forward_dynamics(const Model& model, DynamicsData& data,
                                         const Eigen::Ref<const Eigen::VectorXd>& q,

@@ -22,7 +22,7 @@ struct DynamicsData {
   Eigen::VectorXd tau;    ///< joint torques (N m) and forces (N), one per degree of freedom
   Eigen::MatrixXd M;      ///< joint-space mass matrix, dof x dof (kg m^2, kg m, kg)
   Eigen::VectorXd qdd;    ///< forward dynamics' joint accelerations (rad/s^2, m/s^2)
-  Eigen::MatrixXd L;      ///< forward dynamics: the Cholesky factor of M (lower)
+  Eigen::MatrixXd L;      ///< forward dynamics: M = L D L^T, L unit lower, D on the diagonal
   Eigen::VectorXd zeros;  ///< dof zeros, for the terms that leave qd or qdd out
 
   /// One body (moving joint) in recursive Newton-Euler, in body axes (the joint's child link
