@@ -87,14 +87,21 @@ TEST(Dynamics, MassMatrixSymmetricPositiveDefiniteAndConsistentWithRnea) {
   }
 }
 
+// Every other state under an oblique gravity (data.gravity_root is settable); the gravity-only
+// path agrees with full inverse dynamics at rest.
 TEST(Dynamics, GravityTorquesAreTheGradientOfPotentialEnergy) {
   const int count = testing::test_count(20);
   for (const Model& model : dynamics_models()) {
     DynamicsData data(model);
     std::mt19937_64 rng(testing::test_seed() + 1);
     for (int k = 0; k < count; ++k) {
+      data.gravity_root = k % 2 ? Eigen::Vector3d(2.0, -3.0, -8.5) : Eigen::Vector3d(0, 0, -9.81);
       const Eigen::VectorXd q = testing::random_configuration(model, rng);
       const Eigen::VectorXd g = gravity_torques(model, data, q);
+      const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.dof());
+      EXPECT_LT((inverse_dynamics(model, data, q, zero, zero) - g).cwiseAbs().maxCoeff(),
+                1e-12 * std::max(1.0, g.cwiseAbs().maxCoeff()))
+          << model.name();
       for (int i = 0; i < model.dof(); ++i) {
         constexpr double h = 1e-6;
         Eigen::VectorXd qp = q, qm = q;
