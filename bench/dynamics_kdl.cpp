@@ -1,6 +1,6 @@
 // Dynamics speed, armkin and KDL in one run on the same chains and states: inverse dynamics
 // (armkin RNEA vs ChainIdSolver_RNE), the mass matrix (CRBA vs ChainDynParam::JntToMass) and
-// forward dynamics (RNEA bias + CRBA + Cholesky vs ChainFdSolver_RNE), for the Panda and the
+// forward dynamics (RNEA bias + CRBA + L D L^T vs ChainFdSolver_RNE), for the Panda and the
 // iiwa14, one thread. Each iteration cycles through 64 random in-limit states. With
 // -DARMKIN_PINOCCHIO_DIR=<Pinocchio checkout> (bench/CMakeLists.txt), Pinocchio's RNEA, CRBA and
 // ABA join the run, on its own URDF model of the same chains (checked against armkin's torques).
