@@ -1,27 +1,104 @@
 #pragma once
-// 3-vectors and 3 x 3 matrices in Lane4 registers (x, y, z and a zero), for the dynamics
-// algorithms: one AVX register per vector in an x86-64-v3 clone, two SSE2 registers otherwise.
-// Storage is 4 doubles per vector (the 4th zero), 12 per matrix (its columns). Internal to armkin.
+// 3-vectors and 3 x 3 matrices in vector registers (x, y, z and a zero), for the dynamics
+// algorithms, of two types with the same operations: Lane4, one AVX register (for x86-64-v3
+// code), and Pair, two 2-lane registers (SSE2, NEON; a Lane4 there lives on the stack). The
+// algorithms are templates on the type. Storage is 4 doubles per vector (the 4th zero), 12 per
+// matrix (its columns). Internal to armkin.
 #include "lanes.hpp"
 
 namespace armkin::detail {
 
+typedef double Lane2 __attribute__((vector_size(16), aligned(8), may_alias));
+typedef long long Lane2Index __attribute__((vector_size(16)));
+
+/// (x, y, z, 0) as two 2-lane halves, for targets whose vectors hold 2 doubles (SSE2, NEON):
+/// the 4-lane type there lives on the stack.
+struct Pair {
+  Lane2 lo, hi;
+  Pair() = default;
+  Pair(Lane2 l, Lane2 h) : lo(l), hi(h) {}
+  Pair(double x, double y, double z, double w) : lo(Lane2{x, y}), hi(Lane2{z, w}) {}
+  double operator[](int i) const { return i < 2 ? lo[i] : hi[i - 2]; }
+};
+/// Lane-wise arithmetic, as Lane4 has it built in.
+[[gnu::always_inline]] inline Pair operator+(Pair a, Pair b) {
+  return {a.lo + b.lo, a.hi + b.hi};
+}
+[[gnu::always_inline]] inline Pair operator-(Pair a, Pair b) {
+  return {a.lo - b.lo, a.hi - b.hi};
+}
+[[gnu::always_inline]] inline Pair operator*(Pair a, Pair b) {
+  return {a.lo * b.lo, a.hi * b.hi};
+}
+[[gnu::always_inline]] inline Pair operator*(Pair a, double s) {
+  return {a.lo * s, a.hi * s};
+}
+[[gnu::always_inline]] inline Pair& operator+=(Pair& a, Pair b) {
+  return a = a + b;
+}
+[[gnu::always_inline]] inline Pair& operator-=(Pair& a, Pair b) {
+  return a = a - b;
+}
+
 /// A 3 x 3 matrix as its three columns.
-struct Mat3Lanes {
-  Lane4 c0, c1, c2;
+template <class V>
+struct Mat3 {
+  V c0, c1, c2;
 };
 
-[[gnu::always_inline]] inline Mat3Lanes load_mat3(const double* p) {
-  return {load4(p), load4(p + 4), load4(p + 8)};
+/// The 4 doubles at p as a V (load_v), a V stored there (store_v).
+template <class V>
+[[gnu::always_inline]] inline V load_v(const double* p);
+template <>
+[[gnu::always_inline]] inline Lane4 load_v<Lane4>(const double* p) {
+  return load4(p);
 }
-[[gnu::always_inline]] inline void store_mat3(double* p, const Mat3Lanes& m) {
-  store4(p, m.c0);
-  store4(p + 4, m.c1);
-  store4(p + 8, m.c2);
+[[gnu::always_inline]] inline void store_v(double* p, Lane4 v) {
+  store4(p, v);
+}
+template <>
+[[gnu::always_inline]] inline Pair load_v<Pair>(const double* p) {
+  return {*reinterpret_cast<const Lane2*>(p), *reinterpret_cast<const Lane2*>(p + 2)};
+}
+[[gnu::always_inline]] inline void store_v(double* p, Pair v) {
+  *reinterpret_cast<Lane2*>(p) = v.lo;
+  *reinterpret_cast<Lane2*>(p + 2) = v.hi;
+}
+/// yzx, cross, cross_z, mul and dot of a Pair: as those of a Lane4 below.
+[[gnu::always_inline]] inline Pair yzx(Pair a) {
+  return {__builtin_shuffle(a.lo, a.hi, Lane2Index{1, 2}),
+          __builtin_shuffle(a.lo, a.hi, Lane2Index{0, 3})};
+}
+[[gnu::always_inline]] inline Pair cross(Pair a, Pair b) {
+  return yzx(a * yzx(b) - yzx(a) * b);
+}
+[[gnu::always_inline]] inline Pair cross_z(Pair x, double r) {
+  return {__builtin_shuffle(x.lo, Lane2Index{1, 0}) * Lane2{r, -r}, Lane2{0.0, 0.0}};
+}
+[[gnu::always_inline]] inline Pair mul(const Mat3<Pair>& m, Pair x) {
+  const Lane2 x0 = __builtin_shuffle(x.lo, Lane2Index{0, 0});
+  const Lane2 x1 = __builtin_shuffle(x.lo, Lane2Index{1, 1});
+  const Lane2 x2 = __builtin_shuffle(x.hi, Lane2Index{0, 0});
+  return {m.c0.lo * x0 + m.c1.lo * x1 + m.c2.lo * x2, m.c0.hi * x0 + m.c1.hi * x1 + m.c2.hi * x2};
+}
+[[gnu::always_inline]] inline double dot(Pair a, Pair b) {
+  const Pair p = a * b;
+  return p.lo[0] + p.lo[1] + p.hi[0];
 }
 
-/// (y, z, x, 0) of (x, y, z, 0). Built from the lanes, not by __builtin_shuffle: the same
-/// permute in the AVX clone, and the baseline's SSE2 code goes through the stack far less.
+/// The 12 doubles at p as a matrix (load_mat3), a matrix stored there (store_mat3).
+template <class V>
+[[gnu::always_inline]] inline Mat3<V> load_mat3(const double* p) {
+  return {load_v<V>(p), load_v<V>(p + 4), load_v<V>(p + 8)};
+}
+template <class V>
+[[gnu::always_inline]] inline void store_mat3(double* p, const Mat3<V>& m) {
+  store_v(p, m.c0);
+  store_v(p + 4, m.c1);
+  store_v(p + 8, m.c2);
+}
+
+/// (y, z, x, 0) of (x, y, z, 0) (one permute).
 [[gnu::always_inline]] inline Lane4 yzx(Lane4 a) {
   return Lane4{a[1], a[2], a[0], a[3]};
 }
@@ -37,8 +114,9 @@ struct Mat3Lanes {
   return yx * (Lane4{1.0, -1.0, 1.0, 1.0} * r);
 }
 
-/// m x.
-[[gnu::always_inline]] inline Lane4 mul(const Mat3Lanes& m, Lane4 x) {
+/// m x (for Lane4: the Pair overload above is the better match for a Pair).
+template <class V>
+[[gnu::always_inline]] inline V mul(const Mat3<V>& m, V x) {
   return m.c0 * x[0] + m.c1 * x[1] + m.c2 * x[2];
 }
 

@@ -9,7 +9,6 @@
 #include <cmath>
 
 #include "../detail/dynamics_plan.hpp"
-#include "../detail/lanes.hpp"
 #include "../detail/sincos.hpp"
 #include "../detail/vec3_lanes.hpp"
 #include "armkin/error.hpp"
@@ -19,8 +18,17 @@ namespace armkin {
 
 namespace {
 
+using detail::cross;
+using detail::cross_z;
+using detail::dot;
 using detail::DynamicsBody;
 using detail::DynamicsPlan;
+using detail::load_mat3;
+using detail::load_v;
+using detail::mul;
+using detail::store_mat3;
+using detail::store_v;
+
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
@@ -43,10 +51,9 @@ void check_vector(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& x
 /// for a prismatic one. The sines and cosines come 8 at a time from the kinematics' branch-free
 /// sincos_batch (a block on the stack, zero-padded, filled in one loop: a separate padding loop
 /// stalls its vector loads), not from libm's sin and cos.
+template <class V3>
 [[gnu::always_inline]] inline void place_bodies(const DynamicsPlan& plan, DynamicsData& data,
                                                 const Eigen::Ref<const Eigen::VectorXd>& q) {
-  using detail::Lane4;
-  using detail::load4;
   constexpr size_t kBlock = 8;
   alignas(64) double values[kBlock], sin[kBlock], cos[kBlock];
   const size_t n_bodies = plan.bodies.size();
@@ -63,16 +70,16 @@ void check_vector(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& x
       // A prismatic joint turns by nothing (c = 1, s = 0) and shifts by its value along z.
       const double c = body.prismatic ? 1.0 : cos[i], s = body.prismatic ? 0.0 : sin[i];
       const double shift = body.prismatic ? values[i] : 0.0;
-      const detail::Mat3Lanes R0 = detail::load_mat3(body.R0_lanes);
-      const detail::Mat3Lanes P = detail::load_mat3(body.rows_cos);
-      const detail::Mat3Lanes Q = detail::load_mat3(body.rows_sin);
-      const detail::Mat3Lanes Z = detail::load_mat3(body.rows_fixed);
-      detail::store_mat3(st.R_parent_body.data(),
-                         {R0.c0 * c + R0.c1 * s, R0.c1 * c - R0.c0 * s, R0.c2});
-      detail::store_mat3(
+      const detail::Mat3<V3> R0 = detail::load_mat3<V3>(body.R0_lanes);
+      const detail::Mat3<V3> P = detail::load_mat3<V3>(body.rows_cos);
+      const detail::Mat3<V3> Q = detail::load_mat3<V3>(body.rows_sin);
+      const detail::Mat3<V3> Z = detail::load_mat3<V3>(body.rows_fixed);
+      store_mat3<V3>(st.R_parent_body.data(),
+                     {R0.c0 * c + R0.c1 * s, R0.c1 * c - R0.c0 * s, R0.c2});
+      store_mat3<V3>(
           st.Rt_parent_body.data(),
           {P.c0 * c + Q.c0 * s + Z.c0, P.c1 * c + Q.c1 * s + Z.c1, P.c2 * c + Q.c2 * s + Z.c2});
-      detail::store4(st.p_parent_body.data(), load4(body.p0_lanes) + R0.c2 * shift);
+      store_v(st.p_parent_body.data(), load_v<V3>(body.p0_lanes) + R0.c2 * shift);
     }
   }
 }
@@ -84,46 +91,39 @@ enum class Terms { all, bias, gravity };
 /// Recursive Newton-Euler into data.tau (placements already in data); `qd` is unused for
 /// Terms::gravity, `qdd` unless Terms::all. The root moves with acceleration a_root (minus
 /// gravity, or zero). Body axes have z along the joint, so the joint's motion is a component.
-template <Terms kTerms>
+template <class V3, Terms kTerms>
 [[gnu::always_inline]] inline void rnea(const Model& model, DynamicsData& data,
                                         const Eigen::Ref<const Eigen::VectorXd>& qd,
                                         const Eigen::Ref<const Eigen::VectorXd>& qdd,
                                         const Vector3d& a_root, bool wrench) {
-  using detail::cross;
-  using detail::cross_z;
-  using detail::Lane4;
-  using detail::load4;
-  using detail::load_mat3;
-  using detail::mul;
-  using detail::store4;
   constexpr bool kVelocity = kTerms != Terms::gravity;
   const DynamicsPlan& plan = model.dynamics_plan();
   const size_t n_bodies = plan.bodies.size();
   DynamicsData::BodyState* states = data.bodies.data();
-  const Lane4 zero = {0.0, 0.0, 0.0, 0.0};
-  const Lane4 dv_root = {a_root.x(), a_root.y(), a_root.z(), 0.0};
-  const Lane4 e_z = {0.0, 0.0, 1.0, 0.0};
+  const V3 zero = {0.0, 0.0, 0.0, 0.0};
+  const V3 dv_root = {a_root.x(), a_root.y(), a_root.z(), 0.0};
+  const V3 e_z = {0.0, 0.0, 1.0, 0.0};
   // Forward: velocities, accelerations and the force each body needs (Newton-Euler).
   for (size_t b = 0; b < n_bodies; ++b) {
     const DynamicsBody& body = plan.bodies[b];
     DynamicsData::BodyState& st = states[b];
     const double rate = kVelocity ? body.gain * qd[body.q_index] : 0.0;
     const double accel = kTerms == Terms::all ? body.gain * qdd[body.q_index] : 0.0;
-    const detail::Mat3Lanes Rt = load_mat3(st.Rt_parent_body.data());
-    Lane4 w = zero, v = zero, dw = zero, dv;
+    const detail::Mat3<V3> Rt = load_mat3<V3>(st.Rt_parent_body.data());
+    V3 w = zero, v = zero, dw = zero, dv;
     if (body.parent < 0) {  // the root: still, accelerating by a_root
       dv = mul(Rt, dv_root);
     } else {
       const DynamicsData::BodyState& parent = states[body.parent];
-      const Lane4 p = load4(st.p_parent_body.data());
-      const Lane4 dwp = load4(parent.dw.data());
+      const V3 p = load_v<V3>(st.p_parent_body.data());
+      const V3 dwp = load_v<V3>(parent.dw.data());
       if constexpr (kVelocity) {
-        const Lane4 wp = load4(parent.w.data());
+        const V3 wp = load_v<V3>(parent.w.data());
         w = mul(Rt, wp);
-        v = mul(Rt, load4(parent.v.data()) + cross(wp, p));
+        v = mul(Rt, load_v<V3>(parent.v.data()) + cross(wp, p));
       }
       dw = mul(Rt, dwp);
-      dv = mul(Rt, load4(parent.dv.data()) + cross(dwp, p));
+      dv = mul(Rt, load_v<V3>(parent.dv.data()) + cross(dwp, p));
     }
     if (body.prismatic) {
       if constexpr (kVelocity) {
@@ -140,22 +140,22 @@ template <Terms kTerms>
       dw += e_z * accel;
     }
     // The force I a + v x* (I v), with the momentum I v = (I w + h x v, m v - h x w).
-    const detail::Mat3Lanes I = load_mat3(body.I_lanes);
-    const Lane4 h = load4(body.h_lanes);
+    const detail::Mat3<V3> I = load_mat3<V3>(body.I_lanes);
+    const V3 h = load_v<V3>(body.h_lanes);
     const double m = body.mass;
     if constexpr (kVelocity) {
-      const Lane4 hv = mul(I, w) + cross(h, v);
-      const Lane4 lv = v * m - cross(h, w);
-      store4(st.n.data(), mul(I, dw) + cross(h, dv) + cross(w, hv) + cross(v, lv));
-      store4(st.f.data(), dv * m - cross(h, dw) + cross(w, lv));
-      store4(st.w.data(), w);
-      store4(st.v.data(), v);
+      const V3 hv = mul(I, w) + cross(h, v);
+      const V3 lv = v * m - cross(h, w);
+      store_v(st.n.data(), mul(I, dw) + cross(h, dv) + cross(w, hv) + cross(v, lv));
+      store_v(st.f.data(), dv * m - cross(h, dw) + cross(w, lv));
+      store_v(st.w.data(), w);
+      store_v(st.v.data(), v);
     } else {
-      store4(st.n.data(), mul(I, dw) + cross(h, dv));
-      store4(st.f.data(), dv * m - cross(h, dw));
+      store_v(st.n.data(), mul(I, dw) + cross(h, dv));
+      store_v(st.f.data(), dv * m - cross(h, dw));
     }
-    store4(st.dw.data(), dw);
-    store4(st.dv.data(), dv);
+    store_v(st.dw.data(), dw);
+    store_v(st.dv.data(), dv);
   }
   const int tool_body = plan.frame_body[static_cast<size_t>(model.tool_frame())];
   if (wrench && tool_body >= 0 && !data.wrench_tool_root.isZero(0.0)) {
@@ -177,24 +177,22 @@ template <Terms kTerms>
   for (size_t b = n_bodies; b-- > 0;) {
     const DynamicsBody& body = plan.bodies[b];
     const DynamicsData::BodyState& st = states[b];
-    const Lane4 f = load4(st.f.data()), n = load4(st.n.data());
+    const V3 f = load_v<V3>(st.f.data()), n = load_v<V3>(st.n.data());
     tau[body.q_index] += body.gain * (body.prismatic ? f[2] : n[2]);
     if (body.parent < 0) continue;
     DynamicsData::BodyState& parent = states[body.parent];
-    const detail::Mat3Lanes R = load_mat3(st.R_parent_body.data());
-    const Lane4 Rf = mul(R, f);
-    store4(parent.f.data(), load4(parent.f.data()) + Rf);
-    store4(parent.n.data(),
-           load4(parent.n.data()) + mul(R, n) + cross(load4(st.p_parent_body.data()), Rf));
+    const detail::Mat3<V3> R = load_mat3<V3>(st.R_parent_body.data());
+    const V3 Rf = mul(R, f);
+    store_v(parent.f.data(), load_v<V3>(parent.f.data()) + Rf);
+    store_v(parent.n.data(), load_v<V3>(parent.n.data()) + mul(R, n) +
+                                 cross(load_v<V3>(st.p_parent_body.data()), Rf));
   }
 }
 
 /// Body b's pose in the root frame into data.composites (its parent's there already).
+template <class V3>
 [[gnu::always_inline]] inline void place_in_root(const DynamicsPlan& plan, DynamicsData& data,
                                                  size_t b) {
-  using detail::load4;
-  using detail::load_mat3;
-  using detail::mul;
   const DynamicsData::BodyState& st = data.bodies[b];
   DynamicsData::CompositeState& c = data.composites[b];
   const int parent = plan.bodies[b].parent;
@@ -203,12 +201,12 @@ template <Terms kTerms>
     c.p_root_body = st.p_parent_body;
   } else {
     const DynamicsData::CompositeState& cp = data.composites[static_cast<size_t>(parent)];
-    const detail::Mat3Lanes R_root_parent = load_mat3(cp.R_root_body.data());
-    const detail::Mat3Lanes R = load_mat3(st.R_parent_body.data());
-    detail::store_mat3(c.R_root_body.data(), {mul(R_root_parent, R.c0), mul(R_root_parent, R.c1),
-                                              mul(R_root_parent, R.c2)});
-    detail::store4(c.p_root_body.data(), load4(cp.p_root_body.data()) +
-                                             mul(R_root_parent, load4(st.p_parent_body.data())));
+    const detail::Mat3<V3> R_root_parent = load_mat3<V3>(cp.R_root_body.data());
+    const detail::Mat3<V3> R = load_mat3<V3>(st.R_parent_body.data());
+    store_mat3<V3>(c.R_root_body.data(),
+                   {mul(R_root_parent, R.c0), mul(R_root_parent, R.c1), mul(R_root_parent, R.c2)});
+    store_v(c.p_root_body.data(), load_v<V3>(cp.p_root_body.data()) +
+                                      mul(R_root_parent, load_v<V3>(st.p_parent_body.data())));
   }
 }
 
@@ -216,17 +214,10 @@ template <Terms kTerms>
 /// the root origin: each body's inertia and joint motion are moved there once, the composites are
 /// then plain sums, and each entry M_ji = S_j . (Ic_i S_i) is a 6-term dot product (no force
 /// carried up the chain body by body).
+template <class V3>
 [[gnu::always_inline]] inline void crba(const DynamicsPlan& plan, DynamicsData& data) {
-  using detail::cross;
-  using detail::dot;
-  using detail::Lane4;
-  using detail::load4;
-  using detail::load_mat3;
-  using detail::mul;
-  using detail::store4;
-  using detail::store_mat3;
   const size_t n_bodies = plan.bodies.size();
-  const Lane4 zero = {0.0, 0.0, 0.0, 0.0};
+  const V3 zero = {0.0, 0.0, 0.0, 0.0};
   // Root to tip: the pose in the root, the joint motion S (z of the body in root axes), the body's
   // inertia about the root origin. Rotated: R I R^T = sum_k lambda_k (R u_k) (R u_k)^T, from its
   // eigen decomposition. Shifting an inertia (m, h, I) by p: h' = h + m p and I' = I - ([h][p] +
@@ -234,27 +225,27 @@ template <Terms kTerms>
   // g = h + m p / 2.
   for (size_t b = 0; b < n_bodies; ++b) {
     const DynamicsBody& body = plan.bodies[b];
-    place_in_root(plan, data, b);
+    place_in_root<V3>(plan, data, b);
     DynamicsData::CompositeState& c = data.composites[b];
-    const detail::Mat3Lanes R = load_mat3(c.R_root_body.data());
-    const Lane4 p = load4(c.p_root_body.data());
-    const Lane4 axis = R.c2;
-    store4(c.S_w_root.data(), body.prismatic ? zero : axis);
-    store4(c.S_v_root.data(), body.prismatic ? axis : cross(p, axis));
+    const detail::Mat3<V3> R = load_mat3<V3>(c.R_root_body.data());
+    const V3 p = load_v<V3>(c.p_root_body.data());
+    const V3 axis = R.c2;
+    store_v(c.S_w_root.data(), body.prismatic ? zero : axis);
+    store_v(c.S_v_root.data(), body.prismatic ? axis : cross(p, axis));
     const double m = body.mass;
-    const Lane4 h = mul(R, load4(body.h_lanes));  // about the body origin, root axes
-    const Lane4 g = h + p * (0.5 * m);
-    const detail::Mat3Lanes U = load_mat3(body.U_lanes);
-    const Lane4 u0 = mul(R, U.c0), u1 = mul(R, U.c1), u2 = mul(R, U.c2);
-    const Lane4 l0 = u0 * body.lambda[0], l1 = u1 * body.lambda[1], l2 = u2 * body.lambda[2];
+    const V3 h = mul(R, load_v<V3>(body.h_lanes));  // about the body origin, root axes
+    const V3 g = h + p * (0.5 * m);
+    const detail::Mat3<V3> U = load_mat3<V3>(body.U_lanes);
+    const V3 u0 = mul(R, U.c0), u1 = mul(R, U.c1), u2 = mul(R, U.c2);
+    const V3 l0 = u0 * body.lambda[0], l1 = u1 * body.lambda[1], l2 = u2 * body.lambda[2];
     const double twice_pg = 2.0 * dot(p, g);
-    const Lane4 diag = {twice_pg, twice_pg, twice_pg, 0.0};
-    const Lane4 e0 = {1.0, 0.0, 0.0, 0.0}, e1 = {0.0, 1.0, 0.0, 0.0}, e2 = {0.0, 0.0, 1.0, 0.0};
-    store_mat3(c.Ic_rot.data(),
-               {l0 * u0[0] + l1 * u1[0] + l2 * u2[0] - p * g[0] - g * p[0] + diag * e0,
-                l0 * u0[1] + l1 * u1[1] + l2 * u2[1] - p * g[1] - g * p[1] + diag * e1,
-                l0 * u0[2] + l1 * u1[2] + l2 * u2[2] - p * g[2] - g * p[2] + diag * e2});
-    store4(c.Ic_h.data(), h + p * m);
+    const V3 diag = {twice_pg, twice_pg, twice_pg, 0.0};
+    const V3 e0 = {1.0, 0.0, 0.0, 0.0}, e1 = {0.0, 1.0, 0.0, 0.0}, e2 = {0.0, 0.0, 1.0, 0.0};
+    store_mat3<V3>(c.Ic_rot.data(),
+                   {l0 * u0[0] + l1 * u1[0] + l2 * u2[0] - p * g[0] - g * p[0] + diag * e0,
+                    l0 * u0[1] + l1 * u1[1] + l2 * u2[1] - p * g[1] - g * p[1] + diag * e1,
+                    l0 * u0[2] + l1 * u1[2] + l2 * u2[2] - p * g[2] - g * p[2] + diag * e2});
+    store_v(c.Ic_h.data(), h + p * m);
     c.Ic_mass = m;
   }
   // Tip to root: composite inertias, all about the same point in the same axes.
@@ -263,28 +254,28 @@ template <Terms kTerms>
     if (parent < 0) continue;
     DynamicsData::CompositeState& cp = data.composites[static_cast<size_t>(parent)];
     const DynamicsData::CompositeState& c = data.composites[b];
-    const detail::Mat3Lanes I = load_mat3(c.Ic_rot.data()), Ip = load_mat3(cp.Ic_rot.data());
-    store_mat3(cp.Ic_rot.data(), {Ip.c0 + I.c0, Ip.c1 + I.c1, Ip.c2 + I.c2});
-    store4(cp.Ic_h.data(), load4(cp.Ic_h.data()) + load4(c.Ic_h.data()));
+    const detail::Mat3<V3> I = load_mat3<V3>(c.Ic_rot.data()), Ip = load_mat3<V3>(cp.Ic_rot.data());
+    store_mat3<V3>(cp.Ic_rot.data(), {Ip.c0 + I.c0, Ip.c1 + I.c1, Ip.c2 + I.c2});
+    store_v(cp.Ic_h.data(), load_v<V3>(cp.Ic_h.data()) + load_v<V3>(c.Ic_h.data()));
     cp.Ic_mass += c.Ic_mass;
   }
   data.M.setZero();
   for (size_t i = 0; i < n_bodies; ++i) {
     const DynamicsBody& body = plan.bodies[i];
     const DynamicsData::CompositeState& c = data.composites[i];
-    const Lane4 sw = load4(c.S_w_root.data()), sv = load4(c.S_v_root.data());
-    const Lane4 h = load4(c.Ic_h.data());
+    const V3 sw = load_v<V3>(c.S_w_root.data()), sv = load_v<V3>(c.S_v_root.data());
+    const V3 h = load_v<V3>(c.Ic_h.data());
     // F = Ic S (n = I w + h x v, f = m v - h x w): the force that accelerates the composite body
     // by the joint's unit motion; its share along joint j's motion is S_j . F.
-    const Lane4 n = mul(load_mat3(c.Ic_rot.data()), sw) + cross(h, sv);
-    const Lane4 f = sv * c.Ic_mass - cross(h, sw);
+    const V3 n = mul(load_mat3<V3>(c.Ic_rot.data()), sw) + cross(h, sv);
+    const V3 f = sv * c.Ic_mass - cross(h, sw);
     const int qi = body.q_index;
     data.M(qi, qi) += body.gain * body.gain * dot(sw, n) + body.gain * body.gain * dot(sv, f);
     for (int j = body.parent; j >= 0; j = plan.bodies[static_cast<size_t>(j)].parent) {
       const auto jb = static_cast<size_t>(j);
       const DynamicsBody& other = plan.bodies[jb];
       const DynamicsData::CompositeState& cj = data.composites[jb];
-      const Lane4 share = load4(cj.S_w_root.data()) * n + load4(cj.S_v_root.data()) * f;
+      const V3 share = load_v<V3>(cj.S_w_root.data()) * n + load_v<V3>(cj.S_v_root.data()) * f;
       const double value = body.gain * other.gain * (share[0] + share[1] + share[2]);
       data.M(qi, other.q_index) += value;
       data.M(other.q_index, qi) += value;
@@ -335,69 +326,100 @@ template <Terms kTerms>
   }
 }
 
+// The entry points run their algorithms on 4-lane vectors in an x86-64-v3 (AVX2, FMA) function
+// when the processor has it, else on pairs of 2-lane vectors (SSE2, NEON: 4-lane vectors wider
+// than the registers would live on the stack), the algorithms inlined into each.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(ARMKIN_NO_CLONES)
+#define ARMKIN_DYNAMICS_AVX2 1
+template <class F>
+[[gnu::target("arch=x86-64-v3")]] [[gnu::noinline]] decltype(auto) run_avx2(F& f) {
+  return f.template operator()<detail::Lane4>();
+}
+#endif
+
+/// f.operator()<V>(), V the vector type for this processor (see above).
+template <class F>
+[[gnu::always_inline]] inline decltype(auto) run(F&& f) {
+#if ARMKIN_DYNAMICS_AVX2
+  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  if (avx2) return run_avx2(f);
+#endif
+  return f.template operator()<detail::Pair>();
+}
+
 }  // namespace
 
-// The entry points: one clone per vector unit (ARMKIN_CLONES), with the algorithms inlined.
-
-ARMKIN_CLONES const Eigen::VectorXd& inverse_dynamics(
-    const Model& model, DynamicsData& data, const Eigen::Ref<const Eigen::VectorXd>& q,
-    const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& qdd) {
+const Eigen::VectorXd& inverse_dynamics(const Model& model, DynamicsData& data,
+                                        const Eigen::Ref<const Eigen::VectorXd>& q,
+                                        const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                        const Eigen::Ref<const Eigen::VectorXd>& qdd) {
   constexpr const char* where = "inverse dynamics";
   check_data(model, data, where);
   check_vector(model, q, where, "q");
   check_vector(model, qd, where, "qd");
   check_vector(model, qdd, where, "qdd");
-  place_bodies(model.dynamics_plan(), data, q);
-  rnea<Terms::all>(model, data, qd, qdd, -data.gravity_root, true);
-  return data.tau;
+  return run([&]<class V>() __attribute__((always_inline))->const Eigen::VectorXd& {
+    place_bodies<V>(model.dynamics_plan(), data, q);
+    rnea<V, Terms::all>(model, data, qd, qdd, -data.gravity_root, true);
+    return data.tau;
+  });
 }
 
-ARMKIN_CLONES const Eigen::VectorXd& gravity_torques(const Model& model, DynamicsData& data,
-                                                     const Eigen::Ref<const Eigen::VectorXd>& q) {
+const Eigen::VectorXd& gravity_torques(const Model& model, DynamicsData& data,
+                                       const Eigen::Ref<const Eigen::VectorXd>& q) {
   constexpr const char* where = "gravity torques";
   check_data(model, data, where);
   check_vector(model, q, where, "q");
-  place_bodies(model.dynamics_plan(), data, q);
-  rnea<Terms::gravity>(model, data, data.zeros, data.zeros, -data.gravity_root, true);
-  return data.tau;
+  return run([&]<class V>() __attribute__((always_inline))->const Eigen::VectorXd& {
+    place_bodies<V>(model.dynamics_plan(), data, q);
+    rnea<V, Terms::gravity>(model, data, data.zeros, data.zeros, -data.gravity_root, true);
+    return data.tau;
+  });
 }
 
-ARMKIN_CLONES const Eigen::VectorXd& coriolis_torques(const Model& model, DynamicsData& data,
-                                                      const Eigen::Ref<const Eigen::VectorXd>& q,
-                                                      const Eigen::Ref<const Eigen::VectorXd>& qd) {
+const Eigen::VectorXd& coriolis_torques(const Model& model, DynamicsData& data,
+                                        const Eigen::Ref<const Eigen::VectorXd>& q,
+                                        const Eigen::Ref<const Eigen::VectorXd>& qd) {
   constexpr const char* where = "Coriolis torques";
   check_data(model, data, where);
   check_vector(model, q, where, "q");
   check_vector(model, qd, where, "qd");
-  place_bodies(model.dynamics_plan(), data, q);
-  rnea<Terms::bias>(model, data, qd, data.zeros, Vector3d::Zero(), false);
-  return data.tau;
+  return run([&]<class V>() __attribute__((always_inline))->const Eigen::VectorXd& {
+    place_bodies<V>(model.dynamics_plan(), data, q);
+    rnea<V, Terms::bias>(model, data, qd, data.zeros, Vector3d::Zero(), false);
+    return data.tau;
+  });
 }
 
-ARMKIN_CLONES const Eigen::MatrixXd& mass_matrix(const Model& model, DynamicsData& data,
-                                                 const Eigen::Ref<const Eigen::VectorXd>& q) {
+const Eigen::MatrixXd& mass_matrix(const Model& model, DynamicsData& data,
+                                   const Eigen::Ref<const Eigen::VectorXd>& q) {
   constexpr const char* where = "mass matrix";
   check_data(model, data, where);
   check_vector(model, q, where, "q");
-  place_bodies(model.dynamics_plan(), data, q);
-  crba(model.dynamics_plan(), data);
-  return data.M;
+  return run([&]<class V>() __attribute__((always_inline))->const Eigen::MatrixXd& {
+    place_bodies<V>(model.dynamics_plan(), data, q);
+    crba<V>(model.dynamics_plan(), data);
+    return data.M;
+  });
 }
 
-ARMKIN_CLONES const Eigen::VectorXd& forward_dynamics(
-    const Model& model, DynamicsData& data, const Eigen::Ref<const Eigen::VectorXd>& q,
-    const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& tau) {
+const Eigen::VectorXd& forward_dynamics(const Model& model, DynamicsData& data,
+                                        const Eigen::Ref<const Eigen::VectorXd>& q,
+                                        const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                        const Eigen::Ref<const Eigen::VectorXd>& tau) {
   constexpr const char* where = "forward dynamics";
   check_data(model, data, where);
   check_vector(model, q, where, "q");
   check_vector(model, qd, where, "qd");
   check_vector(model, tau, where, "tau");
   // Placements once, the bias C qd + g (and the tool wrench), the mass matrix, then L D L^T.
-  place_bodies(model.dynamics_plan(), data, q);
-  rnea<Terms::bias>(model, data, qd, data.zeros, -data.gravity_root, true);
-  crba(model.dynamics_plan(), data);
-  solve_ldlt(model, data, tau);
-  return data.qdd;
+  return run([&]<class V>() __attribute__((always_inline))->const Eigen::VectorXd& {
+    place_bodies<V>(model.dynamics_plan(), data, q);
+    rnea<V, Terms::bias>(model, data, qd, data.zeros, -data.gravity_root, true);
+    crba<V>(model.dynamics_plan(), data);
+    solve_ldlt(model, data, tau);
+    return data.qdd;
+  });
 }
 
 double kinetic_energy(const Model& model, DynamicsData& data,
@@ -416,10 +438,10 @@ double potential_energy(const Model& model, DynamicsData& data,
   check_data(model, data, where);
   check_vector(model, q, where, "q");
   const DynamicsPlan& plan = model.dynamics_plan();
-  place_bodies(plan, data, q);
+  place_bodies<detail::Pair>(plan, data, q);  // not a hot path: the portable vectors
   double energy = 0.0;
   for (size_t b = 0; b < plan.bodies.size(); ++b) {
-    place_in_root(plan, data, b);
+    place_in_root<detail::Pair>(plan, data, b);
     // m g . c_root = g . (m p + R h)
     const DynamicsData::CompositeState& c = data.composites[b];
     const Vector3d first_moment = plan.bodies[b].mass * c.p_root_body.head<3>() +
