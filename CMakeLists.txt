@@ -27,7 +27,7 @@ endif()
 option(ARMKIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # OFF: forward kinematics without its AVX2 + FMA clone (src/detail/lanes.hpp), so that a test run
 # on a machine with AVX2 exercises the baseline build too (scripts/test.sh does, under ASan).
-option(ARMKIN_CLONES "Compile forward kinematics for x86-64-v3 as well, picked at load time" ON)
+option(ARMKIN_CLONES "Compile forward kinematics and dynamics for x86-64-v3 as well, picked at load time" ON)
 
 if(ARMKIN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
