@@ -9,7 +9,6 @@
 namespace armkin::detail {
 
 typedef double Lane2 __attribute__((vector_size(16), aligned(8), may_alias));
-typedef long long Lane2Index __attribute__((vector_size(16)));
 
 /// (x, y, z, 0) as two 2-lane halves, for targets whose vectors hold 2 doubles (SSE2, NEON):
 /// the 4-lane type there lives on the stack.
@@ -66,19 +65,19 @@ template <>
 }
 /// yzx, cross, cross_z, mul and dot of a Pair: as those of a Lane4 below.
 [[gnu::always_inline]] inline Pair yzx(Pair a) {
-  return {__builtin_shuffle(a.lo, a.hi, Lane2Index{1, 2}),
-          __builtin_shuffle(a.lo, a.hi, Lane2Index{0, 3})};
+  return {__builtin_shufflevector(a.lo, a.hi, 1, 2),
+          __builtin_shufflevector(a.lo, a.hi, 0, 3)};
 }
 [[gnu::always_inline]] inline Pair cross(Pair a, Pair b) {
   return yzx(a * yzx(b) - yzx(a) * b);
 }
 [[gnu::always_inline]] inline Pair cross_z(Pair x, double r) {
-  return {__builtin_shuffle(x.lo, Lane2Index{1, 0}) * Lane2{r, -r}, Lane2{0.0, 0.0}};
+  return {__builtin_shufflevector(x.lo, x.lo, 1, 0) * Lane2{r, -r}, Lane2{0.0, 0.0}};
 }
 [[gnu::always_inline]] inline Pair mul(const Mat3<Pair>& m, Pair x) {
-  const Lane2 x0 = __builtin_shuffle(x.lo, Lane2Index{0, 0});
-  const Lane2 x1 = __builtin_shuffle(x.lo, Lane2Index{1, 1});
-  const Lane2 x2 = __builtin_shuffle(x.hi, Lane2Index{0, 0});
+  const Lane2 x0 = __builtin_shufflevector(x.lo, x.lo, 0, 0);
+  const Lane2 x1 = __builtin_shufflevector(x.lo, x.lo, 1, 1);
+  const Lane2 x2 = __builtin_shufflevector(x.hi, x.hi, 0, 0);
   return {m.c0.lo * x0 + m.c1.lo * x1 + m.c2.lo * x2, m.c0.hi * x0 + m.c1.hi * x1 + m.c2.hi * x2};
 }
 [[gnu::always_inline]] inline double dot(Pair a, Pair b) {
