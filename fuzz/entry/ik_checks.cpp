@@ -94,7 +94,10 @@ void check_rrp_result(const RrpIk& ik, const IkResult& r, const Eigen::Vector3d&
     expect(s.q[0] >= p.theta1_lower - tol && s.q[0] <= p.theta1_upper + tol &&
                t2 >= p.theta2_lower - 1e-9 && t2 <= p.theta2_upper + 1e-9 &&
                s.q[2] >= p.d_lower - tol && s.q[2] <= p.d_upper + tol,
-           "a valid solution outside the limits: " + what);
+           fmt::format("a valid solution outside the limits: q = ({}, {}, {}), theta2 = {}; "
+                       "limits theta1 [{}, {}], theta2 [{}, {}], d [{}, {}]: {}",
+                       s.q[0], s.q[1], s.q[2], t2, p.theta1_lower, p.theta1_upper,
+                       p.theta2_lower, p.theta2_upper, p.d_lower, p.d_upper, what));
     if (!r.ok()) continue;
     const Eigen::Vector3d q_canonical(s.q[0], t2, s.q[2]);
     const double error = (rrp_tool_position(p, q_canonical) - target_base).stableNorm();

@@ -181,6 +181,10 @@ void RrpIk::solve_canonical(const Eigen::Vector3d& target,
                                   std::max({p_.d_lower - d, d - p_.d_upper, 0.0})};
         const int worst = static_cast<int>(std::max_element(excess, excess + 3) - excess);
         s.valid = excess[worst] <= lim_tol;
+        if (s.valid) {  // within the tolerance: onto the limits (an angle that had no copy there)
+          s.q[0] = std::clamp(t1[i], p_.theta1_lower, p_.theta1_upper);
+          s.q[1] = std::clamp(t2[j], p_.theta2_lower, p_.theta2_upper);
+        }
         s.limit_joint = s.valid ? -1 : worst;
         s.limit_excess = s.valid ? 0.0 : excess[worst];
         s.singular = at_shoulder || on_axis;  // a free joint took the seed's value
