@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -29,7 +30,9 @@ inline std::string slurp(const fs::path& path) {
   return ss.str();
 }
 
-inline std::string quoted(const std::string& s) { return "'" + s + "'"; }
+inline std::string quoted(const std::string& s) {
+  return "'" + s + "'";
+}
 
 /// A double as text that reads back exactly.
 inline std::string num(double value) {
@@ -99,6 +102,17 @@ inline std::vector<std::string> split(const std::string& line, char sep) {
   while (std::getline(in, cell, sep)) cells.push_back(cell);
   if (!line.empty() && line.back() == sep) cells.emplace_back();
   return cells;
+}
+
+/// The numbers of one CSV line; a cell that is not a number (a status) reads as NaN.
+inline std::vector<double> numbers_of(const std::string& line) {
+  std::vector<double> values;
+  for (const auto& cell : split(line, ',')) {
+    char* end = nullptr;
+    const double x = std::strtod(cell.c_str(), &end);
+    values.push_back(cell.empty() || *end != '\0' ? NAN : x);
+  }
+  return values;
 }
 
 }  // namespace armkin::testing_cli

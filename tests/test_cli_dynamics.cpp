@@ -34,16 +34,6 @@ Eigen::VectorXd json_vector(const json& a) {
   return v;
 }
 
-std::vector<double> numbers_of(const std::string& line) {
-  std::vector<double> values;
-  for (const auto& cell : split(line, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(cell.c_str(), &end);
-    values.push_back(cell.empty() || *end != '\0' ? NAN : x);  // status cells read as NaN
-  }
-  return values;
-}
-
 /// A torque CSV for simulate --torque: `tau` (N m, N) held from t = 0 to 1 s.
 std::string constant_torque_csv(const Model& model, const Eigen::VectorXd& tau) {
   std::string csv = "t";

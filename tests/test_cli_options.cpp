@@ -36,15 +36,7 @@ const std::string kPanda =
 std::vector<std::vector<double>> rows_of(const std::string& csv) {
   std::vector<std::vector<double>> rows;
   const std::vector<std::string> lines = lines_of(csv);
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    std::vector<double> row;
-    for (const std::string& cell : split(lines[i], ',')) {
-      char* end = nullptr;
-      const double x = std::strtod(cell.c_str(), &end);
-      row.push_back(cell.empty() || *end != '\0' ? NAN : x);
-    }
-    rows.push_back(row);
-  }
+  for (std::size_t i = 1; i < lines.size(); ++i) rows.push_back(numbers_of(lines[i]));
   return rows;
 }
 
