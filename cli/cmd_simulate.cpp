@@ -148,7 +148,8 @@ Subcommand add_simulate_command(CLI::App& parent) {
       "t,<joint>...,qd_<joint>...,qdd_<joint>...,tau_<joint>...,x,y,z,qx,qy,qz,qw per logged\n"
       "step (joint values in --angle/--length units, per second and per second^2; torques in\n"
       "N m and N; the tool pose in the root frame). Joint limits are inelastic stops: the\n"
-      "value is held at the limit and its speed into the limit set to zero after each step.\n"
+      "value is held at the limit and its speed into the limit set to zero after each step;\n"
+      "--q0 must then lie within the limits (exit 2 otherwise; --no-stops lifts both).\n"
       "--wrench acts on the tool throughout (the controllers of --track do not know it).\n"
       "See docs/dynamics.md.\n" +
       help_footer());
