@@ -58,21 +58,21 @@ TEST(Subproblems, EachSolvesItsEquationOrSaysHowFarItIs) {
     const detail::Angles a1 = detail::subproblem1(k, p, q);
     ASSERT_EQ(a1.count, 1);
     EXPECT_TRUE(a1.exact);
-    EXPECT_LT((Eigen::AngleAxisd(a1.theta[0], k) * p - q).norm(), 1e-12);
+    EXPECT_LT((Eigen::AngleAxisd(a1.angle(0), k) * p - q).norm(), 1e-12);
     // 4: h^T R(k, t) p = d, both roots.
     const Eigen::Vector3d h = random_unit(rng);
     const double d = h.dot(q);
     const detail::Angles a4 = detail::subproblem4(h, k, p, d);
     ASSERT_GE(a4.count, 1);
     for (int i = 0; i < a4.count; ++i) {
-      EXPECT_NEAR(h.dot(Eigen::AngleAxisd(a4.theta[i], k) * p), d, 1e-11);
+      EXPECT_NEAR(h.dot(Eigen::AngleAxisd(a4.angle(i), k) * p), d, 1e-11);
     }
     // 3: |R(k, t) p - c| = delta.
     const Eigen::Vector3d c = random_unit(rng);
     const detail::Angles a3 = detail::subproblem3(k, p, c, (q - c).norm());
     ASSERT_GE(a3.count, 1);
     for (int i = 0; i < a3.count; ++i) {
-      EXPECT_NEAR((Eigen::AngleAxisd(a3.theta[i], k) * p - c).norm(), (q - c).norm(), 1e-10);
+      EXPECT_NEAR((Eigen::AngleAxisd(a3.angle(i), k) * p - c).norm(), (q - c).norm(), 1e-10);
     }
     // 2: R(k, t) p = R(k2, t2) r.
     const Eigen::Vector3d r = Eigen::AngleAxisd(-t2, k2) * q;
@@ -80,8 +80,8 @@ TEST(Subproblems, EachSolvesItsEquationOrSaysHowFarItIs) {
     ASSERT_GE(a2.count, 1);
     EXPECT_TRUE(a2.exact);
     for (int i = 0; i < a2.count; ++i) {
-      EXPECT_LT((Eigen::AngleAxisd(a2.first.theta[i], k) * p -
-                 Eigen::AngleAxisd(a2.second.theta[i], k2) * r)
+      EXPECT_LT((Eigen::AngleAxisd(a2.first.angle(i), k) * p -
+                 Eigen::AngleAxisd(a2.second.angle(i), k2) * r)
                     .norm(),
                 1e-10);
     }
@@ -364,7 +364,7 @@ TEST(AnalyticIkDegenerate, ElbowStretchedReachBoundaryAndShoulderSingular) {
     return out_dir.dot(w);
   };
   Eigen::VectorXd q(6);
-  q << 0.0, 0.0, far.theta[0], 0.1, 0.5, 0.2;
+  q << 0.0, 0.0, far.angle(0), 0.1, 0.5, 0.2;
   if (q[2] > m.upper_limits()[2]) q[2] -= 2.0 * kPi;
   if (q[2] < m.lower_limits()[2]) q[2] += 2.0 * kPi;
   // An upper-arm angle that puts the stretched arm in front of the shoulder: then no other

@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "../../detail/lanes.hpp"
-#include "../../detail/sincos.hpp"
 
 namespace armkin::detail {
 
@@ -15,15 +14,13 @@ Lane4 splat(double v) {
   return Lane4{v, v, v, v};
 }
 
-/// One group of four branches: angle[i * 4 + l] is joint i of branch lane l (|angle| <=
-/// kSincosRangeLimit). Writes |p_T - p_tip|^2, and the squared sine and the cosine of the
+/// One group of four branches: s[i * 4 + l] and c[i * 4 + l] are the sine and cosine of joint i
+/// of branch lane l. Writes |p_T - p_tip|^2, and the squared sine and the cosine of the
 /// orientation error.
 ARMKIN_CLONES void group_residuals(const double* axes, const double* points, const double* Mt,
-                                   const double* A, const double* Tt, const double* angle,
-                                   double* pos2, double* sin_err, double* cos_err) {
-  double s[6 * kLanes], c[6 * kLanes];
-#pragma omp simd
-  for (int k = 0; k < 6 * kLanes; ++k) sincos_one(angle[k], s[k], c[k]);
+                                   const double* A, const double* Tt, const double* s,
+                                   const double* c, double* pos2, double* sin_err,
+                                   double* cos_err) {
   const Lane4 one = splat(1.0), zero = splat(0.0);
   Lane4 R[9] = {one, zero, zero, zero, one, zero, zero, zero, one};  // row-major
   Lane4 t[3] = {zero, zero, zero};
@@ -73,8 +70,9 @@ ARMKIN_CLONES void group_residuals(const double* axes, const double* points, con
 
 }  // namespace
 
-void branch_residuals(const ResidualChain& chain, const double (*x)[6], int count,
-                      const Eigen::Isometry3d& T, double* position_m, double* orientation_rad) {
+void branch_residuals(const ResidualChain& chain, const double (*c)[6], const double (*s)[6],
+                      int count, const Eigen::Isometry3d& T, double* position_m,
+                      double* orientation_rad) {
   double axes[18], points[18];
   for (int i = 0; i < 6; ++i) {
     for (int r = 0; r < 3; ++r) {
@@ -90,23 +88,17 @@ void branch_residuals(const ResidualChain& chain, const double (*x)[6], int coun
     for (int k = 0; k < 3; ++k) A_rows[3 * r + k] = A(r, k);
   }
   for (int g = 0; g < count; g += kLanes) {
-    // Joint-major angles of four branches (the missing ones repeat the last); angles beyond the
-    // vector sine's range are left to the exact model's polish (residual infinite here).
-    double angle[6 * kLanes];
-    bool in_range = true;
+    // Joint-major sines and cosines of four branches (the missing ones repeat the last).
+    double sines[6 * kLanes], cosines[6 * kLanes];
     for (int l = 0; l < kLanes; ++l) {
       const int b = g + l < count ? g + l : count - 1;
       for (int i = 0; i < 6; ++i) {
-        angle[kLanes * i + l] = x[b][i];
-        in_range = in_range && std::abs(x[b][i]) <= kSincosRangeLimit;
+        sines[kLanes * i + l] = s[b][i];
+        cosines[kLanes * i + l] = c[b][i];
       }
     }
     double pos2[kLanes], sin2[kLanes], cosine[kLanes];
-    if (in_range) {
-      group_residuals(axes, points, Mt, A_rows, Tt, angle, pos2, sin2, cosine);
-    } else {
-      for (int l = 0; l < kLanes; ++l) pos2[l] = sin2[l] = cosine[l] = HUGE_VAL;
-    }
+    group_residuals(axes, points, Mt, A_rows, Tt, sines, cosines, pos2, sin2, cosine);
     for (int l = 0; l < kLanes && g + l < count; ++l) {
       position_m[g + l] = std::sqrt(pos2[l]);
       const double sine = std::sqrt(sin2[l]);

@@ -17,9 +17,10 @@ struct ResidualChain {
 /// Most branches checked in one call.
 inline constexpr int kMaxResidualBranches = 16;
 
-/// Position (m) and orientation (rad) residuals against T of `count` (<= 16) branches, x[b][0..5]
-/// their joint values (rad).
-void branch_residuals(const ResidualChain& chain, const double (*x)[6], int count,
-                      const Eigen::Isometry3d& T, double* position_m, double* orientation_rad);
+/// Position (m) and orientation (rad) residuals against T of `count` (<= 16) branches, c[b][0..5]
+/// and s[b][0..5] the cosines and sines of their joint values.
+void branch_residuals(const ResidualChain& chain, const double (*c)[6], const double (*s)[6],
+                      int count, const Eigen::Isometry3d& T, double* position_m,
+                      double* orientation_rad);
 
 }  // namespace armkin::detail

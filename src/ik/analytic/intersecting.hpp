@@ -6,12 +6,13 @@
 #include <limits>
 
 #include "armkin/ik/analytic.hpp"
+#include "subproblems.hpp"
 
 namespace armkin::detail {
 
-/// Up to four (q1, q2, q3), rad.
+/// Up to four (q1, q2, q3), as their cosines and sines.
 struct ArmBranches {
-  double q[4][3] = {};
+  double c[4][3] = {}, s[4][3] = {};
   int count = 0;
   double gap = std::numeric_limits<double>::infinity();  ///< smallest miss when none is exact, m
   bool shoulder_free = false;  ///< some branch's joint 1 or 2 took the seed's value (W on its axis)
@@ -20,8 +21,8 @@ struct ArmBranches {
 
 /// Every (q1, q2, q3) with e1 e2 e3 (centre) = W_root (m, root frame), s.family
 /// intersecting_shoulder: q3 from |W - shoulder| (subproblem 3), then q1, q2 (subproblem 2).
-/// `seed` (rad, the six joints) gives the free joints their values.
+/// `ref` gives the free joints their values.
 void solve_intersecting_arm(const AnalyticStructure& s, const Eigen::Vector3d& W_root,
-                            const double* seed, ArmBranches& out);
+                            const Reference& ref, ArmBranches& out);
 
 }  // namespace armkin::detail

@@ -48,8 +48,8 @@ constexpr int kPolishSteps = 16;
 /// Most branches of one target (2 x 2 x 2, plus the singular ones).
 constexpr int kMaxBranches = detail::kMaxResidualBranches;
 
-/// Rotation about the unit axis k by the angle whose sine and cosine are s and c (Rodrigues).
-Mat3 rot(const Vec3& k, double s, double c) {
+/// Rotation about the unit axis k by the angle whose cosine and sine are c and s (Rodrigues).
+Mat3 rot(const Vec3& k, double c, double s) {
   const double v = 1.0 - c;
   Mat3 R;
   R << c + k.x() * k.x() * v, k.x() * k.y() * v - k.z() * s, k.x() * k.z() * v + k.y() * s,
@@ -62,7 +62,7 @@ Mat3 rot(const Vec3& k, double s, double c) {
 Mat3 rot(const Vec3& k, double t) {
   double s, c;
   detail::sincos_fast(t, s, c);
-  return rot(k, s, c);
+  return rot(k, c, s);
 }
 
 /// A unit vector perpendicular to the unit vector k.
@@ -80,23 +80,22 @@ double wrap(double a) {
   return a;
 }
 
-struct Branch {
-  double x[6];
-  bool singular = false;
-};
-
-/// The branches of one target, with the smallest gaps of the subproblems that had no exact answer.
+/// The branches of one target (each joint's cosine and sine, what the closed forms compute, then
+/// its angle, rad in [-pi, pi], taken for all branches at once), with the smallest gaps of the
+/// subproblems that had no exact answer.
 struct Branches {
-  Branch b[kMaxBranches];
+  double c[kMaxBranches][6], s[kMaxBranches][6], x[kMaxBranches][6];
+  bool singular[kMaxBranches];
   int count = 0;
   double position_gap = std::numeric_limits<double>::infinity();
   double orientation_gap = std::numeric_limits<double>::infinity();
   bool shoulder_free = false;  ///< the target on axis 1: joint 1 took the seed's value
   bool track = false;          ///< follow only the roots nearest the reference (solve_tracking)
-  void add(const double* x, bool singular) {
+  void add(const double* cosines, const double* sines, bool is_singular) {
     if (count == kMaxBranches) return;
-    std::copy(x, x + 6, b[count].x);
-    b[count].singular = singular || shoulder_free;
+    std::copy(cosines, cosines + 6, c[count]);
+    std::copy(sines, sines + 6, s[count]);
+    singular[count] = is_singular || shoulder_free;
     ++count;
   }
 };
@@ -121,30 +120,40 @@ Roots pick(double gap0, double gap1, int count, bool track) {
   return gap1 < gap0 ? Roots{1, 2} : Roots{0, 1};
 }
 Roots follow(const Angles& a, double sign, double ref, bool track) {
-  return pick(circle_gap(sign * a.theta[0], ref), circle_gap(sign * a.theta[1], ref), a.count,
+  if (!track || a.count < 2) return {0, a.count};
+  return pick(circle_gap(sign * a.angle(0), ref), circle_gap(sign * a.angle(1), ref), a.count,
               track);
 }
 
 /// Joint 1's angles (as -theta of subproblem 4); when the target lies on axis 1 every angle
 /// solves it: joint 1 takes the seed's value (gap -1 marks it).
-Angles first_joint(Angles a, const double* seed) {
+Angles first_joint(Angles a, const detail::Reference& ref) {
   if (a.count == 0 && a.exact) {
     a.count = 1;
-    a.theta[0] = -seed[0];
+    a.c[0] = ref.c[0];
+    a.s[0] = -ref.s[0];
     a.gap = -1.0;
   }
   return a;
 }
 
-/// R(k, theta) v for the unit axis k and s = sin theta, c = cos theta (Rodrigues, on a vector).
-Vec3 rotate(const Vec3& k, double s, double c, const Vec3& v) {
-  return c * v + s * k.cross(v) + ((1.0 - c) * k.dot(v)) * k;
+/// Joint i := root r of a, or (sign -1) its negative.
+void set_joint(double* c, double* s, int i, const Angles& a, int r, double sign = 1.0) {
+  c[i] = a.c[r];
+  s[i] = sign * a.s[r];
 }
 
-/// Wrist: q4, q5, q6 with R(h4, q4) R(h5, q5) R(h6, q6) = Rw; x[0..2] set already.
-void solve_wrist(const AnalyticStructure& s, const Mat3& Rw, const double* seed, double* x,
-                 Branches& out) {
-  const double seed4 = seed[3];
+/// Joint i := the reference's value.
+void set_reference(double* c, double* s, int i, const detail::Reference& ref) {
+  c[i] = ref.c[i];
+  s[i] = ref.s[i];
+}
+
+using detail::rotate;
+
+/// Wrist: q4, q5, q6 with R(h4, q4) R(h5, q5) R(h6, q6) = Rw; joints 0..2 of c, s set already.
+void solve_wrist(const AnalyticStructure& s, const Mat3& Rw, const detail::Reference& ref,
+                 double* c, double* sn, Branches& out) {
   const Vec3& h4 = s.h[3];
   const Vec3& h5 = s.h[4];
   const Vec3& h6 = s.h[5];
@@ -153,102 +162,102 @@ void solve_wrist(const AnalyticStructure& s, const Mat3& Rw, const double* seed,
   const Vec3 v = Rw * w6;  // R6 w6 = R5^T R4^T v
   // q6 once q4 and q5 are set: the angle about h6 from w6 to R5^T R4^T v.
   auto finish = [&](bool singular) {
-    double s4, c4, s5, c5;
-    detail::sincos_fast(x[3], s4, c4);
-    detail::sincos_fast(x[4], s5, c5);
-    const Vec3 v6 = rotate(h5, -s5, c5, rotate(h4, -s4, c4, v));
-    x[5] = detail::atan2_fast(h6.dot(w6.cross(v6)), w6.dot(v6));
-    out.add(x, singular);
+    const Vec3 v6 = rotate(h5, c[4], -sn[4], rotate(h4, c[3], -sn[3], v));
+    detail::unit_angle(h6.dot(w6.cross(v6)), w6.dot(v6), c[5], sn[5]);
+    out.add(c, sn, singular);
   };
   if (h4.cross(u).norm() < kSingular) {
     // R5 h6 along h4: q4 and q6 turn about one line; q4 takes the seed's value.
-    x[3] = seed4;
-    double s4, c4;
-    detail::sincos_fast(x[3], s4, c4);
-    const Angles a5 = detail::subproblem1(h5, h6, rotate(h4, -s4, c4, u));
+    set_reference(c, sn, 3, ref);
+    const Angles a5 = detail::subproblem1(h5, h6, rotate(h4, c[3], -sn[3], u));
     if (!detail::usable(a5, out.orientation_gap)) return;
-    x[4] = a5.theta[0];
+    set_joint(c, sn, 4, a5, 0);
     finish(true);
     return;
   }
   const detail::AnglePairs a = detail::subproblem2(h4, h5, u, h6);
   if (!detail::usable(a, out.orientation_gap)) return;
   auto gap = [&](int i) {
-    return std::max(circle_gap(-a.first.theta[i], seed[3]), circle_gap(a.second.theta[i], seed[4]));
+    return std::max(circle_gap(-a.first.angle(i), ref.q[3]),
+                    circle_gap(a.second.angle(i), ref.q[4]));
   };
   const Roots pair = out.track && a.count == 2 ? pick(gap(0), gap(1), 2, true) : Roots{0, a.count};
   for (int i = pair.begin; i < pair.end; ++i) {
-    x[3] = -a.first.theta[i];
-    x[4] = a.second.theta[i];
+    set_joint(c, sn, 3, a.first, i, -1.0);
+    set_joint(c, sn, 4, a.second, i);
     finish(false);
   }
 }
 
-void solve_spherical(const AnalyticStructure& s, const Eigen::Isometry3d& G, const double* seed,
-                     Branches& out) {
+void solve_spherical(const AnalyticStructure& s, const Eigen::Isometry3d& G,
+                     const detail::Reference& ref, Branches& out) {
   const Vec3 Wt = G * s.centre;
   const Angles a1 = first_joint(
-      detail::subproblem4(s.h[1], s.h[0], Wt - s.p[0], s.h[1].dot(s.centre - s.p[0])), seed);
+      detail::subproblem4(s.h[1], s.h[0], Wt - s.p[0], s.h[1].dot(s.centre - s.p[0])), ref);
   if (!detail::usable(a1, out.position_gap)) return;
   out.shoulder_free = a1.gap < 0.0;
-  double x[6];
-  const Roots r1 = follow(a1, -1.0, seed[0], out.track);
+  double c[6], sn[6];
+  const Roots r1 = follow(a1, -1.0, ref.q[0], out.track);
   for (int i1 = r1.begin; i1 < r1.end; ++i1) {
-    x[0] = -a1.theta[i1];
-    const Mat3 R1 = rot(s.h[0], x[0]);
+    set_joint(c, sn, 0, a1, i1, -1.0);
+    const Mat3 R1 = rot(s.h[0], c[0], sn[0]);
     const Vec3 v = s.p[0] + R1.transpose() * (Wt - s.p[0]);
     const Angles a3 =
         detail::subproblem3(s.h[2], s.centre - s.p[2], s.p[1] - s.p[2], (v - s.p[1]).norm());
     if (!detail::usable(a3, out.position_gap)) continue;
-    const Roots r3 = follow(a3, 1.0, seed[2], out.track);
+    const Roots r3 = follow(a3, 1.0, ref.q[2], out.track);
     for (int i3 = r3.begin; i3 < r3.end; ++i3) {
-      x[2] = a3.theta[i3];
-      const Mat3 R3 = rot(s.h[2], x[2]);
-      const Vec3 r3W = s.p[2] + R3 * (s.centre - s.p[2]);
-      const Angles a2 = detail::subproblem1(s.h[1], r3W - s.p[1], v - s.p[1]);
-      x[1] = a2.count ? a2.theta[0] : seed[1];
-      const Mat3 R123 = R1 * rot(s.h[1], x[1]) * R3;
-      solve_wrist(s, R123.transpose() * G.linear(), seed, x, out);
+      set_joint(c, sn, 2, a3, i3);
+      const Vec3 r3W = s.p[2] + rotate(s.h[2], c[2], sn[2], s.centre - s.p[2]);
+      const Angles a2 = detail::subproblem1_angle(s.h[1], r3W - s.p[1], v - s.p[1]);
+      if (a2.count) {
+        set_joint(c, sn, 1, a2, 0);
+      } else {
+        set_reference(c, sn, 1, ref);
+      }
+      const Mat3 R123 = R1 * rot(s.h[1], c[1], sn[1]) * rot(s.h[2], c[2], sn[2]);
+      solve_wrist(s, R123.transpose() * G.linear(), ref, c, sn, out);
     }
   }
 }
 
 void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G,
-                          const double* seed, Branches& out) {
+                          const detail::Reference& ref, Branches& out) {
   const Vec3& h2 = s.h[1];
   const Mat3 GR = G.linear();
   const Angles a1 = first_joint(
-      detail::subproblem4(h2, s.h[0], G * s.centre - s.p[0], h2.dot(s.centre - s.p[0])), seed);
+      detail::subproblem4(h2, s.h[0], G * s.centre - s.p[0], h2.dot(s.centre - s.p[0])), ref);
   if (!detail::usable(a1, out.position_gap)) return;
   out.shoulder_free = a1.gap < 0.0;
-  const double s3 = s.h[2].dot(h2) > 0.0 ? 1.0 : -1.0;
-  const double s4 = s.h[3].dot(h2) > 0.0 ? 1.0 : -1.0;
+  const double sign3 = s.h[2].dot(h2) > 0.0 ? 1.0 : -1.0;
+  const double sign4 = s.h[3].dot(h2) > 0.0 ? 1.0 : -1.0;
   const Vec3 u2 = perpendicular(h2);
-  double x[6];
-  const Roots r1 = follow(a1, -1.0, seed[0], out.track);
+  double c[6], sn[6];
+  const Roots r1 = follow(a1, -1.0, ref.q[0], out.track);
   for (int i1 = r1.begin; i1 < r1.end; ++i1) {
-    x[0] = -a1.theta[i1];
-    const Mat3 R1 = rot(s.h[0], x[0]);
+    set_joint(c, sn, 0, a1, i1, -1.0);
+    const Mat3 R1 = rot(s.h[0], c[0], sn[0]);
+    const Mat3 R1tGR = R1.transpose() * GR;
     const Vec3 g2 = GR.transpose() * (R1 * h2);
-    const Angles a5 = detail::subproblem4(h2, s.h[4], s.h[5], h2.dot(R1.transpose() * GR * s.h[5]));
+    const Angles a5 = detail::subproblem4(h2, s.h[4], s.h[5], h2.dot(R1tGR * s.h[5]));
     if (!detail::usable(a5, out.orientation_gap)) continue;
-    const Roots r5 = follow(a5, 1.0, seed[4], out.track);
+    const Roots r5 = follow(a5, 1.0, ref.q[4], out.track);
     for (int i5 = r5.begin; i5 < r5.end; ++i5) {
-      x[4] = a5.theta[i5];
-      const Mat3 R5 = rot(s.h[4], x[4]);
+      set_joint(c, sn, 4, a5, i5);
+      const Mat3 R5 = rot(s.h[4], c[4], sn[4]);
       const Vec3 pv = R5.transpose() * h2;
-      bool singular = false;
-      if (s.h[5].cross(pv).norm() < kSingularFromRoot) {
-        x[5] = seed[5];  // h2 along axis 6: q6 turns with q2 + q3 + q4
-        singular = true;
+      // h2 along axis 6: q6 turns with q2 + q3 + q4, and takes the seed's value.
+      const bool singular = s.h[5].cross(pv).norm() < kSingularFromRoot;
+      const Angles a6 = singular ? Angles{} : detail::subproblem1_angle(s.h[5], pv, g2);
+      if (a6.count) {
+        set_joint(c, sn, 5, a6, 0, -1.0);
       } else {
-        const Angles a6 = detail::subproblem1(s.h[5], pv, g2);
-        x[5] = a6.count ? -a6.theta[0] : seed[5];
+        set_reference(c, sn, 5, ref);
       }
-      const Mat3 R6 = rot(s.h[5], x[5]);
-      const Mat3 R234 = R1.transpose() * GR * R6.transpose() * R5.transpose();
-      const Angles at = detail::subproblem1(h2, u2, R234 * u2);
-      const double theta = at.count ? at.theta[0] : 0.0;
+      const Mat3 R6 = rot(s.h[5], c[5], sn[5]);
+      const Mat3 R234 = R1tGR * R6.transpose() * R5.transpose();
+      // theta = q2 + sign3 q3 + sign4 q4, the turn of the three parallel joints.
+      const Angles at = detail::subproblem1_angle(h2, u2, R234 * u2);
       // e2 e3 p4 from the target: G e6^-1 e5^-1 p4, then e1^-1.
       const Vec3 b5 = s.p[4] + R5.transpose() * (s.p[3] - s.p[4]);
       const Vec3 b6 = s.p[5] + R6.transpose() * (b5 - s.p[5]);
@@ -256,33 +265,50 @@ void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G
       const Angles a3 =
           detail::subproblem3(s.h[2], s.p[3] - s.p[2], s.p[1] - s.p[2], (Y - s.p[1]).norm());
       if (!detail::usable(a3, out.position_gap)) continue;
-      const Roots r3 = follow(a3, 1.0, seed[2], out.track);
+      const Roots r3 = follow(a3, 1.0, ref.q[2], out.track);
       for (int i3 = r3.begin; i3 < r3.end; ++i3) {
-        x[2] = a3.theta[i3];
-        const Vec3 r3p4 = s.p[2] + rot(s.h[2], x[2]) * (s.p[3] - s.p[2]);
-        const Angles a2 = detail::subproblem1(h2, r3p4 - s.p[1], Y - s.p[1]);
-        x[1] = a2.count ? a2.theta[0] : seed[1];
-        x[3] = s4 * (theta - x[1] - s3 * x[2]);
-        out.add(x, singular);
+        set_joint(c, sn, 2, a3, i3);
+        const Vec3 r3p4 = s.p[2] + rotate(s.h[2], c[2], sn[2], s.p[3] - s.p[2]);
+        const Angles a2 = detail::subproblem1_angle(h2, r3p4 - s.p[1], Y - s.p[1]);
+        if (a2.count) {
+          set_joint(c, sn, 1, a2, 0);
+        } else {
+          set_reference(c, sn, 1, ref);
+        }
+        // q4 = sign4 (theta - q2 - sign3 q3), as cosines and sines of differences.
+        const double s3 = sign3 * sn[2];
+        const double c_d = at.c[0] * c[1] + at.s[0] * sn[1];  // theta - q2
+        const double s_d = at.s[0] * c[1] - at.c[0] * sn[1];
+        c[3] = c_d * c[2] + s_d * s3;
+        sn[3] = sign4 * (s_d * c[2] - c_d * s3);
+        out.add(c, sn, singular);
       }
     }
   }
 }
 
 /// Spherical wrist, intersecting shoulder: the arm from solve_intersecting.cpp, then the wrist.
-void solve_intersecting(const AnalyticStructure& s, const Eigen::Isometry3d& G, const double* seed,
-                        Branches& out) {
+void solve_intersecting(const AnalyticStructure& s, const Eigen::Isometry3d& G,
+                        const detail::Reference& ref, Branches& out) {
   detail::ArmBranches arm;
-  detail::solve_intersecting_arm(s, G * s.centre, seed, arm);
+  detail::solve_intersecting_arm(s, G * s.centre, ref, arm);
   out.position_gap = std::min(out.position_gap, arm.gap);
-  double x[6];
+  double c[6], sn[6];
   for (int i = 0; i < arm.count; ++i) {
     out.shoulder_free = arm.free[i];  // marks this arm branch's solutions singular
-    std::copy(arm.q[i], arm.q[i] + 3, x);
-    const Mat3 R123 = rot(s.h[0], x[0]) * rot(s.h[1], x[1]) * rot(s.h[2], x[2]);
-    solve_wrist(s, R123.transpose() * G.linear(), seed, x, out);
+    std::copy(arm.c[i], arm.c[i] + 3, c);
+    std::copy(arm.s[i], arm.s[i] + 3, sn);
+    const Mat3 R123 =
+        rot(s.h[0], c[0], sn[0]) * rot(s.h[1], c[1], sn[1]) * rot(s.h[2], c[2], sn[2]);
+    solve_wrist(s, R123.transpose() * G.linear(), ref, c, sn, out);
   }
   out.shoulder_free = arm.shoulder_free;
+}
+
+/// x[k] := atan2(s[k], c[k]) for the n unit pairs (|c| or |s| >= 1/sqrt 2: the kernel's domain).
+void angles_of(const double* c, const double* s, double* x, int n) {
+#pragma omp simd
+  for (int k = 0; k < n; ++k) x[k] = detail::atan2_one(s[k], c[k]);
 }
 
 /// Position and orientation residual of x against T, and the 6 x 6 Jacobian when asked.
@@ -452,27 +478,31 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
   const bool reversed = s_.reversed;
   double ref_f[6];
   for (int i = 0; i < 6; ++i) ref_f[i] = ref[reversed ? 5 - i : i];
+  const detail::Reference reference(ref_f);
   const Eigen::Isometry3d G = reversed ? T_root_tip.inverse(Eigen::Isometry) * s_.M
                                        : T_root_tip * s_.M.inverse(Eigen::Isometry);
   Branches br;
   br.track = answer == Answer::tracking;
   if (f.family == AnalyticFamily::spherical_wrist) {
-    solve_spherical(f, G, ref_f, br);
+    solve_spherical(f, G, reference, br);
   } else if (f.family == AnalyticFamily::intersecting_shoulder) {
-    solve_intersecting(f, G, ref_f, br);
+    solve_intersecting(f, G, reference, br);
   } else {
-    solve_three_parallel(f, G, ref_f, br);
+    solve_three_parallel(f, G, reference, br);
   }
   if (reversed) {
-    for (int b = 0; b < br.count; ++b) std::reverse(br.b[b].x, br.b[b].x + 6);
+    for (int b = 0; b < br.count; ++b) {
+      std::reverse(br.c[b], br.c[b] + 6);
+      std::reverse(br.s[b], br.s[b] + 6);
+    }
   }
+  angles_of(br.c[0], br.s[0], br.x[0], 6 * br.count);
 
   // Check every branch on the exact model; polish those the closed form left off (an ideal
   // geometry within the detection tolerance, or rounding near a singularity); keep the true
   // solutions, drop repeats.
-  double pos[kMaxBranches], ori[kMaxBranches], xs[kMaxBranches][6];
-  for (int b = 0; b < br.count; ++b) std::copy(br.b[b].x, br.b[b].x + 6, xs[b]);
-  detail::branch_residuals({s_.h, s_.p, s_.M}, xs, br.count, T_root_tip, pos, ori);
+  double pos[kMaxBranches], ori[kMaxBranches];
+  detail::branch_residuals({s_.h, s_.p, s_.M}, br.c, br.s, br.count, T_root_tip, pos, ori);
   detail::PolishedBranch kept[2 * kMaxBranches];
   int n_kept = 0;
   double best_miss = std::numeric_limits<double>::infinity();
@@ -504,9 +534,9 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
     k.singular = singular;
   };
   for (int b = 0; b < br.count; ++b) {
-    double* x = br.b[b].x;
+    double* x = br.x[b];
     if (pos[b] * pos[b] + ori[b] * ori[b] <= 1e-26) {
-      keep(x, pos[b], ori[b], br.b[b].singular);
+      keep(x, pos[b], ori[b], br.singular[b]);
       continue;
     }
     double start[6], mirror[6];
@@ -520,11 +550,11 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
       mirror[i] = 2.0 * start[i] - x[i];
       moved = std::max(moved, std::abs(x[i] - start[i]));
     }
-    keep(x, pos[b], ori[b], br.b[b].singular);
+    keep(x, pos[b], ori[b], br.singular[b]);
     if (moved > kFoldMove) {
       double p = 0.0, o = 0.0;
       polish(s_, mirror, T_root_tip, p, o);
-      keep(mirror, p, o, br.b[b].singular);
+      keep(mirror, p, o, br.singular[b]);
     }
   }
 

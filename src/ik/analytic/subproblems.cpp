@@ -1,11 +1,7 @@
 #include "subproblems.hpp"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <numbers>
-
-#include "scalar_math.hpp"
 
 namespace armkin::detail {
 
@@ -16,23 +12,34 @@ Angles subproblem1(const Eigen::Vector3d& k, const Eigen::Vector3d& p, const Eig
   const Eigen::Vector3d q_perp = q - k.dot(q) * k;
   const double np = p_perp.norm(), nq = q_perp.norm();
   if (np <= 1e-14 * std::max(1.0, p.norm())) return out;  // p on the axis: theta is free
-  out.theta[0] = atan2_fast(k.dot(p_perp.cross(q_perp)), p_perp.dot(q_perp));
+  unit_angle(k.dot(p_perp.cross(q_perp)), p_perp.dot(q_perp), out.c[0], out.s[0]);
   out.count = 1;
   out.gap = hypot_fast(np - nq, k.dot(p) - k.dot(q));
   out.exact = out.gap <= tolerance * std::max(1.0, std::max(np, nq));
   return out;
 }
 
+Angles subproblem1_angle(const Eigen::Vector3d& k, const Eigen::Vector3d& p,
+                         const Eigen::Vector3d& q) {
+  Angles out;
+  const Eigen::Vector3d p_perp = p - k.dot(p) * k;
+  if (p_perp.squaredNorm() <= 1e-28 * std::max(1.0, p.squaredNorm())) return out;
+  // The parts of p and q across k: their cross product along k is k^T (p x q), their dot
+  // product p_perp^T q.
+  unit_angle(k.dot(p.cross(q)), p_perp.dot(q), out.c[0], out.s[0]);
+  out.count = 1;
+  return out;
+}
+
 Angles subproblem4(const Eigen::Vector3d& h, const Eigen::Vector3d& k, const Eigen::Vector3d& p,
                    double d) {
-  // h^T R p = A cos(theta) + B sin(theta) + C.
+  // h^T R p = A cos(theta) + B sin(theta) + C = r cos(theta - phi) + C.
   const Eigen::Vector3d kxp = k.cross(p);
   const double A = -h.dot(k.cross(kxp));  // h^T (p - (k^T p) k)
   const double B = h.dot(kxp);
   const double C = h.dot(k) * k.dot(p);
   const double r = hypot_fast(A, B);
   Angles out;
-  const double phi = atan2_fast(B, A);
   const double rhs = d - C;
   if (r <= 1e-9) {  // h^T R p does not depend on theta (to 1e-9: Newton polishes the rest)
     out.count = 0;
@@ -40,17 +47,23 @@ Angles subproblem4(const Eigen::Vector3d& h, const Eigen::Vector3d& k, const Eig
     out.gap = std::abs(rhs);
     return out;
   }
+  const double c_phi = A / r, s_phi = B / r;
   const double c = rhs / r;
-  if (c >= 1.0 || c <= -1.0) {
-    out.theta[0] = c >= 1.0 ? phi : phi + std::numbers::pi;
+  if (c >= 1.0 || c <= -1.0) {  // the closest: phi, or phi + pi
+    const double sign = c >= 1.0 ? 1.0 : -1.0;
+    out.c[0] = sign * c_phi;
+    out.s[0] = sign * s_phi;
     out.count = 1;
     out.gap = std::abs(rhs) - r;
     out.exact = out.gap <= 1e-12 * std::max(1.0, r);
     return out;
   }
-  const double a = std::acos(c);
-  out.theta[0] = phi + a;
-  out.theta[1] = phi - a;
+  // theta = phi +- a, cos a = c, sin a >= 0.
+  const double s_a = std::sqrt((1.0 - c) * (1.0 + c));
+  out.c[0] = c_phi * c - s_phi * s_a;
+  out.s[0] = s_phi * c + c_phi * s_a;
+  out.c[1] = c_phi * c + s_phi * s_a;
+  out.s[1] = s_phi * c - c_phi * s_a;
   out.count = 2;
   return out;
 }
@@ -60,8 +73,8 @@ Angles subproblem3(const Eigen::Vector3d& k, const Eigen::Vector3d& p, const Eig
   // |R p - q|^2 = |p|^2 + |q|^2 - 2 q^T R p.
   Angles out = subproblem4(q, k, p, 0.5 * (p.squaredNorm() + q.squaredNorm() - delta * delta));
   if (!out.exact) {
-    // The gap as a distance: that of the closest angle (any angle when it does not matter).
-    const double dist = (Eigen::AngleAxisd(out.count ? out.theta[0] : 0.0, k) * p - q).norm();
+    // The gap as a distance: that of the closest angle (root 0 is the identity when none).
+    const double dist = (rotate(k, out.c[0], out.s[0], p) - q).norm();
     out.gap = std::abs(dist - delta);
   }
   return out;
@@ -88,16 +101,17 @@ AnglePairs subproblem2(const Eigen::Vector3d& k1, const Eigen::Vector3d& k2,
   out.exact = out.gap <= 1e-9 * std::sqrt(scale);
   const double c = std::sqrt(c2);
   const int branches = c > 1e-12 * std::sqrt(scale) ? 2 : 1;
-  // theta about k taking p to x: the angle between their parts across k (atan2 needs no norms;
-  // 0 when p lies on the axis, as subproblem 1's free case here).
-  auto angle = [](const Eigen::Vector3d& k, const Eigen::Vector3d& from,
-                  const Eigen::Vector3d& to) {
-    return atan2_fast(k.dot(from.cross(to)), from.dot(to) - k.dot(from) * k.dot(to));
+  // theta about k taking p to x: the angle between their parts across k (0 when p lies on the
+  // axis, as subproblem 1's free case here).
+  auto set = [](Angles& roots, int i, const Eigen::Vector3d& k, const Eigen::Vector3d& from,
+                const Eigen::Vector3d& to) {
+    unit_angle(k.dot(from.cross(to)), from.dot(to) - k.dot(from) * k.dot(to), roots.c[i],
+               roots.s[i]);
   };
   for (int i = 0; i < branches; ++i) {
     const Eigen::Vector3d x = a * k1 + b * k2 + (i == 0 ? c : -c) * n;
-    out.first.theta[i] = angle(k1, p, x);
-    out.second.theta[i] = angle(k2, q, x);
+    set(out.first, i, k1, p, x);
+    set(out.second, i, k2, q, x);
   }
   out.count = branches;
   out.first.count = out.second.count = branches;

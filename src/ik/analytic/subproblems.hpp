@@ -1,18 +1,25 @@
 #pragma once
 // The Paden-Kahan subproblems: the geometric pieces a closed-form 6R solution is made of. Every
 // rotation R(k, theta) is about a unit axis k through the origin (right-handed, rad). Each
-// returns its solutions (0, 1 or 2) and whether they are exact; without an exact solution it gives
-// the least-squares one and says how far from exact it is. Nothing allocates.
-#include <Eigen/Core>
+// returns its solutions (0, 1 or 2) as the cosine and sine of each angle (a closed form turns
+// vectors by them; the angles, one atan2 each, are taken once at the end) and whether they are
+// exact; without an exact solution it gives the least-squares one and says how far from exact it
+// is. Nothing allocates.
+#include <Eigen/Geometry>
+
+#include "scalar_math.hpp"
 
 namespace armkin::detail {
 
-/// Up to two angles (rad) and how exact they are.
+/// Up to two angles, as unit (cos, sin) pairs, and how exact they are.
 struct Angles {
-  double theta[2] = {0.0, 0.0};
-  int count = 0;      ///< 0: none (singular for subproblem 1), 1 or 2
-  bool exact = true;  ///< false: least-squares answer (count 1), `gap` from exact
-  double gap = 0.0;   ///< how far the equation is from solvable: m for positions, 1 for units
+  double c[2] = {1.0, 1.0};  ///< cos theta of each root
+  double s[2] = {0.0, 0.0};  ///< sin theta of each root
+  int count = 0;             ///< 0: none (singular for subproblem 1), 1 or 2
+  bool exact = true;         ///< false: least-squares answer (count 1), `gap` from exact
+  double gap = 0.0;          ///< how far the equation is from solvable: m for positions, 1 for units
+  /// Root i's angle, rad in [-pi, pi].
+  double angle(int i) const { return atan2_fast(s[i], c[i]); }
 };
 
 /// Subproblem 1: theta with R(k, theta) p = q. Exact when p and q have the same component along k
@@ -20,6 +27,12 @@ struct Angles {
 /// q. count 0 when p lies on the axis (every theta is a solution).
 Angles subproblem1(const Eigen::Vector3d& k, const Eigen::Vector3d& p, const Eigen::Vector3d& q,
                    double tolerance = 1e-9);
+
+/// Subproblem 1's angle alone (its cosine and sine, count 0 or 1), when the caller needs neither
+/// its exactness nor its gap: the closed forms' last joints, whose exactness the residual check
+/// decides.
+Angles subproblem1_angle(const Eigen::Vector3d& k, const Eigen::Vector3d& p,
+                         const Eigen::Vector3d& q);
 
 /// Subproblem 4: theta with h^T R(k, theta) p = d. Two solutions (one when they coincide); none
 /// exact when |d| is out of reach: then the closest one, gap = the shortfall. count 0 when
@@ -32,7 +45,7 @@ Angles subproblem3(const Eigen::Vector3d& k, const Eigen::Vector3d& p, const Eig
                    double delta);
 
 /// Subproblem 2: (theta1, theta2) with R(k1, theta1) p = R(k2, theta2) q, k1 not parallel to k2.
-/// Solution i is (theta1[i], theta2[i]) of `first`, `second`.
+/// Solution i is root i of `first` and of `second`.
 struct AnglePairs {
   Angles first, second;
   int count = 0;
@@ -41,6 +54,31 @@ struct AnglePairs {
 };
 AnglePairs subproblem2(const Eigen::Vector3d& k1, const Eigen::Vector3d& k2,
                        const Eigen::Vector3d& p, const Eigen::Vector3d& q);
+
+/// The reference of a solve (the seed, or mid-limits): joint values (rad) of the six chain joints,
+/// and their cosines and sines, for the joints that take the reference's value.
+struct Reference {
+  double q[6], c[6], s[6];
+  explicit Reference(const double* q_rad) {
+    for (int i = 0; i < 6; ++i) {
+      q[i] = q_rad[i];
+      sincos_fast(q[i], s[i], c[i]);
+    }
+  }
+};
+
+/// (c, s) := the cosine and sine of atan2(y, x) (1 and 0 when x = y = 0, as atan2).
+inline void unit_angle(double y, double x, double& c, double& s) {
+  const double r = hypot_fast(x, y);
+  c = r > 0.0 ? x / r : 1.0;
+  s = r > 0.0 ? y / r : 0.0;
+}
+
+/// R(k, theta) v for the unit axis k, c = cos theta and s = sin theta (Rodrigues, on a vector).
+inline Eigen::Vector3d rotate(const Eigen::Vector3d& k, double c, double s,
+                              const Eigen::Vector3d& v) {
+  return c * v + s * k.cross(v) + ((1.0 - c) * k.dot(v)) * k;
+}
 
 /// Largest miss (m, or 1 for unit vectors) of a least-squares root that a closed form still
 /// follows: a chain within the detection tolerance of its family's ideal geometry can reach a
