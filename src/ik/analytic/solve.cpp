@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../../detail/fast_round.hpp"
+#include "../../detail/lanes.hpp"
 #include "armkin/ik/analytic.hpp"
 #include "branch_residuals.hpp"
 #include "intersecting.hpp"
@@ -130,8 +131,8 @@ Roots follow(const Angles& a, double sign, double ref, bool track) {
 Angles first_joint(Angles a, const detail::Reference& ref) {
   if (a.count == 0 && a.exact) {
     a.count = 1;
-    a.c[0] = ref.c[0];
-    a.s[0] = -ref.s[0];
+    a.c[0] = ref.c(0);
+    a.s[0] = -ref.s(0);
     a.gap = -1.0;
   }
   return a;
@@ -145,8 +146,8 @@ void set_joint(double* c, double* s, int i, const Angles& a, int r, double sign 
 
 /// Joint i := the reference's value.
 void set_reference(double* c, double* s, int i, const detail::Reference& ref) {
-  c[i] = ref.c[i];
-  s[i] = ref.s[i];
+  c[i] = ref.c(i);
+  s[i] = ref.s(i);
 }
 
 using detail::rotate;
@@ -306,7 +307,8 @@ void solve_intersecting(const AnalyticStructure& s, const Eigen::Isometry3d& G,
 }
 
 /// x[k] := atan2(s[k], c[k]) for the n unit pairs (|c| or |s| >= 1/sqrt 2: the kernel's domain).
-void angles_of(const double* c, const double* s, double* x, int n) {
+ARMKIN_CLONES void angles_of(const double* __restrict c, const double* __restrict s,
+                             double* __restrict x, int n) {
 #pragma omp simd
   for (int k = 0; k < n; ++k) x[k] = detail::atan2_one(s[k], c[k]);
 }

@@ -29,8 +29,8 @@ void solve_intersecting_arm(const AnalyticStructure& s, const Eigen::Vector3d& W
   if (!usable(a3, out.gap)) return;
   if (a3.count == 0) {  // C on axis 3 (detection rules this out): q3 is free
     a3.count = 1;
-    a3.c[0] = ref.c[2];
-    a3.s[0] = ref.s[2];
+    a3.c[0] = ref.c(2);
+    a3.s[0] = ref.s(2);
   }
   const bool on_axis1 = w.cross(h1).norm() <= kOnAxis;
   for (int i3 = 0; i3 < a3.count; ++i3) {
@@ -47,25 +47,25 @@ void solve_intersecting_arm(const AnalyticStructure& s, const Eigen::Vector3d& W
     };
     if (on_axis1) {
       // W on axis 1: q1 takes the seed's value, q2 brings e3 C onto R1^T w.
-      const Eigen::Vector3d target = rotate(h1, ref.c[0], -ref.s[0], w);
+      const Eigen::Vector3d target = rotate(h1, ref.c(0), -ref.s(0), w);
       const Angles a2 = subproblem1(h2, r, target);
       if (!usable(a2, out.gap)) continue;
       if (a2.count) {
-        add(ref.c[0], ref.s[0], a2.c[0], a2.s[0], true);
+        add(ref.c(0), ref.s(0), a2.c[0], a2.s[0], true);
       } else {
-        add(ref.c[0], ref.s[0], ref.c[1], ref.s[1], true);
+        add(ref.c(0), ref.s(0), ref.c(1), ref.s(1), true);
       }
       continue;
     }
     if (r.cross(h2).norm() <= kOnAxis) {
       // e3 C on axis 2 (for this q3 only): q2 takes the seed's value, q1 turns e3 C onto w.
-      const Eigen::Vector3d r2 = rotate(h2, ref.c[1], ref.s[1], r);
+      const Eigen::Vector3d r2 = rotate(h2, ref.c(1), ref.s(1), r);
       const Angles a1 = subproblem1(h1, r2, w);
       if (!usable(a1, out.gap)) continue;
       if (a1.count) {
-        add(a1.c[0], a1.s[0], ref.c[1], ref.s[1], true);
+        add(a1.c[0], a1.s[0], ref.c(1), ref.s(1), true);
       } else {
-        add(ref.c[0], ref.s[0], ref.c[1], ref.s[1], true);
+        add(ref.c(0), ref.s(0), ref.c(1), ref.s(1), true);
       }
       continue;
     }

@@ -56,14 +56,22 @@ AnglePairs subproblem2(const Eigen::Vector3d& k1, const Eigen::Vector3d& k2,
                        const Eigen::Vector3d& p, const Eigen::Vector3d& q);
 
 /// The reference of a solve (the seed, or mid-limits): joint values (rad) of the six chain joints,
-/// and their cosines and sines, for the joints that take the reference's value.
+/// and their cosines and sines for the joints that take the reference's value (rare: computed
+/// when asked).
 struct Reference {
-  double q[6], c[6], s[6];
+  double q[6];
   explicit Reference(const double* q_rad) {
-    for (int i = 0; i < 6; ++i) {
-      q[i] = q_rad[i];
-      sincos_fast(q[i], s[i], c[i]);
-    }
+    for (int i = 0; i < 6; ++i) q[i] = q_rad[i];
+  }
+  double c(int i) const {
+    double sine, cosine;
+    sincos_fast(q[i], sine, cosine);
+    return cosine;
+  }
+  double s(int i) const {
+    double sine, cosine;
+    sincos_fast(q[i], sine, cosine);
+    return sine;
   }
 };
 
