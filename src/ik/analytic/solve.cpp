@@ -46,6 +46,10 @@ constexpr double kSameResidualFactor = 10.0;
 constexpr double kFoldMove = 1e-8;
 /// Most Newton steps of one polish.
 constexpr int kPolishSteps = 16;
+/// A polish step that leaves more than this fraction of a residual above kStallFloor (m + rad)
+/// made no progress: the target is missed (below the floor, a fold converging slowly goes on).
+constexpr double kPolishStall = 0.9;
+constexpr double kStallFloor = 1e-6;
 /// Most branches of one target (2 x 2 x 2, plus the singular ones).
 constexpr int kMaxBranches = detail::kMaxResidualBranches;
 
@@ -152,25 +156,45 @@ void set_reference(double* c, double* s, int i, const detail::Reference& ref) {
 
 using detail::rotate;
 
-/// Wrist: q4, q5, q6 with R(h4, q4) R(h5, q5) R(h6, q6) = Rw; joints 0..2 of c, s set already.
-void solve_wrist(const AnalyticStructure& s, const Mat3& Rw, const detail::Reference& ref,
-                 double* c, double* sn, Branches& out) {
+/// R(k, q)^T v, q given by its cosine c and sine s.
+Vec3 rotate_back(const Vec3& k, double c, double s, const Vec3& v) {
+  return rotate(k, c, -s, v);
+}
+
+/// What the wrist must do, as two vectors: Rw h6 and Rw w6 (w6 across h6), Rw the rotation
+/// R(h4, q4) R(h5, q5) R(h6, q6) it must make.
+struct WristTarget {
+  Vec3 u, v;
+};
+
+/// The wrist target in the root frame (GR h6, GR w6), before joints 1..3 are taken off.
+WristTarget wrist_target(const AnalyticStructure& s, const Mat3& GR, const Vec3& w6) {
+  return {GR * s.h[5], GR * w6};
+}
+
+/// The wrist target with joint i (axis k, cosine c, sine s) taken off: R_i^T u, R_i^T v.
+WristTarget take_off(const WristTarget& w, const Vec3& k, double c, double s) {
+  return {rotate_back(k, c, s, w.u), rotate_back(k, c, s, w.v)};
+}
+
+/// Wrist: q4, q5, q6 that make the wrist target `w` (joints 1..3 taken off); joints 0..2 of c, s
+/// set already. w6: the unit vector across h6 of w.
+void solve_wrist(const AnalyticStructure& s, const WristTarget& w, const Vec3& w6,
+                 const detail::Reference& ref, double* c, double* sn, Branches& out) {
   const Vec3& h4 = s.h[3];
   const Vec3& h5 = s.h[4];
   const Vec3& h6 = s.h[5];
-  const Vec3 u = Rw * h6;
-  const Vec3 w6 = perpendicular(h6);
-  const Vec3 v = Rw * w6;  // R6 w6 = R5^T R4^T v
-  // q6 once q4 and q5 are set: the angle about h6 from w6 to R5^T R4^T v.
+  const Vec3& u = w.u;
+  // q6 once q4 and q5 are set: the angle about h6 from w6 to R5^T R4^T v (= R6 w6).
   auto finish = [&](bool singular) {
-    const Vec3 v6 = rotate(h5, c[4], -sn[4], rotate(h4, c[3], -sn[3], v));
+    const Vec3 v6 = rotate_back(h5, c[4], sn[4], rotate_back(h4, c[3], sn[3], w.v));
     detail::unit_angle(h6.dot(w6.cross(v6)), w6.dot(v6), c[5], sn[5]);
     out.add(c, sn, singular);
   };
   if (h4.cross(u).norm() < kSingular) {
     // R5 h6 along h4: q4 and q6 turn about one line; q4 takes the seed's value.
     set_reference(c, sn, 3, ref);
-    const Angles a5 = detail::subproblem1(h5, h6, rotate(h4, c[3], -sn[3], u));
+    const Angles a5 = detail::subproblem1(h5, h6, rotate_back(h4, c[3], sn[3], u));
     if (!detail::usable(a5, out.orientation_gap)) return;
     set_joint(c, sn, 4, a5, 0);
     finish(true);
@@ -197,12 +221,14 @@ void solve_spherical(const AnalyticStructure& s, const Eigen::Isometry3d& G,
       detail::subproblem4(s.h[1], s.h[0], Wt - s.p[0], s.h[1].dot(s.centre - s.p[0])), ref);
   if (!detail::usable(a1, out.position_gap)) return;
   out.shoulder_free = a1.gap < 0.0;
+  const Vec3 w6 = perpendicular(s.h[5]);
+  const WristTarget w0 = wrist_target(s, G.linear(), w6);
   double c[6], sn[6];
   const Roots r1 = follow(a1, -1.0, ref.q[0], out.track);
   for (int i1 = r1.begin; i1 < r1.end; ++i1) {
     set_joint(c, sn, 0, a1, i1, -1.0);
-    const Mat3 R1 = rot(s.h[0], c[0], sn[0]);
-    const Vec3 v = s.p[0] + R1.transpose() * (Wt - s.p[0]);
+    const Vec3 v = s.p[0] + rotate_back(s.h[0], c[0], sn[0], Wt - s.p[0]);
+    const WristTarget w1 = take_off(w0, s.h[0], c[0], sn[0]);
     const Angles a3 =
         detail::subproblem3(s.h[2], s.centre - s.p[2], s.p[1] - s.p[2], (v - s.p[1]).norm());
     if (!detail::usable(a3, out.position_gap)) continue;
@@ -216,8 +242,8 @@ void solve_spherical(const AnalyticStructure& s, const Eigen::Isometry3d& G,
       } else {
         set_reference(c, sn, 1, ref);
       }
-      const Mat3 R123 = R1 * rot(s.h[1], c[1], sn[1]) * rot(s.h[2], c[2], sn[2]);
-      solve_wrist(s, R123.transpose() * G.linear(), ref, c, sn, out);
+      const WristTarget w3 = take_off(take_off(w1, s.h[1], c[1], sn[1]), s.h[2], c[2], sn[2]);
+      solve_wrist(s, w3, w6, ref, c, sn, out);
     }
   }
 }
@@ -225,7 +251,7 @@ void solve_spherical(const AnalyticStructure& s, const Eigen::Isometry3d& G,
 void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G,
                           const detail::Reference& ref, Branches& out) {
   const Vec3& h2 = s.h[1];
-  const Mat3 GR = G.linear();
+  const Mat3& GR = G.linear();
   const Angles a1 = first_joint(
       detail::subproblem4(h2, s.h[0], G * s.centre - s.p[0], h2.dot(s.centre - s.p[0])), ref);
   if (!detail::usable(a1, out.position_gap)) return;
@@ -233,20 +259,19 @@ void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G
   const double sign3 = s.h[2].dot(h2) > 0.0 ? 1.0 : -1.0;
   const double sign4 = s.h[3].dot(h2) > 0.0 ? 1.0 : -1.0;
   const Vec3 u2 = perpendicular(h2);
+  const Vec3 GR_h6 = GR * s.h[5];
   double c[6], sn[6];
   const Roots r1 = follow(a1, -1.0, ref.q[0], out.track);
   for (int i1 = r1.begin; i1 < r1.end; ++i1) {
     set_joint(c, sn, 0, a1, i1, -1.0);
-    const Mat3 R1 = rot(s.h[0], c[0], sn[0]);
-    const Mat3 R1tGR = R1.transpose() * GR;
-    const Vec3 g2 = GR.transpose() * (R1 * h2);
-    const Angles a5 = detail::subproblem4(h2, s.h[4], s.h[5], h2.dot(R1tGR * s.h[5]));
+    const Vec3 R1_h2 = rotate(s.h[0], c[0], sn[0], h2);
+    const Vec3 g2 = GR.transpose() * R1_h2;
+    const Angles a5 = detail::subproblem4(h2, s.h[4], s.h[5], R1_h2.dot(GR_h6));
     if (!detail::usable(a5, out.orientation_gap)) continue;
     const Roots r5 = follow(a5, 1.0, ref.q[4], out.track);
     for (int i5 = r5.begin; i5 < r5.end; ++i5) {
       set_joint(c, sn, 4, a5, i5);
-      const Mat3 R5 = rot(s.h[4], c[4], sn[4]);
-      const Vec3 pv = R5.transpose() * h2;
+      const Vec3 pv = rotate_back(s.h[4], c[4], sn[4], h2);
       // h2 along axis 6: q6 turns with q2 + q3 + q4, and takes the seed's value.
       const bool singular = s.h[5].cross(pv).norm() < kSingularFromRoot;
       const Angles a6 = singular ? Angles{} : detail::subproblem1_angle(s.h[5], pv, g2);
@@ -255,14 +280,16 @@ void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G
       } else {
         set_reference(c, sn, 5, ref);
       }
-      const Mat3 R6 = rot(s.h[5], c[5], sn[5]);
-      const Mat3 R234 = R1tGR * R6.transpose() * R5.transpose();
-      // theta = q2 + sign3 q3 + sign4 q4, the turn of the three parallel joints.
-      const Angles at = detail::subproblem1_angle(h2, u2, R234 * u2);
+      // theta = q2 + sign3 q3 + sign4 q4, the turn of the three parallel joints: it takes u2 to
+      // R1^T GR R6^T R5^T u2.
+      const Vec3 R234_u2 = rotate_back(
+          s.h[0], c[0], sn[0],
+          GR * rotate_back(s.h[5], c[5], sn[5], rotate_back(s.h[4], c[4], sn[4], u2)));
+      const Angles at = detail::subproblem1_angle(h2, u2, R234_u2);
       // e2 e3 p4 from the target: G e6^-1 e5^-1 p4, then e1^-1.
-      const Vec3 b5 = s.p[4] + R5.transpose() * (s.p[3] - s.p[4]);
-      const Vec3 b6 = s.p[5] + R6.transpose() * (b5 - s.p[5]);
-      const Vec3 Y = s.p[0] + R1.transpose() * (G * b6 - s.p[0]);
+      const Vec3 b5 = s.p[4] + rotate_back(s.h[4], c[4], sn[4], s.p[3] - s.p[4]);
+      const Vec3 b6 = s.p[5] + rotate_back(s.h[5], c[5], sn[5], b5 - s.p[5]);
+      const Vec3 Y = s.p[0] + rotate_back(s.h[0], c[0], sn[0], G * b6 - s.p[0]);
       const Angles a3 =
           detail::subproblem3(s.h[2], s.p[3] - s.p[2], s.p[1] - s.p[2], (Y - s.p[1]).norm());
       if (!detail::usable(a3, out.position_gap)) continue;
@@ -294,14 +321,16 @@ void solve_intersecting(const AnalyticStructure& s, const Eigen::Isometry3d& G,
   detail::ArmBranches arm;
   detail::solve_intersecting_arm(s, G * s.centre, ref, arm);
   out.position_gap = std::min(out.position_gap, arm.gap);
+  const Vec3 w6 = perpendicular(s.h[5]);
+  const WristTarget w0 = wrist_target(s, G.linear(), w6);
   double c[6], sn[6];
   for (int i = 0; i < arm.count; ++i) {
     out.shoulder_free = arm.free[i];  // marks this arm branch's solutions singular
     std::copy(arm.c[i], arm.c[i] + 3, c);
     std::copy(arm.s[i], arm.s[i] + 3, sn);
-    const Mat3 R123 =
-        rot(s.h[0], c[0], sn[0]) * rot(s.h[1], c[1], sn[1]) * rot(s.h[2], c[2], sn[2]);
-    solve_wrist(s, R123.transpose() * G.linear(), ref, c, sn, out);
+    WristTarget w = w0;
+    for (int j = 0; j < 3; ++j) w = take_off(w, s.h[j], c[j], sn[j]);
+    solve_wrist(s, w, w6, ref, c, sn, out);
   }
   out.shoulder_free = arm.shoulder_free;
 }
@@ -340,20 +369,26 @@ void residual(const AnalyticStructure& s, const double* x, const Eigen::Isometry
 }
 
 /// Newton steps on the exact chain until the residual is below 1e-13 (at most kPolishSteps: near
-/// a fold, where two solutions meet, Newton converges linearly); returns the final position and
-/// orientation residuals.
+/// a fold, where two solutions meet, Newton converges linearly, halving the residual), or until
+/// two steps in a row cut it by less than kPolishStall (a least-squares point of a target the
+/// chain misses by more than kStallFloor); returns the final position and orientation residuals.
 void polish(const AnalyticStructure& s, double* x, const Eigen::Isometry3d& T, double& pos,
             double& ori) {
   Eigen::Matrix<double, 6, 1> e;
   Eigen::Matrix<double, 6, 6> J;
   residual(s, x, T, e, &J);
-  for (int it = 0; it < kPolishSteps && e.norm() > 1e-13; ++it) {
+  double norm = e.norm();
+  int stalled = 0;
+  for (int it = 0; it < kPolishSteps && norm > 1e-13 && stalled < 2; ++it) {
     const Eigen::Matrix<double, 6, 6> A =
         J.transpose() * J + 1e-18 * Eigen::Matrix<double, 6, 6>::Identity();
     const Eigen::Matrix<double, 6, 1> dx = A.ldlt().solve(J.transpose() * e);
     if (!dx.allFinite()) break;
     for (int i = 0; i < 6; ++i) x[i] += dx[i];
     residual(s, x, T, e, &J);
+    const double next = e.norm();
+    stalled = next > kPolishStall * norm && next > kStallFloor ? stalled + 1 : 0;
+    norm = next;
   }
   pos = e.head<3>().norm();
   ori = e.tail<3>().norm();
@@ -546,14 +581,16 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
     polish(s_, x, T_root_tip, pos[b], ori[b]);
     // Near a fold of the exact chain (an elbow almost stretched, on a geometry the closed form
     // took as ideal within the tolerance) two solutions lie on either side of the ideal root,
-    // and Newton found one: the other lies as far on the other side.
+    // and Newton found one: the other lies as far on the other side (none when Newton found
+    // none: a target the exact chain misses).
     double moved = 0.0;
     for (int i = 0; i < 6; ++i) {
       mirror[i] = 2.0 * start[i] - x[i];
       moved = std::max(moved, std::abs(x[i] - start[i]));
     }
+    const bool found = pos[b] <= kAcceptResidual && ori[b] <= kAcceptResidual;
     keep(x, pos[b], ori[b], br.singular[b]);
-    if (moved > kFoldMove) {
+    if (found && moved > kFoldMove) {
       double p = 0.0, o = 0.0;
       polish(s_, mirror, T_root_tip, p, o);
       keep(mirror, p, o, br.singular[b]);
