@@ -78,8 +78,14 @@ struct Reference {
 /// (c, s) := the cosine and sine of atan2(y, x) (1 and 0 when x = y = 0, as atan2).
 inline void unit_angle(double y, double x, double& c, double& s) {
   const double r = hypot_fast(x, y);
-  c = r > 0.0 ? x / r : 1.0;
-  s = r > 0.0 ? y / r : 0.0;
+  if (r > 0.0) {
+    const double inv = 1.0 / r;
+    c = x * inv;
+    s = y * inv;
+  } else {
+    c = 1.0;
+    s = 0.0;
+  }
 }
 
 /// R(k, theta) v for the unit axis k, c = cos theta and s = sin theta (Rodrigues, on a vector).
