@@ -71,6 +71,7 @@ set(ARMKIN_SOURCES
   src/ik/analytic/solve.cpp
   src/ik/analytic/solve_intersecting.cpp
   src/ik/analytic/subproblems.cpp
+  src/ik/analytic/wrist_lanes.cpp
   src/ik/joint_lock.cpp
   src/ik/numeric.cpp
   src/ik/numeric_chain.cpp

@@ -19,6 +19,7 @@
 #include "scalar_math.hpp"
 #include "solution_set.hpp"
 #include "subproblems.hpp"
+#include "wrist_lanes.hpp"
 
 namespace armkin {
 
@@ -214,6 +215,51 @@ void solve_wrist(const AnalyticStructure& s, const WristTarget& w, const Vec3& w
   }
 }
 
+/// An arm branch before its wrist: joints 1..3 (cosines and sines), the wrist target with them
+/// taken off, and whether a shoulder joint took the seed's value.
+struct ArmBranch {
+  double c[3], s[3];
+  WristTarget w;
+  bool free = false;
+};
+/// At most four arm branches (2 x 2).
+constexpr int kMaxArms = 4;
+
+/// The wrists of n arm branches, in their order: the regular ones four at a time in vector lanes
+/// (solve_wrist_lanes), the others (and all when tracking) by solve_wrist.
+void solve_wrists(const AnalyticStructure& s, const ArmBranch* arms, int n, const Vec3& w6,
+                  const detail::Reference& ref, Branches& out) {
+  detail::WristLaneRoots roots;
+  const bool lanes = !out.track && n > 1;
+  if (lanes) {
+    detail::WristLanes in;
+    for (int l = 0; l < 4; ++l) {
+      const WristTarget& w = arms[l < n ? l : n - 1].w;
+      for (int r = 0; r < 3; ++r) {
+        in.u[r][l] = w.u[r];
+        in.v[r][l] = w.v[r];
+      }
+    }
+    detail::solve_wrist_lanes({s.h[3], s.h[4], s.h[5], w6}, in, kSingular,
+                              detail::kSubproblem2Exact, roots);
+  }
+  for (int i = 0; i < n; ++i) {
+    double c[6], sn[6];
+    std::copy(arms[i].c, arms[i].c + 3, c);
+    std::copy(arms[i].s, arms[i].s + 3, sn);
+    out.shoulder_free = arms[i].free;  // marks this arm branch's solutions singular
+    if (!lanes || !roots.regular[i]) {
+      solve_wrist(s, arms[i].w, w6, ref, c, sn, out);
+      continue;
+    }
+    for (int root = 0; root < 2; ++root) {
+      std::copy(roots.c[i][root], roots.c[i][root] + 3, c + 3);
+      std::copy(roots.s[i][root], roots.s[i][root] + 3, sn + 3);
+      out.add(c, sn, false);
+    }
+  }
+}
+
 void solve_spherical(const AnalyticStructure& s, const Eigen::Isometry3d& G,
                      const detail::Reference& ref, Branches& out) {
   const Vec3 Wt = G * s.centre;
@@ -223,6 +269,8 @@ void solve_spherical(const AnalyticStructure& s, const Eigen::Isometry3d& G,
   out.shoulder_free = a1.gap < 0.0;
   const Vec3 w6 = perpendicular(s.h[5]);
   const WristTarget w0 = wrist_target(s, G.linear(), w6);
+  ArmBranch arms[kMaxArms];
+  int n = 0;
   double c[6], sn[6];
   const Roots r1 = follow(a1, -1.0, ref.q[0], out.track);
   for (int i1 = r1.begin; i1 < r1.end; ++i1) {
@@ -242,10 +290,14 @@ void solve_spherical(const AnalyticStructure& s, const Eigen::Isometry3d& G,
       } else {
         set_reference(c, sn, 1, ref);
       }
-      const WristTarget w3 = take_off(take_off(w1, s.h[1], c[1], sn[1]), s.h[2], c[2], sn[2]);
-      solve_wrist(s, w3, w6, ref, c, sn, out);
+      ArmBranch& arm = arms[n++];
+      std::copy(c, c + 3, arm.c);
+      std::copy(sn, sn + 3, arm.s);
+      arm.w = take_off(take_off(w1, s.h[1], c[1], sn[1]), s.h[2], c[2], sn[2]);
+      arm.free = out.shoulder_free;
     }
   }
+  solve_wrists(s, arms, n, w6, ref, out);
 }
 
 void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G,
@@ -282,9 +334,9 @@ void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G
       }
       // theta = q2 + sign3 q3 + sign4 q4, the turn of the three parallel joints: it takes u2 to
       // R1^T GR R6^T R5^T u2.
-      const Vec3 R234_u2 = rotate_back(
-          s.h[0], c[0], sn[0],
-          GR * rotate_back(s.h[5], c[5], sn[5], rotate_back(s.h[4], c[4], sn[4], u2)));
+      const Vec3 R234_u2 =
+          rotate_back(s.h[0], c[0], sn[0],
+                      GR * rotate_back(s.h[5], c[5], sn[5], rotate_back(s.h[4], c[4], sn[4], u2)));
       const Angles at = detail::subproblem1_angle(h2, u2, R234_u2);
       // e2 e3 p4 from the target: G e6^-1 e5^-1 p4, then e1^-1.
       const Vec3 b5 = s.p[4] + rotate_back(s.h[4], c[4], sn[4], s.p[3] - s.p[4]);
@@ -323,15 +375,15 @@ void solve_intersecting(const AnalyticStructure& s, const Eigen::Isometry3d& G,
   out.position_gap = std::min(out.position_gap, arm.gap);
   const Vec3 w6 = perpendicular(s.h[5]);
   const WristTarget w0 = wrist_target(s, G.linear(), w6);
-  double c[6], sn[6];
+  ArmBranch arms[kMaxArms];
   for (int i = 0; i < arm.count; ++i) {
-    out.shoulder_free = arm.free[i];  // marks this arm branch's solutions singular
-    std::copy(arm.c[i], arm.c[i] + 3, c);
-    std::copy(arm.s[i], arm.s[i] + 3, sn);
-    WristTarget w = w0;
-    for (int j = 0; j < 3; ++j) w = take_off(w, s.h[j], c[j], sn[j]);
-    solve_wrist(s, w, w6, ref, c, sn, out);
+    std::copy(arm.c[i], arm.c[i] + 3, arms[i].c);
+    std::copy(arm.s[i], arm.s[i] + 3, arms[i].s);
+    arms[i].w = w0;
+    for (int j = 0; j < 3; ++j) arms[i].w = take_off(arms[i].w, s.h[j], arm.c[i][j], arm.s[i][j]);
+    arms[i].free = arm.free[i];
   }
+  solve_wrists(s, arms, arm.count, w6, ref, out);
   out.shoulder_free = arm.shoulder_free;
 }
 

@@ -98,7 +98,7 @@ AnglePairs subproblem2(const Eigen::Vector3d& k1, const Eigen::Vector3d& k2,
     out.gap = std::max(out.gap, std::sqrt(-c2 * n2));
     c2 = 0.0;
   }
-  out.exact = out.gap <= 1e-9 * std::sqrt(scale);
+  out.exact = out.gap <= kSubproblem2Exact * std::sqrt(scale);
   const double c = std::sqrt(c2);
   const int branches = c > 1e-12 * std::sqrt(scale) ? 2 : 1;
   // theta about k taking p to x: the angle between their parts across k (0 when p lies on the

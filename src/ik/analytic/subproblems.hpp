@@ -17,7 +17,7 @@ struct Angles {
   double s[2] = {0.0, 0.0};  ///< sin theta of each root
   int count = 0;             ///< 0: none (singular for subproblem 1), 1 or 2
   bool exact = true;         ///< false: least-squares answer (count 1), `gap` from exact
-  double gap = 0.0;          ///< how far the equation is from solvable: m for positions, 1 for units
+  double gap = 0.0;  ///< how far the equation is from solvable: m for positions, 1 for units
   /// Root i's angle, rad in [-pi, pi].
   double angle(int i) const { return atan2_fast(s[i], c[i]); }
 };
@@ -52,6 +52,9 @@ struct AnglePairs {
   bool exact = true;
   double gap = 0.0;
 };
+/// Subproblem 2 is exact when its gap is at most this times the root of its scale (|p|^2 +
+/// |q|^2) / 2.
+inline constexpr double kSubproblem2Exact = 1e-9;
 AnglePairs subproblem2(const Eigen::Vector3d& k1, const Eigen::Vector3d& k2,
                        const Eigen::Vector3d& p, const Eigen::Vector3d& q);
 

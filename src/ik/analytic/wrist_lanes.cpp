@@ -1,0 +1,103 @@
+#include "wrist_lanes.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "../../detail/lanes.hpp"
+
+namespace armkin::detail {
+
+namespace {
+
+/// A 3-vector per lane.
+struct V3 {
+  Lane4 x, y, z;
+};
+
+[[gnu::always_inline]] inline Lane4 splat(double v) {
+  return Lane4{v, v, v, v};
+}
+[[gnu::always_inline]] inline Lane4 sqrt4(Lane4 v) {
+  Lane4 r;
+  for (int l = 0; l < 4; ++l) r[l] = std::sqrt(v[l]);
+  return r;
+}
+[[gnu::always_inline]] inline Lane4 dot(const Eigen::Vector3d& k, const V3& v) {
+  return k.x() * v.x + k.y() * v.y + k.z() * v.z;
+}
+[[gnu::always_inline]] inline Lane4 dot(const V3& a, const V3& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+[[gnu::always_inline]] inline V3 cross(const Eigen::Vector3d& k, const V3& v) {
+  return {k.y() * v.z - k.z() * v.y, k.z() * v.x - k.x() * v.z, k.x() * v.y - k.y() * v.x};
+}
+/// R(k, q)^T v with cos q = c, sin q = s: c v - s (k x v) + (1 - c)(k . v) k.
+[[gnu::always_inline]] inline V3 rotate_back(const Eigen::Vector3d& k, Lane4 c, Lane4 s,
+                                             const V3& v) {
+  const V3 kv = cross(k, v);
+  const Lane4 f = (1.0 - c) * dot(k, v);
+  return {c * v.x - s * kv.x + f * k.x(), c * v.y - s * kv.y + f * k.y(),
+          c * v.z - s * kv.z + f * k.z()};
+}
+/// (c, s) of atan2(y, x); (1, 0) where x = y = 0.
+[[gnu::always_inline]] inline void unit_angle(Lane4 y, Lane4 x, Lane4& c, Lane4& s) {
+  const Lane4 r = sqrt4(x * x + y * y);
+  const Lane4 inv = 1.0 / (r > 0.0 ? r : splat(1.0));
+  c = r > 0.0 ? x * inv : splat(1.0);
+  s = r > 0.0 ? y * inv : splat(0.0);
+}
+
+}  // namespace
+
+ARMKIN_CLONES void solve_wrist_lanes(const WristAxes& axes, const WristLanes& in, double singular,
+                                     double exact, WristLaneRoots& out) {
+  const Eigen::Vector3d& h4 = axes.h4;
+  const Eigen::Vector3d& h5 = axes.h5;
+  const Eigen::Vector3d& h6 = axes.h6;
+  const Eigen::Vector3d& w6 = axes.w6;
+  const V3 u{load4(in.u[0]), load4(in.u[1]), load4(in.u[2])};
+  const V3 v{load4(in.v[0]), load4(in.v[1]), load4(in.v[2])};
+  // Subproblem 2 for R(h4, -q4) u = R(h5, q5) h6 =: x, as detail::subproblem2 does it.
+  const double k12 = h4.dot(h5);
+  const Eigen::Vector3d n = h4.cross(h5);
+  const double n2 = n.squaredNorm();
+  const double beta = h5.dot(h6);
+  const double across = 1.0 / (1.0 - k12 * k12);
+  const Lane4 alpha = dot(h4, u);
+  const Lane4 a = (alpha - k12 * beta) * across;
+  const Lane4 b = (beta - k12 * alpha) * across;
+  const Lane4 u2 = dot(u, u);
+  const Lane4 r2 = 0.5 * (u2 + h6.squaredNorm());
+  const Lane4 c2 = (r2 - a * a - b * b - 2.0 * k12 * (a * b)) * (1.0 / n2);
+  const Lane4 scale = sqrt4(r2 > 1e-300 ? r2 : splat(1e-300));
+  const Lane4 gap = sqrt4(u2) - h6.norm();
+  const Lane4 c = sqrt4(c2 > 0.0 ? c2 : splat(0.0));
+  const V3 h4u = cross(h4, u);
+  const Lane4 off_axis = dot(h4u, h4u);
+  const auto regular = (off_axis >= singular * singular) & (c2 >= 0.0) & (gap <= exact * scale) &
+                       (-gap <= exact * scale) & (c > 1e-12 * scale);
+  for (int root = 0; root < 2; ++root) {
+    const Lane4 cc = root == 0 ? c : -c;
+    const V3 x{a * h4.x() + b * h5.x() + cc * n.x(), a * h4.y() + b * h5.y() + cc * n.y(),
+               a * h4.z() + b * h5.z() + cc * n.z()};
+    // q4 = -(the angle about h4 from u to x); q5 = the angle about h5 from h6 to x.
+    Lane4 c4, s4, c5, s5, c6, s6;
+    const V3 ux{u.y * x.z - u.z * x.y, u.z * x.x - u.x * x.z, u.x * x.y - u.y * x.x};
+    unit_angle(dot(h4, ux), dot(u, x) - alpha * dot(h4, x), c4, s4);
+    s4 = -s4;
+    const V3 h6x = cross(h6, x);  // h6 x x = -(x x h6)
+    unit_angle(dot(h5, h6x), dot(h6, x) - beta * dot(h5, x), c5, s5);
+    // q6: the angle about h6 from w6 to R5^T R4^T v.
+    const V3 v6 = rotate_back(h5, c5, s5, rotate_back(h4, c4, s4, v));
+    const Eigen::Vector3d h6w6 = h6.cross(w6);  // h6 . (w6 x v6) = (h6 x w6) . v6
+    unit_angle(dot(h6w6, v6), dot(w6, v6), c6, s6);
+    for (int l = 0; l < 4; ++l) {
+      out.c[l][root][0] = c4[l], out.s[l][root][0] = s4[l];
+      out.c[l][root][1] = c5[l], out.s[l][root][1] = s5[l];
+      out.c[l][root][2] = c6[l], out.s[l][root][2] = s6[l];
+    }
+  }
+  for (int l = 0; l < 4; ++l) out.regular[l] = regular[l] != 0;
+}
+
+}  // namespace armkin::detail
