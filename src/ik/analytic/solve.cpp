@@ -16,6 +16,7 @@
 #include "armkin/ik/analytic.hpp"
 #include "branch_residuals.hpp"
 #include "intersecting.hpp"
+#include "parallel_lanes.hpp"
 #include "scalar_math.hpp"
 #include "solution_set.hpp"
 #include "subproblems.hpp"
@@ -300,70 +301,111 @@ void solve_spherical(const AnalyticStructure& s, const Eigen::Isometry3d& G,
   solve_wrists(s, arms, n, w6, ref, out);
 }
 
+/// The three-parallel family below joints 1 and 5 (c, sn hold them): q6, the turn of the parallel
+/// joints, q3, q2, q4; one (q1, q5) combination, its branches added in order.
+void solve_parallel_combination(const detail::ParallelProblem& problem,
+                                const detail::Reference& ref, double* c, double* sn,
+                                Branches& out) {
+  const AnalyticStructure& s = *problem.chain;
+  const Vec3& h2 = s.h[1];
+  const Eigen::Isometry3d& G = problem.G;
+  const Vec3& u2 = problem.u2;
+  const Vec3 g2 = G.linear().transpose() * rotate(s.h[0], c[0], sn[0], h2);
+  const Vec3 pv = rotate_back(s.h[4], c[4], sn[4], h2);
+  // h2 along axis 6: q6 turns with q2 + q3 + q4, and takes the seed's value.
+  const bool singular = s.h[5].cross(pv).norm() < problem.singular;
+  const Angles a6 = singular ? Angles{} : detail::subproblem1_angle(s.h[5], pv, g2);
+  if (a6.count) {
+    set_joint(c, sn, 5, a6, 0, -1.0);
+  } else {
+    set_reference(c, sn, 5, ref);
+  }
+  // theta = q2 + sign3 q3 + sign4 q4, the turn of the three parallel joints: it takes u2 to
+  // R1^T GR R6^T R5^T u2.
+  const Vec3 R234_u2 = rotate_back(
+      s.h[0], c[0], sn[0],
+      G.linear() * rotate_back(s.h[5], c[5], sn[5], rotate_back(s.h[4], c[4], sn[4], u2)));
+  const Angles at = detail::subproblem1_angle(h2, u2, R234_u2);
+  // e2 e3 p4 from the target: G e6^-1 e5^-1 p4, then e1^-1.
+  const Vec3 b5 = s.p[4] + rotate_back(s.h[4], c[4], sn[4], s.p[3] - s.p[4]);
+  const Vec3 b6 = s.p[5] + rotate_back(s.h[5], c[5], sn[5], b5 - s.p[5]);
+  const Vec3 Y = s.p[0] + rotate_back(s.h[0], c[0], sn[0], G * b6 - s.p[0]);
+  const Angles a3 =
+      detail::subproblem3(s.h[2], s.p[3] - s.p[2], s.p[1] - s.p[2], (Y - s.p[1]).norm());
+  if (!detail::usable(a3, out.position_gap)) return;
+  const Roots r3 = follow(a3, 1.0, ref.q[2], out.track);
+  for (int i3 = r3.begin; i3 < r3.end; ++i3) {
+    set_joint(c, sn, 2, a3, i3);
+    const Vec3 r3p4 = s.p[2] + rotate(s.h[2], c[2], sn[2], s.p[3] - s.p[2]);
+    const Angles a2 = detail::subproblem1_angle(h2, r3p4 - s.p[1], Y - s.p[1]);
+    if (a2.count) {
+      set_joint(c, sn, 1, a2, 0);
+    } else {
+      set_reference(c, sn, 1, ref);
+    }
+    // q4 = sign4 (theta - q2 - sign3 q3), as cosines and sines of differences.
+    const double s3 = problem.sign3 * sn[2];
+    const double c_d = at.c[0] * c[1] + at.s[0] * sn[1];  // theta - q2
+    const double s_d = at.s[0] * c[1] - at.c[0] * sn[1];
+    c[3] = c_d * c[2] + s_d * s3;
+    sn[3] = problem.sign4 * (s_d * c[2] - c_d * s3);
+    out.add(c, sn, singular);
+  }
+}
+
 void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G,
                           const detail::Reference& ref, Branches& out) {
   const Vec3& h2 = s.h[1];
-  const Mat3& GR = G.linear();
   const Angles a1 = first_joint(
       detail::subproblem4(h2, s.h[0], G * s.centre - s.p[0], h2.dot(s.centre - s.p[0])), ref);
   if (!detail::usable(a1, out.position_gap)) return;
   out.shoulder_free = a1.gap < 0.0;
-  const double sign3 = s.h[2].dot(h2) > 0.0 ? 1.0 : -1.0;
-  const double sign4 = s.h[3].dot(h2) > 0.0 ? 1.0 : -1.0;
-  const Vec3 u2 = perpendicular(h2);
-  const Vec3 GR_h6 = GR * s.h[5];
-  double c[6], sn[6];
+  detail::ParallelProblem problem;
+  problem.chain = &s;
+  problem.G = G;
+  problem.u2 = perpendicular(h2);
+  problem.sign3 = s.h[2].dot(h2) > 0.0 ? 1.0 : -1.0;
+  problem.sign4 = s.h[3].dot(h2) > 0.0 ? 1.0 : -1.0;
+  problem.singular = kSingularFromRoot;
+  const Vec3 GR_h6 = G.linear() * s.h[5];
+  // The (q1, q5) combinations, in order.
+  double c1[4], s1[4], c5[4], s5[4];
+  int n = 0;
+  bool exact = true;
   const Roots r1 = follow(a1, -1.0, ref.q[0], out.track);
   for (int i1 = r1.begin; i1 < r1.end; ++i1) {
-    set_joint(c, sn, 0, a1, i1, -1.0);
-    const Vec3 R1_h2 = rotate(s.h[0], c[0], sn[0], h2);
-    const Vec3 g2 = GR.transpose() * R1_h2;
-    const Angles a5 = detail::subproblem4(h2, s.h[4], s.h[5], R1_h2.dot(GR_h6));
+    const double c = a1.c[i1], sn = -a1.s[i1];
+    const Angles a5 = detail::subproblem4(h2, s.h[4], s.h[5], rotate(s.h[0], c, sn, h2).dot(GR_h6));
     if (!detail::usable(a5, out.orientation_gap)) continue;
+    exact = exact && a5.exact;
     const Roots r5 = follow(a5, 1.0, ref.q[4], out.track);
-    for (int i5 = r5.begin; i5 < r5.end; ++i5) {
-      set_joint(c, sn, 4, a5, i5);
-      const Vec3 pv = rotate_back(s.h[4], c[4], sn[4], h2);
-      // h2 along axis 6: q6 turns with q2 + q3 + q4, and takes the seed's value.
-      const bool singular = s.h[5].cross(pv).norm() < kSingularFromRoot;
-      const Angles a6 = singular ? Angles{} : detail::subproblem1_angle(s.h[5], pv, g2);
-      if (a6.count) {
-        set_joint(c, sn, 5, a6, 0, -1.0);
-      } else {
-        set_reference(c, sn, 5, ref);
-      }
-      // theta = q2 + sign3 q3 + sign4 q4, the turn of the three parallel joints: it takes u2 to
-      // R1^T GR R6^T R5^T u2.
-      const Vec3 R234_u2 =
-          rotate_back(s.h[0], c[0], sn[0],
-                      GR * rotate_back(s.h[5], c[5], sn[5], rotate_back(s.h[4], c[4], sn[4], u2)));
-      const Angles at = detail::subproblem1_angle(h2, u2, R234_u2);
-      // e2 e3 p4 from the target: G e6^-1 e5^-1 p4, then e1^-1.
-      const Vec3 b5 = s.p[4] + rotate_back(s.h[4], c[4], sn[4], s.p[3] - s.p[4]);
-      const Vec3 b6 = s.p[5] + rotate_back(s.h[5], c[5], sn[5], b5 - s.p[5]);
-      const Vec3 Y = s.p[0] + rotate_back(s.h[0], c[0], sn[0], G * b6 - s.p[0]);
-      const Angles a3 =
-          detail::subproblem3(s.h[2], s.p[3] - s.p[2], s.p[1] - s.p[2], (Y - s.p[1]).norm());
-      if (!detail::usable(a3, out.position_gap)) continue;
-      const Roots r3 = follow(a3, 1.0, ref.q[2], out.track);
-      for (int i3 = r3.begin; i3 < r3.end; ++i3) {
-        set_joint(c, sn, 2, a3, i3);
-        const Vec3 r3p4 = s.p[2] + rotate(s.h[2], c[2], sn[2], s.p[3] - s.p[2]);
-        const Angles a2 = detail::subproblem1_angle(h2, r3p4 - s.p[1], Y - s.p[1]);
-        if (a2.count) {
-          set_joint(c, sn, 1, a2, 0);
-        } else {
-          set_reference(c, sn, 1, ref);
-        }
-        // q4 = sign4 (theta - q2 - sign3 q3), as cosines and sines of differences.
-        const double s3 = sign3 * sn[2];
-        const double c_d = at.c[0] * c[1] + at.s[0] * sn[1];  // theta - q2
-        const double s_d = at.s[0] * c[1] - at.c[0] * sn[1];
-        c[3] = c_d * c[2] + s_d * s3;
-        sn[3] = sign4 * (s_d * c[2] - c_d * s3);
-        out.add(c, sn, singular);
-      }
+    for (int i5 = r5.begin; i5 < r5.end; ++i5, ++n) {
+      c1[n] = c, s1[n] = sn;
+      c5[n] = a5.c[i5], s5[n] = a5.s[i5];
     }
+  }
+  // Four at once in vector lanes where the roots are regular (not when tracking: it follows
+  // fewer); the rest one at a time.
+  detail::ParallelLaneRoots roots;
+  const bool lanes = !out.track && n == 4 && exact && a1.exact;
+  if (lanes) {
+    detail::ParallelLanes in;
+    std::copy(c1, c1 + 4, in.c1);
+    std::copy(s1, s1 + 4, in.s1);
+    std::copy(c5, c5 + 4, in.c5);
+    std::copy(s5, s5 + 4, in.s5);
+    detail::solve_parallel_lanes(problem, in, roots);
+  }
+  for (int i = 0; i < n; ++i) {
+    double c[6], sn[6];
+    if (lanes && roots.regular[i]) {
+      out.add(roots.c[i][0], roots.s[i][0], false);
+      out.add(roots.c[i][1], roots.s[i][1], false);
+      continue;
+    }
+    c[0] = c1[i], sn[0] = s1[i];
+    c[4] = c5[i], sn[4] = s5[i];
+    solve_parallel_combination(problem, ref, c, sn, out);
   }
 }
 

@@ -1,53 +1,12 @@
 #include "wrist_lanes.hpp"
 
 #include <Eigen/Geometry>
-#include <cmath>
 
-#include "../../detail/lanes.hpp"
+#include "lane_vec3.hpp"
 
 namespace armkin::detail {
 
-namespace {
-
-/// A 3-vector per lane.
-struct V3 {
-  Lane4 x, y, z;
-};
-
-[[gnu::always_inline]] inline Lane4 splat(double v) {
-  return Lane4{v, v, v, v};
-}
-[[gnu::always_inline]] inline Lane4 sqrt4(Lane4 v) {
-  Lane4 r;
-  for (int l = 0; l < 4; ++l) r[l] = std::sqrt(v[l]);
-  return r;
-}
-[[gnu::always_inline]] inline Lane4 dot(const Eigen::Vector3d& k, const V3& v) {
-  return k.x() * v.x + k.y() * v.y + k.z() * v.z;
-}
-[[gnu::always_inline]] inline Lane4 dot(const V3& a, const V3& b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-[[gnu::always_inline]] inline V3 cross(const Eigen::Vector3d& k, const V3& v) {
-  return {k.y() * v.z - k.z() * v.y, k.z() * v.x - k.x() * v.z, k.x() * v.y - k.y() * v.x};
-}
-/// R(k, q)^T v with cos q = c, sin q = s: c v - s (k x v) + (1 - c)(k . v) k.
-[[gnu::always_inline]] inline V3 rotate_back(const Eigen::Vector3d& k, Lane4 c, Lane4 s,
-                                             const V3& v) {
-  const V3 kv = cross(k, v);
-  const Lane4 f = (1.0 - c) * dot(k, v);
-  return {c * v.x - s * kv.x + f * k.x(), c * v.y - s * kv.y + f * k.y(),
-          c * v.z - s * kv.z + f * k.z()};
-}
-/// (c, s) of atan2(y, x); (1, 0) where x = y = 0.
-[[gnu::always_inline]] inline void unit_angle(Lane4 y, Lane4 x, Lane4& c, Lane4& s) {
-  const Lane4 r = sqrt4(x * x + y * y);
-  const Lane4 inv = 1.0 / (r > 0.0 ? r : splat(1.0));
-  c = r > 0.0 ? x * inv : splat(1.0);
-  s = r > 0.0 ? y * inv : splat(0.0);
-}
-
-}  // namespace
+using namespace lane;
 
 ARMKIN_CLONES void solve_wrist_lanes(const WristAxes& axes, const WristLanes& in, double singular,
                                      double exact, WristLaneRoots& out) {
@@ -82,8 +41,7 @@ ARMKIN_CLONES void solve_wrist_lanes(const WristAxes& axes, const WristLanes& in
                a * h4.z() + b * h5.z() + cc * n.z()};
     // q4 = -(the angle about h4 from u to x); q5 = the angle about h5 from h6 to x.
     Lane4 c4, s4, c5, s5, c6, s6;
-    const V3 ux{u.y * x.z - u.z * x.y, u.z * x.x - u.x * x.z, u.x * x.y - u.y * x.x};
-    unit_angle(dot(h4, ux), dot(u, x) - alpha * dot(h4, x), c4, s4);
+    unit_angle(dot(h4, cross(u, x)), dot(u, x) - alpha * dot(h4, x), c4, s4);
     s4 = -s4;
     const V3 h6x = cross(h6, x);  // h6 x x = -(x x h6)
     unit_angle(dot(h5, h6x), dot(h6, x) - beta * dot(h5, x), c5, s5);
