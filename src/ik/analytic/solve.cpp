@@ -644,15 +644,17 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
     for (double& v : std::span(x, 6)) v = wrap(v);
     int slot = n_kept;
     for (int k = 0; k < n_kept; ++k) {
-      double d = 0.0;
-      for (int i = 0; i < 6; ++i) {  // both in (-pi, pi]: the gap around the circle
-        const double gap = std::abs(kept[k].x[i] - x[i]);
-        d = std::max(d, std::min(gap, kTwoPi - gap));
-      }
       // One solution, when closer than its residuals determine it (a polish that stopped near
-      // one): the one with the smaller residual stays.
+      // one): the one with the smaller residual stays. Distinct as soon as one joint differs by
+      // that much (both in (-pi, pi]: the gap around the circle).
       const double worse = std::max(p + o, kept[k].position_error + kept[k].orientation_error);
-      if (d >= kSame + kSameResidualFactor * worse) continue;
+      const double same = kSame + kSameResidualFactor * worse;
+      bool distinct = false;
+      for (int i = 0; i < 6 && !distinct; ++i) {
+        const double gap = std::abs(kept[k].x[i] - x[i]);
+        distinct = std::min(gap, kTwoPi - gap) >= same;
+      }
+      if (distinct) continue;
       if (p + o >= kept[k].position_error + kept[k].orientation_error) return;
       slot = k;
       break;
