@@ -578,4 +578,66 @@ TEST(ServeHttp, ServesTheMeshesOfTheUrdfAndNoOtherFile) {
 }
 
 }  // namespace
+TEST(ServeHttp, LogPrintsOneLinePerRequest) {
+  for (const bool log : {true, false}) {
+    ServeProcess server(log ? std::vector<std::string>{"--log"} : std::vector<std::string>{});
+    ASSERT_GT(server.port(), 0) << server.stderr_text();
+    httplib::Client client("127.0.0.1", server.port());
+    ASSERT_TRUE(client.Get("/api/model"));
+    ASSERT_TRUE(client.Post("/api/fk", R"({"q": [0, 0, 0]})", "application/json"));
+    ASSERT_TRUE(client.Get("/nothing.js"));
+    EXPECT_EQ(server.stop(SIGTERM), 0);
+    const std::string err = server.stderr_text();
+    for (const char* line :
+         {"GET /api/model -> 200", "POST /api/fk -> 200", "GET /nothing.js -> 404"}) {
+      EXPECT_EQ(err.find(line) != std::string::npos, log)
+          << (log ? "--log" : "no --log") << ": " << err;
+    }
+  }
+}
+
+TEST(ServeHttp, PackagePathFindsTheMeshesOfACopiedUrdf) {
+  // The UR5 URDF alone in a folder: its package:// meshes are found through --package-path only.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("armkin_package_path_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string data = std::string(ARMKIN_SOURCE_DIR) + "/data/robots/";
+  std::filesystem::copy_file(data + "ur5.urdf", dir / "ur5.urdf",
+                             std::filesystem::copy_options::overwrite_existing);
+  const std::string urdf = (dir / "ur5.urdf").string();
+  auto visuals_of = [&](ServeProcess& server, json& warnings) {
+    httplib::Client client("127.0.0.1", server.port());
+    auto model = client.Get("/api/model");
+    EXPECT_TRUE(model);
+    if (!model) return json::array();
+    warnings = json::parse(model->body)["visual_warnings"];
+    return json::parse(model->body)["visuals"];
+  };
+  if (std::getenv("ROS_PACKAGE_PATH") == nullptr) {
+    ServeProcess alone({"--urdf", urdf, "--tip", "tool0"});
+    ASSERT_GT(alone.port(), 0) << alone.stderr_text();
+    json warnings;
+    visuals_of(alone, warnings);
+    EXPECT_FALSE(warnings.empty()) << "meshes found without --package-path";
+    EXPECT_EQ(alone.stop(SIGTERM), 0);
+  }
+  ServeProcess server({"--urdf", urdf, "--tip", "tool0", "--package-path", data + "meshes"});
+  ASSERT_GT(server.port(), 0) << server.stderr_text();
+  json warnings;
+  const json visuals = visuals_of(server, warnings);
+  EXPECT_TRUE(warnings.empty()) << warnings.dump();
+  ASSERT_EQ(visuals.size(), 7u);
+  httplib::Client client("127.0.0.1", server.port());
+  auto mesh = client.Get("/" + visuals[0]["url"].get<std::string>());
+  ASSERT_TRUE(mesh);
+  EXPECT_EQ(mesh->status, 200);
+  const std::string file =
+      data + "meshes/" +
+      visuals[0]["mesh"].get<std::string>().substr(std::string("package://").size());
+  std::ifstream in(file, std::ios::binary);
+  EXPECT_EQ(mesh->body, std::string(std::istreambuf_iterator<char>(in), {})) << file;
+  EXPECT_EQ(server.stop(SIGTERM), 0);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace armkin::cli
