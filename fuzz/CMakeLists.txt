@@ -7,7 +7,7 @@ target_link_libraries(armkin_fuzz_entry PUBLIC armkin::armkin armkin_cli_core fm
                                                nlohmann_json::nlohmann_json)
 target_compile_options(armkin_fuzz_entry PRIVATE ${ARMKIN_WARNINGS})
 
-foreach(name urdf dh csv rrp_ik numeric_ik api urdf_tree http)
+foreach(name urdf dh csv rrp_ik numeric_ik analytic_ik api urdf_tree http)
   add_executable(fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/libfuzzer_main.cpp)
   target_compile_definitions(fuzz_${name} PRIVATE ARMKIN_FUZZ_TARGET=fuzz_${name})
   target_link_libraries(fuzz_${name} PRIVATE armkin_fuzz_entry)

@@ -2,6 +2,7 @@
 # libFuzzer programs (fuzz/CMakeLists.txt) and into armkin_tests, which replays the regression
 # inputs through them (tests/CMakeLists.txt).
 set(ARMKIN_FUZZ_ENTRY_SOURCES
+  analytic_ik.cpp
   api.cpp
   csv.cpp
   dh.cpp

@@ -36,6 +36,10 @@ void fuzz_rrp_ik(const std::uint8_t* data, std::size_t size);
 /// NumericIk::solve on a few chains with fuzzed targets, weights, seeds and options; checks the
 /// budgets, the statuses and that no result holds a NaN.
 void fuzz_numeric_ik(const std::uint8_t* data, std::size_t size);
+/// AnalyticIk (every solution, the nearest, tracking) on the UR5, UR5e and PUMA 560 DH arms,
+/// exact or moved within the detection tolerance, with fuzzed targets and seeds; checks that every
+/// solution reaches the target by FK, the nearest is the first of all, and determinism.
+void fuzz_analytic_ik(const std::uint8_t* data, std::size_t size);
 /// The JSON API of `armkin serve` (cli/api.hpp): a request routed by the first byte, its body
 /// or query from the rest; checks status codes and that every body is JSON without NaN.
 void fuzz_api(const std::uint8_t* data, std::size_t size);
@@ -52,7 +56,8 @@ struct FuzzTarget {
   void (*run)(const std::uint8_t* data, std::size_t size);
 };
 
-/// Every fuzz target, by name: urdf, dh, csv, rrp_ik, numeric_ik, api, urdf_tree, http.
+/// Every fuzz target, by name: urdf, dh, csv, rrp_ik, numeric_ik, analytic_ik, api, urdf_tree,
+/// http.
 const std::vector<FuzzTarget>& fuzz_targets();
 
 }  // namespace armkin::fuzz

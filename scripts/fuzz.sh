@@ -5,7 +5,7 @@
 #   scripts/fuzz.sh SECONDS [NAME..] the named targets (default: all) for SECONDS each, one at a time
 #   scripts/fuzz.sh build            build only
 #
-# Targets: urdf dh csv rrp_ik numeric_ik api urdf_tree http (fuzz/fuzz_targets.hpp). Each run starts from the seed
+# Targets: urdf dh csv rrp_ik numeric_ik analytic_ik api urdf_tree http (fuzz/fuzz_targets.hpp). Each run starts from the seed
 # corpus fuzz/corpus/NAME and the regression inputs tests/fuzz_regressions/NAME; what it learns
 # goes to $build/corpus/NAME (kept between runs), and an input that breaks something is saved as
 # $build/artifacts/NAME/crash-* (or timeout-*, oom-*): copy it into tests/fuzz_regressions/NAME/
@@ -16,7 +16,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-all_targets=(urdf dh csv rrp_ik numeric_ik api urdf_tree http)
+all_targets=(urdf dh csv rrp_ik numeric_ik analytic_ik api urdf_tree http)
 mode=${1:-smoke}
 shift || true
 targets=("$@")

@@ -445,6 +445,42 @@ TEST(AnalyticIkDegenerate, ShoulderSingularTakesTheSeedForJoint1) {
   EXPECT_LT((data.T_root_frame.back().translation() - T_axis.translation()).norm(), 1e-10);
 }
 
+TEST(AnalyticIkDegenerate, ATargetRotationIsCheckedAndRoundingIsForgiven) {
+  // A matrix that is no rotation is invalid_input, as for the numerical solver; one off by
+  // rounding (1e-8, within the 1e-6 of the check) is solved as the nearest rotation.
+  for (const char* file : {"ur5.urdf", "kuka_kr210.urdf"}) {
+    const Model m = load_urdf_file(robot_file(file), {.base = "", .tip = "tool0"});
+    IkSolver solver(m, m.tool_frame());
+    ASSERT_EQ(solver.method(), IkMethod::analytic) << file;
+    Data data(m);
+    const Eigen::VectorXd q =  // within the limits, off every singularity
+        m.lower_limits() + 0.37 * (m.upper_limits() - m.lower_limits());
+    forward_kinematics(m, data, q);
+    const Eigen::Isometry3d T = data.T_root_frame.back();
+    Eigen::Isometry3d skewed = T;
+    skewed.linear()(0, 1) += 1e-8;
+    const IkResult near = solver.solve(IkTarget::pose(skewed));
+    ASSERT_TRUE(near.ok()) << file << ": " << near.message;
+    for (const IkSolution& s : near.solutions) {
+      forward_kinematics(m, data, s.q);
+      EXPECT_LT(rotation_distance(data.T_root_frame.back().linear(), T.linear()), 1e-7) << file;
+      EXPECT_LT(s.orientation_error, 1e-12) << file;
+    }
+    for (const double off : {1e-4, -2.0}) {
+      Eigen::Isometry3d bad = T;
+      if (off > 0.0) {
+        bad.linear()(0, 1) += off;
+      } else {
+        bad.linear() = -T.linear();  // det -1
+      }
+      const IkResult r = solver.solve(IkTarget::pose(bad));
+      EXPECT_EQ(r.status, IkStatus::invalid_input) << file;
+      EXPECT_TRUE(r.solutions.empty()) << file;
+      EXPECT_NE(r.message.find("the rotation is not a rotation"), std::string::npos) << r.message;
+    }
+  }
+}
+
 TEST(AnalyticIkDegenerate, OutsideTheLimitsNamesTheJointAndTheExcess) {
   // A UR5 whose joint 1 may only turn in [0, 0.2] rad: a target made with q1 = 1.5 has every
   // branch outside (the other shoulder branch lies near 1.5 - pi), all solved and named.

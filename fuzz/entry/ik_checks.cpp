@@ -60,7 +60,10 @@ void check_ik_result(const IkResult& r, int dof) {
       expect(!r.message.empty(), "outside_limits without a message: " + what);
       break;
     case IkStatus::unreachable:
-      expect(r.distance_outside > 0.0, "unreachable without a distance outside: " + what);
+      // A position beyond the workspace says by how much; a reachable position in an
+      // orientation the arm cannot take (the closed forms) says so in its message.
+      expect(r.distance_outside > 0.0 || r.message.find("orientation") != std::string::npos,
+             "unreachable without a distance outside: " + what);
       expect(!r.message.empty(), "unreachable without a message: " + what);
       break;
     case IkStatus::not_converged:

@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <optional>
 #include <vector>
 
@@ -19,6 +18,7 @@
 #include "armkin/robots/dh_arms.hpp"
 #include "armkin/robots/planar.hpp"
 #include "armkin/robots/rrp.hpp"
+#include "fuzzed_rotation.hpp"
 #include "ik_checks.hpp"
 
 namespace armkin::fuzz {
@@ -68,29 +68,6 @@ NumericIkOptions fuzzed_options(FuzzInput& in) {
   o.max_solutions = in.integer(0, 6);
   if (in.flag()) o.distinct_distance = in.any_double(o.distinct_distance);
   return o;
-}
-
-Eigen::Matrix3d fuzzed_rotation(FuzzInput& in) {
-  switch (in.integer(0, 3)) {
-    case 0: return Eigen::Matrix3d::Identity();
-    case 1: {  // a unit quaternion
-      Eigen::Quaterniond q(in.uniform(-1, 1), in.uniform(-1, 1), in.uniform(-1, 1),
-                           in.uniform(-1, 1));
-      if (q.norm() < 1e-6) return Eigen::Matrix3d::Identity();
-      return q.normalized().toRotationMatrix();
-    }
-    case 2: {  // a rotation of a special angle (0, pi, tiny) about a fuzzed axis
-      Eigen::Vector3d axis(in.uniform(-1, 1), in.uniform(-1, 1), in.uniform(-1, 1));
-      if (axis.norm() < 1e-6) axis = Eigen::Vector3d::UnitZ();
-      return Eigen::AngleAxisd(in.any_double(std::numbers::pi), axis.normalized())
-          .toRotationMatrix();
-    }
-    default: {  // anything: not a rotation, NaN, huge
-      Eigen::Matrix3d R;
-      for (int i = 0; i < 9; ++i) R(i / 3, i % 3) = in.any_double(i % 4 == 0 ? 1.0 : 0.0);
-      return R;
-    }
-  }
 }
 
 }  // namespace

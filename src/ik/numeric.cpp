@@ -13,6 +13,7 @@
 #include "armkin/ik/random.hpp"
 #include "armkin/kinematics.hpp"
 #include "numeric_lm.hpp"
+#include "target_rotation.hpp"
 
 namespace armkin {
 
@@ -193,14 +194,10 @@ void NumericIk::solve(const IkTarget& target, IkResult& result, const Eigen::Vec
   reset(result);
   const Eigen::Isometry3d& T = target.T_root_tip;
   if (!T.matrix().allFinite()) return set_invalid(result, "IK target: the pose is not finite");
-  const Eigen::Matrix3d R = T.linear();
-  const double orthonormality =
-      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  if (orthonormality > 1e-6 || R.determinant() < 0.0) {
-    return set_invalid(
-        result, fmt::format("IK target: the rotation is not a rotation (|R^T R - I| = {:.3g}, "
-                            "det = {:.6g})",
-                            orthonormality, R.determinant()));
+  double orthonormality = 0.0;
+  if (std::string problem = detail::target_rotation_problem(T.linear(), orthonormality);
+      !problem.empty()) {
+    return set_invalid(result, std::move(problem));
   }
   Eigen::Matrix<double, 6, 1> weights = target.weights;
   if (target.position_only) weights.tail<3>().setZero();
@@ -230,7 +227,7 @@ void NumericIk::solve(const IkTarget& target, IkResult& result, const Eigen::Vec
   const int n = chain_.variables();
   for (int v = 0; v < n; ++v) x_seed_[v] = q_base_[chain_.dofs()[static_cast<size_t>(v)]];
 
-  kernel_->set_target(LmTarget{R, T.translation(), weights});
+  kernel_->set_target(LmTarget{T.linear(), T.translation(), weights});
 
   // Reach test: with every position axis weighted, a target beyond the reach sphere is out. The
   // radius is a floating-point sum of link lengths: beyond it by less than its rounding (1e-12

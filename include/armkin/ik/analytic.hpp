@@ -114,6 +114,7 @@ class AnalyticIk {
   int dof_ = 0;
   Eigen::VectorXd default_q_;  ///< model q for the joints off the chain, and the default seed
   std::string names_[6];       ///< joint names (chain order), for messages
+  double reach_m_ = 0.0;       ///< the tip lies at most this far from joint 1's point, m
 };
 
 }  // namespace armkin

@@ -2,6 +2,7 @@
 // product of exponentials, the +-2 pi copies within limits, statuses and ordering.
 #include <fmt/format.h>
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -13,6 +14,7 @@
 
 #include "../../detail/fast_round.hpp"
 #include "../../detail/lanes.hpp"
+#include "../target_rotation.hpp"
 #include "armkin/ik/analytic.hpp"
 #include "branch_residuals.hpp"
 #include "intersecting.hpp"
@@ -46,6 +48,10 @@ constexpr double kSameResidualFactor = 10.0;
 /// A branch that polishing moved by more than this (rad, some joint) sat near a fold of the exact
 /// chain: its partner on the fold's other side is looked for as well.
 constexpr double kFoldMove = 1e-8;
+/// A target farther than the reach bound plus this (m) is unreachable without a solve.
+constexpr double kBeyondReach = 1e-6;
+/// A target rotation with max |R^T R - I| above this is made orthonormal before the solve.
+constexpr double kRotationRounding = 1e-12;
 /// Most Newton steps of one polish.
 constexpr int kPolishSteps = 16;
 /// A polish step that leaves more than this fraction of a residual above kStallFloor (m + rad)
@@ -430,11 +436,19 @@ void solve_intersecting(const AnalyticStructure& s, const Eigen::Isometry3d& G,
 }
 
 /// x[k] := atan2(s[k], c[k]) for the n unit pairs (|c| or |s| >= 1/sqrt 2: the kernel's domain).
+/// GCC vectorises the loop in the AVX2 clone; clang (the fuzz build) does not, and says so.
+#if defined(__clang__)
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wpass-failed"
+#endif
 ARMKIN_CLONES void angles_of(const double* __restrict c, const double* __restrict s,
                              double* __restrict x, int n) {
 #pragma omp simd
   for (int k = 0; k < n; ++k) x[k] = detail::atan2_one(s[k], c[k]);
 }
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif
 
 /// Position and orientation residual of x against T, and the 6 x 6 Jacobian when asked.
 void residual(const AnalyticStructure& s, const double* x, const Eigen::Isometry3d& T,
@@ -501,6 +515,10 @@ AnalyticIk::AnalyticIk(const Model& model, const AnalyticStructure& structure)
   }
   const std::vector<std::string> names = model.dof_names();
   for (int i = 0; i < 6; ++i) names_[i] = names[static_cast<std::size_t>(s_.q_index[i])];
+  // Each joint turns what follows it about a line through its point: the tip stays within the
+  // sum of the distances from point to point (and to the tip) of joint 1's point.
+  for (int i = 0; i < 5; ++i) reach_m_ += (s_.p[i + 1] - s_.p[i]).norm();
+  reach_m_ += (s_.M.translation() - s_.p[5]).norm();
 }
 
 std::string AnalyticIk::description() const {
@@ -598,6 +616,37 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
     result.message = "IK target: the pose or the seed is not finite";
     return;
   }
+  double orthonormality = 0.0;
+  if (std::string problem = detail::target_rotation_problem(T_root_tip.linear(), orthonormality);
+      !problem.empty()) {
+    result.status = IkStatus::invalid_input;
+    result.solutions.clear();
+    result.message = std::move(problem);
+    return;
+  }
+  // A rotation off orthonormal by more than rounding (within the tolerance) is solved as the
+  // nearest rotation, U V^T of its singular value decomposition: the residual check would refuse
+  // every branch of the target as it is.
+  Eigen::Isometry3d T_nearest;
+  if (orthonormality > kRotationRounding) {
+    const Eigen::JacobiSVD<Mat3> svd(T_root_tip.linear(),
+                                     Eigen::ComputeFullU | Eigen::ComputeFullV);
+    T_nearest.linear() = svd.matrixU() * svd.matrixV().transpose();
+    T_nearest.translation() = T_root_tip.translation();
+  }
+  const Eigen::Isometry3d& T = orthonormality > kRotationRounding ? T_nearest : T_root_tip;
+  // Beyond every reach (and, for huge targets, before the subproblems overflow): unreachable.
+  const double from_joint1 = (T.translation() - s_.p[0]).stableNorm();
+  if (from_joint1 > reach_m_ + kBeyondReach) {
+    result.solutions.clear();
+    result.status = IkStatus::unreachable;
+    result.distance_outside = from_joint1 - reach_m_;
+    result.message = fmt::format(
+        "the target lies outside the workspace: {:.6g} m beyond the arm's reach from its first "
+        "joint",
+        result.distance_outside);
+    return;
+  }
   // Reference of the ordering and values of free joints: the seed, else mid-limits.
   double ref[6];
   for (int i = 0; i < 6; ++i) {
@@ -610,8 +659,8 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
   double ref_f[6];
   for (int i = 0; i < 6; ++i) ref_f[i] = ref[reversed ? 5 - i : i];
   const detail::Reference reference(ref_f);
-  const Eigen::Isometry3d G = reversed ? T_root_tip.inverse(Eigen::Isometry) * s_.M
-                                       : T_root_tip * s_.M.inverse(Eigen::Isometry);
+  const Eigen::Isometry3d G =
+      reversed ? T.inverse(Eigen::Isometry) * s_.M : T * s_.M.inverse(Eigen::Isometry);
   Branches br;
   br.track = answer == Answer::tracking;
   if (f.family == AnalyticFamily::spherical_wrist) {
@@ -633,13 +682,14 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
   // geometry within the detection tolerance, or rounding near a singularity); keep the true
   // solutions, drop repeats.
   double pos[kMaxBranches], ori[kMaxBranches];
-  detail::branch_residuals({s_.h, s_.p, s_.M}, br.c, br.s, br.count, T_root_tip, pos, ori);
+  detail::branch_residuals({s_.h, s_.p, s_.M}, br.c, br.s, br.count, T, pos, ori);
   detail::PolishedBranch kept[2 * kMaxBranches];
   int n_kept = 0;
-  double best_miss = std::numeric_limits<double>::infinity();
+  double best_miss = std::numeric_limits<double>::infinity();  // the closest attempt: m, rad
+  double best_miss_orientation = std::numeric_limits<double>::infinity();
   // Keeps x (polished, residuals pos and ori) unless it misses the target or repeats a kept one.
   auto keep = [&](double* x, double p, double o, bool singular) {
-    best_miss = std::min(best_miss, p);
+    if (p < best_miss) best_miss = p, best_miss_orientation = o;
     if (!(p <= kAcceptResidual && o <= kAcceptResidual)) return;
     for (double& v : std::span(x, 6)) v = wrap(v);
     int slot = n_kept;
@@ -674,7 +724,7 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
     }
     double start[6], mirror[6];
     std::copy(x, x + 6, start);
-    polish(s_, x, T_root_tip, pos[b], ori[b]);
+    polish(s_, x, T, pos[b], ori[b]);
     // Near a fold of the exact chain (an elbow almost stretched, on a geometry the closed form
     // took as ideal within the tolerance) two solutions lie on either side of the ideal root,
     // and Newton found one: the other lies as far on the other side (none when Newton found
@@ -688,7 +738,7 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
     keep(x, pos[b], ori[b], br.singular[b]);
     if (found && moved > kFoldMove) {
       double p = 0.0, o = 0.0;
-      polish(s_, mirror, T_root_tip, p, o);
+      polish(s_, mirror, T, p, o);
       keep(mirror, p, o, br.singular[b]);
     }
   }
@@ -705,9 +755,20 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
       result.message =
           fmt::format("the arm reaches the position but not the orientation (off by {:.3g})",
                       br.orientation_gap);
+    } else if (std::isfinite(best_miss) && best_miss > 0.0) {
+      result.distance_outside = best_miss;
+      result.message = fmt::format(
+          "no closed-form branch reaches the target: the closest misses its position by {:.3g} m",
+          best_miss);
+    } else if (std::isfinite(best_miss)) {
+      result.message = fmt::format(
+          "no closed-form branch reaches the target: the closest reaches its position but "
+          "misses its orientation by {:.3g} rad",
+          best_miss_orientation);
     } else {
-      result.distance_outside = std::isfinite(best_miss) ? best_miss : 0.0;
-      result.message = "no closed-form branch reaches the target";
+      result.message =
+          "no closed-form branch for this target: its position or orientation is "
+          "out of reach";
     }
     return;
   }
