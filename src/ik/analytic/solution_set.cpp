@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numbers>
 
@@ -93,12 +94,13 @@ bool lexicographic_less(const double* a, const double* b) {
   return false;
 }
 
-/// One solution: its rank and its code, the branch and each joint's copy (2 bits a joint, joint
-/// 0 lowest, the branch above): codes order as the solutions were counted (branch by branch,
-/// joint 0 fastest), the last tie-break.
+/// One solution: its rank; its code, the branch and each joint's copy (2 bits a joint, joint 0
+/// lowest, the branch above), so that codes order as the solutions were counted (branch by
+/// branch, joint 0 fastest: the last tie-break); and its bucket of the sort.
 struct Key {
   std::uint64_t rank;
   std::uint32_t code;
+  std::uint32_t bucket;
 };
 constexpr int kCopyBits = 2;
 constexpr int kBranchShift = 6 * kCopyBits;
@@ -108,13 +110,11 @@ int copy_of(std::uint32_t code, int joint) {
   return static_cast<int>(code >> (kCopyBits * joint)) & ((1 << kCopyBits) - 1);
 }
 
-double distance_of(const Key& k) {
-  return std::bit_cast<double>(k.rank & ~(std::uint64_t{1} << 63));
-}
-
-/// keys[0, n) in the order `before`, by insertion: a few compares each when nearly sorted.
+/// keys[0, n) in the order `before` by insertion: a compare each when nearly sorted; std::sort
+/// once the moves pass a few per key (a very uneven spread of the distances).
 template <class Before>
 void insertion_sort(Key* keys, std::size_t n, Before&& before) {
+  std::size_t budget = 4 * n + 32;  // 32: any order of up to 8 keys
   for (std::size_t i = 1; i < n; ++i) {
     const Key k = keys[i];
     if (!before(k, keys[i - 1])) continue;
@@ -124,55 +124,139 @@ void insertion_sort(Key* keys, std::size_t n, Before&& before) {
       --j;
     } while (j > 0 && before(k, keys[j - 1]));
     keys[j] = k;
+    if (i - j > budget) {
+      std::sort(keys, keys + n, before);
+      return;
+    }
+    budget -= i - j;
   }
 }
 
+/// c[b] += c[0] + ... + c[b - 1] for b < m (a multiple of 4), four at a time.
+void prefix_sum(std::uint32_t* c, std::size_t m) {
+  typedef std::uint32_t U4 __attribute__((vector_size(16)));
+  const U4 zero = {0, 0, 0, 0};
+  U4 carry = zero;
+  for (std::size_t b = 0; b < m; b += 4) {
+    U4 x;
+    std::memcpy(&x, c + b, sizeof x);
+    x += __builtin_shufflevector(zero, x, 0, 4, 5, 6);
+    x += __builtin_shufflevector(zero, x, 0, 1, 4, 5);
+    x += carry;
+    std::memcpy(c + b, &x, sizeof x);
+    carry = __builtin_shufflevector(x, x, 3, 3, 3, 3);
+  }
+}
+
+/// The solutions of one group, the valid or the invalid ones, and how they are sorted: if
+/// `buckets`, by one pass of a bucket sort on the distance scaled to about 2n buckets
+/// (monotone: the buckets are in order), then by an insertion pass, which only moves keys
+/// within a bucket. Branch-free but for a few keys: a comparison sort of a few hundred random
+/// keys is bound by mispredicted branches, radix passes by their counters.
+struct Group {
+  Key* keys = nullptr;
+  std::size_t n = 0;
+  double lo = std::numeric_limits<double>::infinity();  ///< smallest distance
+  double hi = 0.0;                                      ///< largest distance
+  bool buckets = false;
+  std::size_t m = 1;     ///< buckets
+  double scale = 0.0;    ///< a distance's bucket: (d - lo) * scale, at most m - 1
+  std::uint32_t* count;  ///< count[b + 1]: keys in bucket b
+};
+
 /// Up to this many keys an insertion sort orders them.
 constexpr std::size_t kInsertionMax = 8;
-/// A bucket of more keys than this (a very uneven spread of distances) gives the whole set to
-/// std::sort: the insertion pass stays linear.
-constexpr std::uint32_t kBucketMax = 16;
 
-/// keys[0, n) (all valid or all invalid; distances within [lo, hi]) in the order `before`,
-/// which must agree with the ranks; the result in keys or in tmp (returned). One pass of a
-/// bucket sort on the distance scaled to about 2n buckets (monotone, so buckets never need
-/// reordering), then an insertion pass with `before`, which only moves keys within a bucket:
-/// branch-free but for a few keys (a comparison sort of a few hundred random keys is bound by
-/// mispredicted branches, radix passes by their counters).
+void plan_buckets(Group& g) {
+  const std::size_t m = 2 * std::bit_ceil(g.n);
+  const double scale = static_cast<double>(m) / (g.hi - g.lo);
+  // Not when every distance is equal (or equal within a few subnormals).
+  g.buckets = g.n > kInsertionMax && scale <= 1e300;
+  g.m = g.buckets ? m : 1;
+  g.scale = g.buckets ? scale : 0.0;
+}
+
+/// The group's keys in the order `before` (which must agree with the ranks), in g.keys or in
+/// tmp (returned).
 template <class Before>
-const Key* sort_keys(Key* keys, Key* tmp, std::size_t n, double lo, double hi,
-                     std::vector<std::uint32_t>& counts, Before&& before) {
-  if (n <= kInsertionMax) {
-    insertion_sort(keys, n, before);
-    return keys;
+const Key* sort_group(const Group& g, Key* tmp, Before&& before) {
+  if (!g.buckets) {
+    insertion_sort(g.keys, g.n, before);
+    return g.keys;
   }
-  const std::size_t m = 2 * std::bit_ceil(n);
-  const double scale = static_cast<double>(m) / (hi - lo);
-  if (!(scale <= 1e300)) {  // every distance equal (or within a few subnormals)
-    std::sort(keys, keys + n, before);
-    return keys;
-  }
-  // Monotone in the distance: (d - lo) * scale rounds monotonically, in [0, m (1 + eps)].
-  auto bucket = [&](const Key& k) {
-    const auto b = static_cast<std::size_t>(static_cast<std::int64_t>((distance_of(k) - lo) * scale));
-    return std::min(b, m - 1);
-  };
-  if (counts.size() < m + 1) counts.resize(m + 1);
-  std::uint32_t* c = counts.data();
-  std::fill_n(c, m + 1, 0u);
-  for (std::size_t i = 0; i < n; ++i) ++c[bucket(keys[i]) + 1];
-  std::uint32_t biggest = 0;
-  for (std::size_t b = 1; b <= m; ++b) {  // c[b]: where bucket b starts
-    biggest = std::max(biggest, c[b]);
-    c[b] += c[b - 1];
-  }
-  if (biggest > kBucketMax) {
-    std::sort(keys, keys + n, before);
-    return keys;
-  }
-  for (std::size_t i = 0; i < n; ++i) tmp[c[bucket(keys[i])]++] = keys[i];
-  insertion_sort(tmp, n, before);
+  prefix_sum(g.count, g.m);  // count[b]: where bucket b starts
+  for (std::size_t i = 0; i < g.n; ++i) tmp[g.count[g.keys[i].bucket]++] = g.keys[i];
+  insertion_sort(tmp, g.n, before);
   return tmp;
+}
+
+/// One branch's copies, each copy's share of the distance, and its combinations' range of
+/// distances: each joint's nearest copies make the smallest (summed in the same order, and
+/// rounding is monotone), the farthest the largest.
+struct BranchPlan {
+  BranchCopies c;
+  double t[6][kMaxCopies];
+  double nearest, farthest;
+  std::size_t combinations;
+};
+
+void plan_branch(const PolishedBranch& b, const ChainJoints& joints, const double* ref,
+                 BranchPlan& p) {
+  branch_copies(b, joints, ref, p.c);
+  p.combinations = 1;
+  p.nearest = 0.0;
+  p.farthest = 0.0;
+  for (int i = 0; i < 6; ++i) {
+    const JointCopies& j = p.c.joint[i];
+    p.combinations *= static_cast<std::size_t>(j.count);
+    double near = std::numeric_limits<double>::infinity(), far = 0.0;
+    for (int k = 0; k < j.count; ++k) {
+      p.t[i][k] = term(j.v[k], ref[i]);
+      near = std::min(near, p.t[i][k]);
+      far = std::max(far, p.t[i][k]);
+    }
+    p.nearest += near;
+    p.farthest += far;
+  }
+}
+
+/// Every combination of branch `b`'s copies into g (keys, buckets and their counts), its
+/// distance summed from joint 0 as distance2 (the partial sums of joints 0-4 shared).
+void write_keys(const BranchPlan& p, std::size_t b, Group& g) {
+  const std::uint64_t flag = rank(p.c.worst < 0, 0.0);
+  const auto code_b = static_cast<std::uint32_t>(b << kBranchShift);
+  std::uint32_t n[6];
+  for (int i = 0; i < 6; ++i) n[i] = static_cast<std::uint32_t>(p.c.joint[i].count);
+  Key* k = g.keys + g.n;
+  const double lo = g.lo, scale = g.scale;
+  const auto last = static_cast<std::int64_t>(g.m - 1);
+  std::uint32_t* count = g.count;
+  for (std::uint32_t d0 = 0; d0 < n[0]; ++d0) {
+    const double s0 = p.t[0][d0];
+    for (std::uint32_t d1 = 0; d1 < n[1]; ++d1) {
+      const double s1 = s0 + p.t[1][d1];
+      for (std::uint32_t d2 = 0; d2 < n[2]; ++d2) {
+        const double s2 = s1 + p.t[2][d2];
+        for (std::uint32_t d3 = 0; d3 < n[3]; ++d3) {
+          const double s3 = s2 + p.t[3][d3];
+          for (std::uint32_t d4 = 0; d4 < n[4]; ++d4) {
+            const double s4 = s3 + p.t[4][d4];
+            const std::uint32_t code = code_b | d0 | d1 << 2 | d2 << 4 | d3 << 6 | d4 << 8;
+            for (std::uint32_t d5 = 0; d5 < n[5]; ++d5) {
+              const double s5 = s4 + p.t[5][d5];
+              // Monotone in the distance: (s5 - lo) * scale rounds monotonically.
+              const auto bucket =
+                  std::min(static_cast<std::int64_t>((s5 - lo) * scale), last);
+              *k++ = {std::bit_cast<std::uint64_t>(s5) | flag, code | d5 << 10,
+                      static_cast<std::uint32_t>(bucket)};
+              ++count[bucket + 1];
+            }
+          }
+        }
+      }
+    }
+  }
+  g.n += p.combinations;
 }
 
 /// Per-thread q storage of solutions dropped from a result, handed to the solutions of the next
@@ -214,15 +298,14 @@ void fill_branch(IkSolution& sol, const PolishedBranch& b, const BranchCopies& c
   sol.orientation_error = b.orientation_error;
 }
 
-/// sol.q: base with the chain's joints set to q (chain order).
+/// sol.q: base with the chain's joints (q_index) set to q(i) (chain order).
 template <class ChainValue>
-void fill_q(IkSolution& sol, ChainValue&& q, const ChainJoints& joints,
-            const Eigen::VectorXd& base) {
+void fill_q(IkSolution& sol, ChainValue&& q, const int* q_index, const Eigen::VectorXd& base) {
   if (sol.q.size() != base.size()) sol.q.resize(base.size());
   double* out = sol.q.data();
   // Six joints are the whole chain: base has nothing else.
   if (base.size() != 6) std::copy(base.data(), base.data() + base.size(), out);
-  for (int i = 0; i < 6; ++i) out[joints.q_index[i]] = q(i);
+  for (int i = 0; i < 6; ++i) out[q_index[i]] = q(i);
 }
 
 }  // namespace
@@ -231,67 +314,39 @@ void write_all_solutions(std::span<const PolishedBranch> branches, const ChainJo
                          const double* ref, const Eigen::VectorXd& base,
                          std::vector<IkSolution>& out) {
   // Per-thread scratch, grown to the largest solve seen (no allocation once warm).
-  thread_local std::vector<BranchCopies> copies;
+  thread_local std::vector<BranchPlan> plans;
   thread_local std::vector<Key> keys, tmp;
   thread_local std::vector<std::uint32_t> counts;
-  copies.resize(branches.size());
-  std::size_t n_valid = 0, total = 0;
+  plans.resize(branches.size());
+  Group groups[2];  // valid, invalid
   for (std::size_t b = 0; b < branches.size(); ++b) {
-    branch_copies(branches[b], joints, ref, copies[b]);
-    std::size_t combinations = 1;
-    for (const JointCopies& j : copies[b].joint) combinations *= static_cast<std::size_t>(j.count);
-    total += combinations;
-    if (copies[b].worst < 0) n_valid += combinations;
+    BranchPlan& p = plans[b];
+    plan_branch(branches[b], joints, ref, p);
+    Group& g = groups[p.c.worst < 0 ? 0 : 1];
+    g.n += p.combinations;
+    g.lo = std::min(g.lo, p.nearest);
+    g.hi = std::max(g.hi, p.farthest);
   }
+  const std::size_t n_valid = groups[0].n, total = n_valid + groups[1].n;
+  for (Group& g : groups) plan_buckets(g);
   if (keys.size() < total) keys.resize(total), tmp.resize(total);
-  // Valid solutions from the front, invalid ones after them; each with its distance's range.
-  Key* next[2] = {keys.data(), keys.data() + n_valid};
-  double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-  double hi[2] = {0.0, 0.0};
+  const std::size_t n_counts = groups[0].m + groups[1].m + 2;
+  if (counts.size() < n_counts) counts.resize(n_counts);
+  std::fill_n(counts.data(), n_counts, 0u);
+  groups[0].keys = keys.data();
+  groups[1].keys = keys.data() + n_valid;
+  groups[0].count = counts.data();
+  groups[1].count = counts.data() + groups[0].m + 1;
+  for (Group& g : groups) g.n = 0;  // counted again as written
   for (std::size_t b = 0; b < branches.size(); ++b) {
-    const BranchCopies& c = copies[b];
-    const int invalid = c.worst < 0 ? 0 : 1;
-    const std::uint64_t flag = rank(invalid == 0, 0.0);
-    double t[6][kMaxCopies];
-    int n[6];
-    for (int i = 0; i < 6; ++i) {
-      n[i] = c.joint[i].count;
-      for (int k = 0; k < n[i]; ++k) t[i][k] = term(c.joint[i].v[k], ref[i]);
-    }
-    // The distance summed from joint 0, as distance2: the partial sums of joints 0-4 shared.
-    Key* k = next[invalid];
-    double l = lo[invalid], h = hi[invalid];
-    const auto code_b = static_cast<std::uint32_t>(b << kBranchShift);
-    for (std::uint32_t d0 = 0; d0 < static_cast<std::uint32_t>(n[0]); ++d0) {
-      const double s0 = t[0][d0];
-      for (std::uint32_t d1 = 0; d1 < static_cast<std::uint32_t>(n[1]); ++d1) {
-        const double s1 = s0 + t[1][d1];
-        for (std::uint32_t d2 = 0; d2 < static_cast<std::uint32_t>(n[2]); ++d2) {
-          const double s2 = s1 + t[2][d2];
-          for (std::uint32_t d3 = 0; d3 < static_cast<std::uint32_t>(n[3]); ++d3) {
-            const double s3 = s2 + t[3][d3];
-            for (std::uint32_t d4 = 0; d4 < static_cast<std::uint32_t>(n[4]); ++d4) {
-              const double s4 = s3 + t[4][d4];
-              const std::uint32_t code = code_b | d0 | d1 << 2 | d2 << 4 | d3 << 6 | d4 << 8;
-              for (std::uint32_t d5 = 0; d5 < static_cast<std::uint32_t>(n[5]); ++d5) {
-                const double s5 = s4 + t[5][d5];
-                *k++ = {std::bit_cast<std::uint64_t>(s5) | flag, code | d5 << 10};
-                l = std::min(l, s5);
-                h = std::max(h, s5);
-              }
-            }
-          }
-        }
-      }
-    }
-    next[invalid] = k;
-    lo[invalid] = l;
-    hi[invalid] = h;
+    write_keys(plans[b], b, groups[plans[b].c.worst < 0 ? 0 : 1]);
   }
-  auto before = [&](const Key& a, const Key& b) {
+
+  const BranchPlan* plan = plans.data();
+  auto before = [plan](const Key& a, const Key& b) {
     if (a.rank != b.rank) return a.rank < b.rank;
-    const BranchCopies& ca = copies[a.code >> kBranchShift];
-    const BranchCopies& cb = copies[b.code >> kBranchShift];
+    const BranchCopies& ca = plan[a.code >> kBranchShift].c;
+    const BranchCopies& cb = plan[b.code >> kBranchShift].c;
     for (int j = 0; j < 6; ++j) {
       const double qa = ca.joint[j].v[copy_of(a.code, j)];
       const double qb = cb.joint[j].v[copy_of(b.code, j)];
@@ -299,19 +354,21 @@ void write_all_solutions(std::span<const PolishedBranch> branches, const ChainJo
     }
     return a.code < b.code;
   };
-  const std::size_t n_invalid = total - n_valid;
-  const Key* sorted_valid =
-      sort_keys(keys.data(), tmp.data(), n_valid, lo[0], hi[0], counts, before);
-  const Key* sorted_invalid = sort_keys(keys.data() + n_valid, tmp.data() + n_valid, n_invalid,
-                                        lo[1], hi[1], counts, before);
+  const Key* sorted[2] = {sort_group(groups[0], tmp.data(), before),
+                          sort_group(groups[1], tmp.data() + n_valid, before)};
+
   resize_keeping_storage(out, total);
-  for (std::size_t i = 0; i < total; ++i) {
-    const Key& k = i < n_valid ? sorted_valid[i] : sorted_invalid[i - n_valid];
-    const std::size_t b = k.code >> kBranchShift;
-    const BranchCopies& c = copies[b];
-    IkSolution& sol = out[i];
-    fill_q(sol, [&](int j) { return c.joint[j].v[copy_of(k.code, j)]; }, joints, base);
-    fill_branch(sol, branches[b], c, joints);
+  int q_index[6];
+  std::copy(joints.q_index, joints.q_index + 6, q_index);
+  IkSolution* sol = out.data();
+  for (int g = 0; g < 2; ++g) {
+    for (std::size_t i = 0; i < groups[g].n; ++i, ++sol) {
+      const std::uint32_t code = sorted[g][i].code;
+      const std::size_t b = code >> kBranchShift;
+      const BranchCopies& c = plan[b].c;
+      fill_q(*sol, [&](int j) { return c.joint[j].v[copy_of(code, j)]; }, q_index, base);
+      fill_branch(*sol, branches[b], c, joints);
+    }
   }
 }
 
@@ -348,7 +405,7 @@ void write_nearest_solution(std::span<const PolishedBranch> branches, const Chai
   if (!branches.empty()) {
     BranchCopies c;
     branch_copies(branches[best], joints, ref, c);
-    fill_q(out[0], [&](int j) { return best_q[j]; }, joints, base);
+    fill_q(out[0], [&](int j) { return best_q[j]; }, joints.q_index, base);
     fill_branch(out[0], branches[best], c, joints);
   }
 }
