@@ -18,29 +18,9 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 /// Most copies of one joint kept (limits up to +-4 pi give 4).
 constexpr int kMaxCopies = 4;
 
-/// Calls copy(c) for each copy c = v + 2 pi m of one joint value within its limits, ascending;
-/// when none is, for the one nearest the interval, and returns by how much it misses (> 0; else
-/// 0). A continuous joint: the copy nearest the reference only.
-template <class Copy>
-double for_each_copy(double v, double lo, double hi, double ref, Copy&& copy) {
-  if (!std::isfinite(lo) || !std::isfinite(hi)) {
-    copy(v + kTwoPi * round_even((ref - v) / kTwoPi));
-    return 0.0;
-  }
-  int count = 0;
-  for (double m = ceil_fast((lo - v) / kTwoPi); v + kTwoPi * m <= hi && count < kMaxCopies;
-       ++m, ++count) {
-    copy(v + kTwoPi * m);
-  }
-  if (count > 0) return 0.0;
-  const double below = v + kTwoPi * floor_fast((lo - v) / kTwoPi);
-  const double above = below + kTwoPi;
-  const double excess_below = lo - below, excess_above = above - hi;
-  copy(excess_below <= excess_above ? below : above);
-  return std::min(excess_below, excess_above);
-}
-
-/// The copies of one joint value (for_each_copy's, in its order) and their excess.
+/// The copies of one joint value v (rad): each v + 2 pi m within the limits (at most
+/// kMaxCopies), ascending; when none is, the one nearest the interval, and by how much it misses
+/// (excess > 0; else 0). A continuous joint: the copy nearest the reference only.
 struct JointCopies {
   double v[kMaxCopies];
   int count;
@@ -49,9 +29,29 @@ struct JointCopies {
 
 /// Filled in place: built on the stack and copied out, its 8-byte stores stall the 16-byte
 /// loads of the copy (store forwarding fails; it was a seventh of a Cartesian path's time).
+/// Branch-free but for the rare cases: v + 2 pi m ascends with m, so the copies within the
+/// limits are the first `count` of kMaxCopies candidates.
 void joint_copies(double v, double lo, double hi, double ref, JointCopies& c) {
-  c.count = 0;
-  c.excess = for_each_copy(v, lo, hi, ref, [&](double copy) { c.v[c.count++] = copy; });
+  c.excess = 0.0;
+  if (!std::isfinite(lo) || !std::isfinite(hi)) [[unlikely]] {
+    c.v[0] = v + kTwoPi * round_even((ref - v) / kTwoPi);
+    c.count = 1;
+    return;
+  }
+  double m = ceil_fast((lo - v) / kTwoPi);
+  int count = 0;
+  for (int k = 0; k < kMaxCopies; ++k, m += 1.0) {
+    c.v[k] = v + kTwoPi * m;
+    count += c.v[k] <= hi ? 1 : 0;
+  }
+  c.count = count;
+  if (count > 0) [[likely]] return;
+  const double below = v + kTwoPi * floor_fast((lo - v) / kTwoPi);
+  const double above = below + kTwoPi;
+  const double excess_below = lo - below, excess_above = above - hi;
+  c.v[0] = excess_below <= excess_above ? below : above;
+  c.count = 1;
+  c.excess = std::min(excess_below, excess_above);
 }
 
 /// The copies of each joint of one branch, and the joint farthest outside its limits.
@@ -190,18 +190,50 @@ const Key* sort_group(const Group& g, Key* tmp, Before&& before) {
   return tmp;
 }
 
+/// Where the chain's joints go in q, two at a time: chain joints 2p and 2p + 1 to q[slot[p]]
+/// and q[slot[p] + 1] (swapped: the other way round) when `adjacent` (every pair neighbours).
+struct PairSlots {
+  int slot[3];
+  bool swapped[3];
+  bool adjacent;
+};
+
+PairSlots pair_slots(const int* q_index) {
+  PairSlots s{};
+  s.adjacent = true;
+  for (int p = 0; p < 3; ++p) {
+    const int a = q_index[2 * p], b = q_index[2 * p + 1];
+    s.slot[p] = std::min(a, b);
+    s.swapped[p] = b < a;
+    s.adjacent = s.adjacent && std::abs(a - b) == 1;
+  }
+  return s;
+}
+
+/// What every copy of one branch shares in its solutions.
+struct Shared {
+  bool valid;
+  int limit_joint;
+  double limit_excess;
+  bool singular;
+  double position_error, orientation_error;
+};
+
 /// One branch's copies, each copy's share of the distance, and its combinations' range of
 /// distances: each joint's nearest copies make the smallest (summed in the same order, and
-/// rounding is monotone), the farthest the largest.
+/// rounding is monotone), the farthest the largest. With adjacent pair slots, pair[p][code's
+/// bits of the pair] holds the two q values of chain joints 2p and 2p + 1, in q order.
 struct BranchPlan {
   BranchCopies c;
   double t[6][kMaxCopies];
   double nearest, farthest;
   std::size_t combinations;
+  Shared shared;
+  double pair[3][1 << (2 * kCopyBits)][2];
 };
 
 void plan_branch(const PolishedBranch& b, const ChainJoints& joints, const double* ref,
-                 BranchPlan& p) {
+                 const PairSlots& slots, BranchPlan& p) {
   branch_copies(b, joints, ref, p.c);
   p.combinations = 1;
   p.nearest = 0.0;
@@ -217,6 +249,24 @@ void plan_branch(const PolishedBranch& b, const ChainJoints& joints, const doubl
     }
     p.nearest += near;
     p.farthest += far;
+  }
+  const bool valid = p.c.worst < 0;
+  // A 2 pi copy reaches the same pose: the polished branch's residuals.
+  p.shared = {valid,         valid ? -1 : joints.q_index[p.c.worst], p.c.worst_excess,
+              b.singular,    b.position_error,
+              b.orientation_error};
+  if (!slots.adjacent) return;
+  for (int q = 0; q < 3; ++q) {
+    const JointCopies& lo = p.c.joint[2 * q];
+    const JointCopies& hi = p.c.joint[2 * q + 1];
+    const int s = slots.swapped[q] ? 1 : 0;
+    for (int a = 0; a < lo.count; ++a) {
+      for (int h = 0; h < hi.count; ++h) {
+        double* v = p.pair[q][a | h << kCopyBits];
+        v[s] = lo.v[a];
+        v[1 - s] = hi.v[h];
+      }
+    }
   }
 }
 
@@ -287,15 +337,13 @@ void resize_keeping_storage(std::vector<IkSolution>& out, std::size_t n) {
 }
 
 /// What every copy of one branch shares.
-void fill_branch(IkSolution& sol, const PolishedBranch& b, const BranchCopies& c,
-                 const ChainJoints& joints) {
-  sol.valid = c.worst < 0;
-  sol.limit_joint = c.worst < 0 ? -1 : joints.q_index[c.worst];
-  sol.limit_excess = c.worst_excess;
-  sol.singular = b.singular;
-  // A 2 pi copy reaches the same pose: the polished branch's residuals.
-  sol.position_error = b.position_error;
-  sol.orientation_error = b.orientation_error;
+void fill_shared(IkSolution& sol, const Shared& s) {
+  sol.valid = s.valid;
+  sol.limit_joint = s.limit_joint;
+  sol.limit_excess = s.limit_excess;
+  sol.singular = s.singular;
+  sol.position_error = s.position_error;
+  sol.orientation_error = s.orientation_error;
 }
 
 /// sol.q: base with the chain's joints (q_index) set to q(i) (chain order).
@@ -308,6 +356,32 @@ void fill_q(IkSolution& sol, ChainValue&& q, const int* q_index, const Eigen::Ve
   for (int i = 0; i < 6; ++i) out[q_index[i]] = q(i);
 }
 
+/// The solutions of the sorted keys[0, n) into sol[0, n). kPairs: the slots are adjacent, two
+/// joints a store from the branches' pair tables.
+template <bool kPairs>
+void fill_solutions(const Key* keys, std::size_t n, const BranchPlan* plan, const int* q_index,
+                    const PairSlots& slots, const Eigen::VectorXd& base, IkSolution* sol) {
+  const Eigen::Index dof = base.size();
+  const bool copy_base = dof != 6;  // six joints are the whole chain: base has nothing else
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t code = keys[i].code;
+    const BranchPlan& p = plan[code >> kBranchShift];
+    IkSolution& s = sol[i];
+    if (s.q.size() != dof) s.q.resize(dof);
+    double* q = s.q.data();
+    if (copy_base) std::copy(base.data(), base.data() + dof, q);
+    if constexpr (kPairs) {
+      for (int k = 0; k < 3; ++k) {
+        const int bits = static_cast<int>(code >> (2 * kCopyBits * k)) & 15;
+        std::memcpy(q + slots.slot[k], p.pair[k][bits], 2 * sizeof(double));
+      }
+    } else {
+      for (int j = 0; j < 6; ++j) q[q_index[j]] = p.c.joint[j].v[copy_of(code, j)];
+    }
+    fill_shared(s, p.shared);
+  }
+}
+
 }  // namespace
 
 void write_all_solutions(std::span<const PolishedBranch> branches, const ChainJoints& joints,
@@ -318,10 +392,11 @@ void write_all_solutions(std::span<const PolishedBranch> branches, const ChainJo
   thread_local std::vector<Key> keys, tmp;
   thread_local std::vector<std::uint32_t> counts;
   plans.resize(branches.size());
+  const PairSlots slots = pair_slots(joints.q_index);
   Group groups[2];  // valid, invalid
   for (std::size_t b = 0; b < branches.size(); ++b) {
     BranchPlan& p = plans[b];
-    plan_branch(branches[b], joints, ref, p);
+    plan_branch(branches[b], joints, ref, slots, p);
     Group& g = groups[p.c.worst < 0 ? 0 : 1];
     g.n += p.combinations;
     g.lo = std::min(g.lo, p.nearest);
@@ -361,14 +436,12 @@ void write_all_solutions(std::span<const PolishedBranch> branches, const ChainJo
   int q_index[6];
   std::copy(joints.q_index, joints.q_index + 6, q_index);
   IkSolution* sol = out.data();
-  for (int g = 0; g < 2; ++g) {
-    for (std::size_t i = 0; i < groups[g].n; ++i, ++sol) {
-      const std::uint32_t code = sorted[g][i].code;
-      const std::size_t b = code >> kBranchShift;
-      const BranchCopies& c = plan[b].c;
-      fill_q(*sol, [&](int j) { return c.joint[j].v[copy_of(code, j)]; }, q_index, base);
-      fill_branch(*sol, branches[b], c, joints);
-    }
+  if (slots.adjacent) {
+    fill_solutions<true>(sorted[0], n_valid, plan, q_index, slots, base, sol);
+    fill_solutions<true>(sorted[1], total - n_valid, plan, q_index, slots, base, sol + n_valid);
+  } else {
+    fill_solutions<false>(sorted[0], n_valid, plan, q_index, slots, base, sol);
+    fill_solutions<false>(sorted[1], total - n_valid, plan, q_index, slots, base, sol + n_valid);
   }
 }
 
@@ -384,15 +457,13 @@ void write_nearest_solution(std::span<const PolishedBranch> branches, const Chai
     double q[6];
     bool valid = true;
     for (int i = 0; i < 6; ++i) {
-      bool first = true;
-      const double excess = for_each_copy(
-          branches[b].x[i], joints.lower[i], joints.upper[i], ref[i], [&](double copy) {
-            if (first || std::abs(copy - ref[i]) < std::abs(q[i] - ref[i])) {
-              q[i] = copy;
-            }
-            first = false;
-          });
-      valid = valid && excess == 0.0;
+      JointCopies c;
+      joint_copies(branches[b].x[i], joints.lower[i], joints.upper[i], ref[i], c);
+      q[i] = c.v[0];
+      for (int k = 1; k < c.count; ++k) {
+        q[i] = std::abs(c.v[k] - ref[i]) < std::abs(q[i] - ref[i]) ? c.v[k] : q[i];
+      }
+      valid = valid && c.excess == 0.0;
     }
     const std::uint64_t r = rank(valid, distance2(q, ref));
     if (b == 0 || r < best_rank || (r == best_rank && lexicographic_less(q, best_q))) {
@@ -406,7 +477,10 @@ void write_nearest_solution(std::span<const PolishedBranch> branches, const Chai
     BranchCopies c;
     branch_copies(branches[best], joints, ref, c);
     fill_q(out[0], [&](int j) { return best_q[j]; }, joints.q_index, base);
-    fill_branch(out[0], branches[best], c, joints);
+    const bool valid = c.worst < 0;
+    fill_shared(out[0], {valid, valid ? -1 : joints.q_index[c.worst], c.worst_excess,
+                         branches[best].singular, branches[best].position_error,
+                         branches[best].orientation_error});
   }
 }
 
