@@ -310,29 +310,28 @@ void write_keys(const BranchPlan& p, std::size_t b, Group& g) {
 }
 
 /// Per-thread q storage of solutions dropped from a result, handed to the solutions of the next
-/// one that grows (the count varies from target to target): no allocation once warm.
-std::vector<Eigen::VectorXd>& spare_q() {
-  thread_local std::vector<Eigen::VectorXd> spare;
-  return spare;
-}
+/// one that grows (the count varies from target to target): no allocation once warm. The
+/// first `live` hold storage; the others are empty, kept so that none is freed.
+struct SpareQ {
+  std::vector<Eigen::VectorXd> q;
+  std::size_t live = 0;
+};
 /// The most spare vectors kept per thread.
 constexpr std::size_t kMaxSpare = 4096;
 
 /// out.resize(n), the storage of dropped solutions' q kept for the solutions added later.
 void resize_keeping_storage(std::vector<IkSolution>& out, std::size_t n) {
-  std::vector<Eigen::VectorXd>& spare = spare_q();
+  thread_local SpareQ spare;
   if (n < out.size()) {
-    for (std::size_t i = n; i < out.size() && spare.size() < kMaxSpare; ++i) {
-      spare.push_back(std::move(out[i].q));
+    for (std::size_t i = n; i < out.size() && spare.live < kMaxSpare; ++i) {
+      if (spare.live == spare.q.size()) spare.q.emplace_back();
+      spare.q[spare.live++].swap(out[i].q);
     }
     out.resize(n);
   } else if (n > out.size()) {
     std::size_t i = out.size();
     out.resize(n);
-    for (; i < n && !spare.empty(); ++i) {
-      out[i].q = std::move(spare.back());
-      spare.pop_back();
-    }
+    for (; i < n && spare.live > 0; ++i) out[i].q.swap(spare.q[--spare.live]);
   }
 }
 
@@ -363,6 +362,7 @@ void fill_solutions(const Key* keys, std::size_t n, const BranchPlan* plan, cons
                     const PairSlots& slots, const Eigen::VectorXd& base, IkSolution* sol) {
   const Eigen::Index dof = base.size();
   const bool copy_base = dof != 6;  // six joints are the whole chain: base has nothing else
+  const int slot[3] = {slots.slot[0], slots.slot[1], slots.slot[2]};  // not reloaded per store
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t code = keys[i].code;
     const BranchPlan& p = plan[code >> kBranchShift];
@@ -373,7 +373,7 @@ void fill_solutions(const Key* keys, std::size_t n, const BranchPlan* plan, cons
     if constexpr (kPairs) {
       for (int k = 0; k < 3; ++k) {
         const int bits = static_cast<int>(code >> (2 * kCopyBits * k)) & 15;
-        std::memcpy(q + slots.slot[k], p.pair[k][bits], 2 * sizeof(double));
+        std::memcpy(q + slot[k], p.pair[k][bits], 2 * sizeof(double));
       }
     } else {
       for (int j = 0; j < 6; ++j) q[q_index[j]] = p.c.joint[j].v[copy_of(code, j)];
@@ -391,7 +391,8 @@ void write_all_solutions(std::span<const PolishedBranch> branches, const ChainJo
   thread_local std::vector<BranchPlan> plans;
   thread_local std::vector<Key> keys, tmp;
   thread_local std::vector<std::uint32_t> counts;
-  plans.resize(branches.size());
+  // Grown only: resizing down and up again would value-initialise the plans.
+  if (plans.size() < branches.size()) plans.resize(branches.size());
   const PairSlots slots = pair_slots(joints.q_index);
   Group groups[2];  // valid, invalid
   for (std::size_t b = 0; b < branches.size(); ++b) {
