@@ -54,6 +54,7 @@ set(ARMKIN_TEST_SOURCES
   test_simulation.cpp
   test_sincos.cpp
   test_skeleton.cpp
+  test_solution_set.cpp
   test_urdf.cpp
 )
 add_executable(armkin_tests ${ARMKIN_TEST_SOURCES})

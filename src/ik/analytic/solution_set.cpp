@@ -45,7 +45,8 @@ void joint_copies(double v, double lo, double hi, double ref, JointCopies& c) {
     count += c.v[k] <= hi ? 1 : 0;
   }
   c.count = count;
-  if (count > 0) [[likely]] return;
+  if (count > 0) [[likely]]
+    return;
   const double below = v + kTwoPi * floor_fast((lo - v) / kTwoPi);
   const double above = below + kTwoPi;
   const double excess_below = lo - below, excess_above = above - hi;
@@ -72,7 +73,9 @@ void branch_copies(const PolishedBranch& b, const ChainJoints& joints, const dou
 }
 
 /// One joint's share of the squared distance to the reference.
-double term(double q, double ref) { return (q - ref) * (q - ref); }
+double term(double q, double ref) {
+  return (q - ref) * (q - ref);
+}
 
 /// The squared distance, summed from joint 0 (the order write_all_solutions keeps).
 double distance2(const double* q, const double* ref) {
@@ -252,8 +255,11 @@ void plan_branch(const PolishedBranch& b, const ChainJoints& joints, const doubl
   }
   const bool valid = p.c.worst < 0;
   // A 2 pi copy reaches the same pose: the polished branch's residuals.
-  p.shared = {valid,         valid ? -1 : joints.q_index[p.c.worst], p.c.worst_excess,
-              b.singular,    b.position_error,
+  p.shared = {valid,
+              valid ? -1 : joints.q_index[p.c.worst],
+              p.c.worst_excess,
+              b.singular,
+              b.position_error,
               b.orientation_error};
   if (!slots.adjacent) return;
   for (int q = 0; q < 3; ++q) {
@@ -295,8 +301,7 @@ void write_keys(const BranchPlan& p, std::size_t b, Group& g) {
             for (std::uint32_t d5 = 0; d5 < n[5]; ++d5) {
               const double s5 = s4 + p.t[5][d5];
               // Monotone in the distance: (s5 - lo) * scale rounds monotonically.
-              const auto bucket =
-                  std::min(static_cast<std::int64_t>((s5 - lo) * scale), last);
+              const auto bucket = std::min(static_cast<std::int64_t>((s5 - lo) * scale), last);
               *k++ = {std::bit_cast<std::uint64_t>(s5) | flag, code | d5 << 10,
                       static_cast<std::uint32_t>(bucket)};
               ++count[bucket + 1];
@@ -477,7 +482,8 @@ void write_nearest_solution(std::span<const PolishedBranch> branches, const Chai
   if (!branches.empty()) {
     BranchCopies c;
     branch_copies(branches[best], joints, ref, c);
-    fill_q(out[0], [&](int j) { return best_q[j]; }, joints.q_index, base);
+    fill_q(
+        out[0], [&](int j) { return best_q[j]; }, joints.q_index, base);
     const bool valid = c.worst < 0;
     fill_shared(out[0], {valid, valid ? -1 : joints.q_index[c.worst], c.worst_excess,
                          branches[best].singular, branches[best].position_error,
