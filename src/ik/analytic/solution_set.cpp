@@ -171,7 +171,7 @@ struct Group {
 constexpr std::size_t kInsertionMax = 8;
 
 void plan_buckets(Group& g) {
-  const std::size_t m = 2 * std::bit_ceil(g.n);
+  const std::size_t m = 4 * std::bit_ceil(g.n);
   const double scale = static_cast<double>(m) / (g.hi - g.lo);
   // Not when every distance is equal (or equal within a few subnormals).
   g.buckets = g.n > kInsertionMax && scale <= 1e300;
