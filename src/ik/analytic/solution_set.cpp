@@ -29,8 +29,9 @@ struct JointCopies {
 
 /// Filled in place: built on the stack and copied out, its 8-byte stores stall the 16-byte
 /// loads of the copy (store forwarding fails; it was a seventh of a Cartesian path's time).
-/// Branch-free but for the rare cases: v + 2 pi m ascends with m, so the copies within the
-/// limits are the first `count` of kMaxCopies candidates.
+/// No branch per copy (ceil and floor by masks; their branches mispredicted half the time):
+/// v + 2 pi m ascends with m, so the copies within the limits are the first `count` of
+/// kMaxCopies candidates from m = ceil((lo - v) / 2 pi).
 void joint_copies(double v, double lo, double hi, double ref, JointCopies& c) {
   c.excess = 0.0;
   if (!std::isfinite(lo) || !std::isfinite(hi)) [[unlikely]] {
@@ -45,8 +46,7 @@ void joint_copies(double v, double lo, double hi, double ref, JointCopies& c) {
     count += c.v[k] <= hi ? 1 : 0;
   }
   c.count = count;
-  if (count > 0) [[likely]]
-    return;
+  if (count > 0) return;
   const double below = v + kTwoPi * floor_fast((lo - v) / kTwoPi);
   const double above = below + kTwoPi;
   const double excess_below = lo - below, excess_above = above - hi;
@@ -152,7 +152,7 @@ void prefix_sum(std::uint32_t* c, std::size_t m) {
 }
 
 /// The solutions of one group, the valid or the invalid ones, and how they are sorted: if
-/// `buckets`, by one pass of a bucket sort on the distance scaled to about 2n buckets
+/// `buckets`, by one pass of a bucket sort on the distance scaled to about 4n buckets
 /// (monotone: the buckets are in order), then by an insertion pass, which only moves keys
 /// within a bucket. Branch-free but for a few keys: a comparison sort of a few hundred random
 /// keys is bound by mispredicted branches, radix passes by their counters.
@@ -286,6 +286,7 @@ void write_keys(const BranchPlan& p, std::size_t b, Group& g) {
   Key* k = g.keys + g.n;
   const double lo = g.lo, scale = g.scale;
   const auto last = static_cast<std::int64_t>(g.m - 1);
+  const auto last_bucket = static_cast<double>(last);
   std::uint32_t* count = g.count;
   for (std::uint32_t d0 = 0; d0 < n[0]; ++d0) {
     const double s0 = p.t[0][d0];
@@ -300,8 +301,10 @@ void write_keys(const BranchPlan& p, std::size_t b, Group& g) {
             const std::uint32_t code = code_b | d0 | d1 << 2 | d2 << 4 | d3 << 6 | d4 << 8;
             for (std::uint32_t d5 = 0; d5 < n[5]; ++d5) {
               const double s5 = s4 + p.t[5][d5];
-              // Monotone in the distance: (s5 - lo) * scale rounds monotonically.
-              const auto bucket = std::min(static_cast<std::int64_t>((s5 - lo) * scale), last);
+              // Monotone in the distance: (s5 - lo) * scale rounds monotonically (>= 0; the
+              // last bucket also takes the rounding above m - 1, and NaN).
+              const double f = (s5 - lo) * scale;
+              const std::int64_t bucket = f < last_bucket ? static_cast<std::int64_t>(f) : last;
               *k++ = {std::bit_cast<std::uint64_t>(s5) | flag, code | d5 << 10,
                       static_cast<std::uint32_t>(bucket)};
               ++count[bucket + 1];
@@ -482,8 +485,8 @@ void write_nearest_solution(std::span<const PolishedBranch> branches, const Chai
   if (!branches.empty()) {
     BranchCopies c;
     branch_copies(branches[best], joints, ref, c);
-    fill_q(
-        out[0], [&](int j) { return best_q[j]; }, joints.q_index, base);
+    const auto chain_q = [&](int j) { return best_q[j]; };
+    fill_q(out[0], chain_q, joints.q_index, base);
     const bool valid = c.worst < 0;
     fill_shared(out[0], {valid, valid ? -1 : joints.q_index[c.worst], c.worst_excess,
                          branches[best].singular, branches[best].position_error,

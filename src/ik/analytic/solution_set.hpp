@@ -28,7 +28,9 @@ struct ChainJoints {
 
 /// Every copy of every branch into `out` (resized to their number; storage reused), in the
 /// order above. `ref` (chain order, rad) is the seed or mid-limits; `base` (model q) gives the
-/// joints off the chain. Thread-safe; allocates only to grow its per-thread scratch.
+/// joints off the chain. Thread-safe; allocates only to grow its per-thread scratch. The q
+/// storage of solutions dropped from `out` is kept per thread (up to 4096 vectors) for the
+/// solutions a later call adds, here or in write_nearest_solution.
 void write_all_solutions(std::span<const PolishedBranch> branches, const ChainJoints& joints,
                          const double* ref, const Eigen::VectorXd& base,
                          std::vector<IkSolution>& out);
