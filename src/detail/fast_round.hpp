@@ -1,9 +1,7 @@
 #pragma once
 // Rounding to integers without a library call: the baseline x86-64 build has no SSE4.1 round
 // instruction, so std::floor, std::ceil and std::nearbyint are calls there. Internal to armkin.
-#include <bit>
 #include <cmath>
-#include <cstdint>
 
 namespace armkin::detail {
 
@@ -14,23 +12,16 @@ inline double round_even(double x) {
   return (x + magic) - magic;
 }
 
-/// 1.0 if `flag`, else 0.0, without a branch (a select of constants can become one).
-inline double one_if(bool flag) {
-  const std::uint64_t mask = 0 - static_cast<std::uint64_t>(flag);
-  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(1.0) & mask);
-}
-
-/// The largest integer <= x (as std::floor), branch-free (round_even never gives -0.0, so
-/// r - 0.0 is r).
+/// The largest integer <= x (as std::floor).
 inline double floor_fast(double x) {
   const double r = round_even(x);
-  return r - one_if(r > x);
+  return r > x ? r - 1.0 : r;
 }
 
-/// The smallest integer >= x (as std::ceil), branch-free as floor_fast.
+/// The smallest integer >= x (as std::ceil).
 inline double ceil_fast(double x) {
   const double r = round_even(x);
-  return r + one_if(r < x);
+  return r < x ? r + 1.0 : r;
 }
 
 }  // namespace armkin::detail

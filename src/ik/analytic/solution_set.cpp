@@ -18,9 +18,29 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 /// Most copies of one joint kept (limits up to +-4 pi give 4).
 constexpr int kMaxCopies = 4;
 
-/// The copies of one joint value v (rad): each v + 2 pi m within the limits (at most
-/// kMaxCopies), ascending; when none is, the one nearest the interval, and by how much it misses
-/// (excess > 0; else 0). A continuous joint: the copy nearest the reference only.
+/// Calls copy(c) for each copy c = v + 2 pi m of one joint value within its limits, ascending;
+/// when none is, for the one nearest the interval, and returns by how much it misses (> 0; else
+/// 0). A continuous joint: the copy nearest the reference only.
+template <class Copy>
+double for_each_copy(double v, double lo, double hi, double ref, Copy&& copy) {
+  if (!std::isfinite(lo) || !std::isfinite(hi)) {
+    copy(v + kTwoPi * round_even((ref - v) / kTwoPi));
+    return 0.0;
+  }
+  int count = 0;
+  for (double m = ceil_fast((lo - v) / kTwoPi); v + kTwoPi * m <= hi && count < kMaxCopies;
+       ++m, ++count) {
+    copy(v + kTwoPi * m);
+  }
+  if (count > 0) return 0.0;
+  const double below = v + kTwoPi * floor_fast((lo - v) / kTwoPi);
+  const double above = below + kTwoPi;
+  const double excess_below = lo - below, excess_above = above - hi;
+  copy(excess_below <= excess_above ? below : above);
+  return std::min(excess_below, excess_above);
+}
+
+/// The copies of one joint value (for_each_copy's, in its order) and their excess.
 struct JointCopies {
   double v[kMaxCopies];
   int count;
@@ -29,30 +49,9 @@ struct JointCopies {
 
 /// Filled in place: built on the stack and copied out, its 8-byte stores stall the 16-byte
 /// loads of the copy (store forwarding fails; it was a seventh of a Cartesian path's time).
-/// No branch per copy (ceil and floor by masks; their branches mispredicted half the time):
-/// v + 2 pi m ascends with m, so the copies within the limits are the first `count` of
-/// kMaxCopies candidates from m = ceil((lo - v) / 2 pi).
 void joint_copies(double v, double lo, double hi, double ref, JointCopies& c) {
-  c.excess = 0.0;
-  if (!std::isfinite(lo) || !std::isfinite(hi)) [[unlikely]] {
-    c.v[0] = v + kTwoPi * round_even((ref - v) / kTwoPi);
-    c.count = 1;
-    return;
-  }
-  double m = ceil_fast((lo - v) / kTwoPi);
-  int count = 0;
-  for (int k = 0; k < kMaxCopies; ++k, m += 1.0) {
-    c.v[k] = v + kTwoPi * m;
-    count += c.v[k] <= hi ? 1 : 0;
-  }
-  c.count = count;
-  if (count > 0) return;
-  const double below = v + kTwoPi * floor_fast((lo - v) / kTwoPi);
-  const double above = below + kTwoPi;
-  const double excess_below = lo - below, excess_above = above - hi;
-  c.v[0] = excess_below <= excess_above ? below : above;
-  c.count = 1;
-  c.excess = std::min(excess_below, excess_above);
+  c.count = 0;
+  c.excess = for_each_copy(v, lo, hi, ref, [&](double copy) { c.v[c.count++] = copy; });
 }
 
 /// The copies of each joint of one branch, and the joint farthest outside its limits.
@@ -466,13 +465,15 @@ void write_nearest_solution(std::span<const PolishedBranch> branches, const Chai
     double q[6];
     bool valid = true;
     for (int i = 0; i < 6; ++i) {
-      JointCopies c;
-      joint_copies(branches[b].x[i], joints.lower[i], joints.upper[i], ref[i], c);
-      q[i] = c.v[0];
-      for (int k = 1; k < c.count; ++k) {
-        q[i] = std::abs(c.v[k] - ref[i]) < std::abs(q[i] - ref[i]) ? c.v[k] : q[i];
-      }
-      valid = valid && c.excess == 0.0;
+      bool first = true;
+      const double excess = for_each_copy(
+          branches[b].x[i], joints.lower[i], joints.upper[i], ref[i], [&](double copy) {
+            if (first || std::abs(copy - ref[i]) < std::abs(q[i] - ref[i])) {
+              q[i] = copy;
+            }
+            first = false;
+          });
+      valid = valid && excess == 0.0;
     }
     const std::uint64_t r = rank(valid, distance2(q, ref));
     if (b == 0 || r < best_rank || (r == best_rank && lexicographic_less(q, best_q))) {
