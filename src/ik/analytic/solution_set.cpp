@@ -161,9 +161,9 @@ struct Group {
   double lo = std::numeric_limits<double>::infinity();  ///< smallest distance
   double hi = 0.0;                                      ///< largest distance
   bool buckets = false;
-  std::size_t m = 1;     ///< buckets
-  double scale = 0.0;    ///< a distance's bucket: (d - lo) * scale, at most m - 1
-  std::uint32_t* count;  ///< count[b + 1]: keys in bucket b
+  std::size_t m = 1;               ///< buckets
+  double scale = 0.0;              ///< a distance's bucket: (d - lo) * scale, at most m - 1
+  std::uint32_t* count = nullptr;  ///< count[b + 1]: keys in bucket b
 };
 
 /// Up to this many keys an insertion sort orders them.
