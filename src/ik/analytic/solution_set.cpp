@@ -151,7 +151,7 @@ void prefix_sum(std::uint32_t* c, std::size_t m) {
 }
 
 /// The solutions of one group, the valid or the invalid ones, and how they are sorted: if
-/// `buckets`, by one pass of a bucket sort on the distance scaled to about 4n buckets
+/// `buckets`, by one pass of a bucket sort on the distance scaled to about 2n buckets
 /// (monotone: the buckets are in order), then by an insertion pass, which only moves keys
 /// within a bucket. Branch-free but for a few keys: a comparison sort of a few hundred random
 /// keys is bound by mispredicted branches, radix passes by their counters.
@@ -170,7 +170,7 @@ struct Group {
 constexpr std::size_t kInsertionMax = 8;
 
 void plan_buckets(Group& g) {
-  const std::size_t m = 4 * std::bit_ceil(g.n);
+  const std::size_t m = 2 * std::bit_ceil(g.n);
   const double scale = static_cast<double>(m) / (g.hi - g.lo);
   // Not when every distance is equal (or equal within a few subnormals).
   g.buckets = g.n > kInsertionMax && scale <= 1e300;
