@@ -297,14 +297,15 @@ void write_keys(const BranchPlan& p, std::size_t b, Group& g) {
           const double s3 = s2 + p.t[3][d3];
           for (std::uint32_t d4 = 0; d4 < n[4]; ++d4) {
             const double s4 = s3 + p.t[4][d4];
-            const std::uint32_t code = code_b | d0 | d1 << 2 | d2 << 4 | d3 << 6 | d4 << 8;
+            const std::uint32_t code = code_b | d0 | d1 << kCopyBits | d2 << 2 * kCopyBits |
+                                       d3 << 3 * kCopyBits | d4 << 4 * kCopyBits;
             for (std::uint32_t d5 = 0; d5 < n[5]; ++d5) {
               const double s5 = s4 + p.t[5][d5];
               // Monotone in the distance: (s5 - lo) * scale rounds monotonically (>= 0; the
               // last bucket also takes the rounding above m - 1, and NaN).
               const double f = (s5 - lo) * scale;
               const std::int64_t bucket = f < last_bucket ? static_cast<std::int64_t>(f) : last;
-              *k++ = {std::bit_cast<std::uint64_t>(s5) | flag, code | d5 << 10,
+              *k++ = {std::bit_cast<std::uint64_t>(s5) | flag, code | d5 << 5 * kCopyBits,
                       static_cast<std::uint32_t>(bucket)};
               ++count[bucket + 1];
             }
@@ -379,7 +380,7 @@ void fill_solutions(const Key* keys, std::size_t n, const BranchPlan* plan, cons
     if (copy_base) std::copy(base.data(), base.data() + dof, q);
     if constexpr (kPairs) {
       for (int k = 0; k < 3; ++k) {
-        const int bits = static_cast<int>(code >> (2 * kCopyBits * k)) & 15;
+        const int bits = static_cast<int>(code >> (2 * kCopyBits * k)) & ((1 << 2 * kCopyBits) - 1);
         std::memcpy(q + slot[k], p.pair[k][bits], 2 * sizeof(double));
       }
     } else {
