@@ -48,6 +48,8 @@ constexpr double kSameResidualFactor = 10.0;
 /// A branch that polishing moved by more than this (rad, some joint) sat near a fold of the exact
 /// chain: its partner on the fold's other side is looked for as well.
 constexpr double kFoldMove = 1e-8;
+/// How far beyond its limits (or from 0, for a continuous joint) a seed value counts, rad.
+constexpr double kSeedReach = 1e6;
 /// A target farther than the reach bound plus this (m) is unreachable without a solve.
 constexpr double kBeyondReach = 1e-6;
 /// A target rotation with max |R^T R - I| above this is made orthonormal before the solve.
@@ -648,9 +650,14 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
     return;
   }
   // Reference of the ordering and values of free joints: the seed, else mid-limits.
+  // A seed value farther than kSeedReach beyond the limits counts as that far (the squared
+  // distances would lose the other joints' terms, or overflow).
   double ref[6];
   for (int i = 0; i < 6; ++i) {
-    ref[i] = seed != nullptr ? (*seed)[s_.q_index[i]] : default_q_[s_.q_index[i]];
+    const double lo = std::isfinite(s_.lower[i]) ? s_.lower[i] - kSeedReach : -kSeedReach;
+    const double hi = std::isfinite(s_.upper[i]) ? s_.upper[i] + kSeedReach : kSeedReach;
+    ref[i] =
+        seed != nullptr ? std::clamp((*seed)[s_.q_index[i]], lo, hi) : default_q_[s_.q_index[i]];
   }
   // A family read from the tip solves T^-1 on the reversed chain (its joint i is joint 5 - i
   // here); its branches come back in this chain's order.
