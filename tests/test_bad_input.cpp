@@ -10,10 +10,12 @@
 
 #include "api.hpp"
 #include "armkin/error.hpp"
+#include "armkin/ik/analytic.hpp"
 #include "armkin/ik/numeric.hpp"
 #include "armkin/ik/rrp.hpp"
 #include "armkin/io/dh.hpp"
 #include "armkin/io/urdf.hpp"
+#include "armkin/robots/dh_arms.hpp"
 #include "armkin/robots/rrp.hpp"
 #include "cli_run.hpp"
 #include "robot_options.hpp"
@@ -369,6 +371,18 @@ TEST(BadInput, LibraryNonFiniteTarget) {
   IkTarget skew = IkTarget::pose(Eigen::Isometry3d::Identity());
   skew.T_root_tip.linear()(0, 1) = 0.5;
   EXPECT_HAS(ik.solve(skew).message, "IK target: the rotation is not a rotation");
+  // The closed form of a 6R arm checks the same.
+  const Model ur5 = make_dh_model(ur5_dh_table());
+  const AnalyticIk analytic(ur5, *detect_analytic(ur5, ur5.tool_frame()).structure);
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation().x() = nan;
+  const IkResult not_finite = analytic.solve(far, nullptr);
+  EXPECT_EQ(not_finite.status, IkStatus::invalid_input);
+  EXPECT_HAS(not_finite.message, "IK target: the pose or the seed is not finite");
+  const IkResult skewed = analytic.solve(skew.T_root_tip, nullptr);
+  EXPECT_EQ(skewed.status, IkStatus::invalid_input);
+  EXPECT_TRUE(skewed.solutions.empty());
+  EXPECT_HAS(skewed.message, "IK target: the rotation is not a rotation");
 }
 
 TEST(BadInput, LibraryPreconditions) {
