@@ -330,6 +330,9 @@ constexpr std::size_t kMaxSpare = 4096;
 /// out.resize(n), the storage of dropped solutions' q kept for the solutions added later.
 void resize_keeping_storage(std::vector<IkSolution>& out, std::size_t n) {
   thread_local SpareQ spare;
+  // Room for every spare vector at the thread's first call (64 KB): the first result that
+  // shrinks (say, the nearest solution after every solution) then allocates nothing.
+  if (spare.q.capacity() < kMaxSpare) spare.q.reserve(kMaxSpare);
   if (n < out.size()) {
     for (std::size_t i = n; i < out.size() && spare.live < kMaxSpare; ++i) {
       if (spare.live == spare.q.size()) spare.q.emplace_back();
