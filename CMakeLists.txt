@@ -67,6 +67,7 @@ set(ARMKIN_SOURCES
   src/dynamics/simulation.cpp
   src/ik/analytic/branch_residuals.cpp
   src/ik/analytic/detect.cpp
+  src/ik/analytic/families.cpp
   src/ik/analytic/solution_set.cpp
   src/ik/analytic/solve.cpp
   src/ik/analytic/parallel_lanes.cpp

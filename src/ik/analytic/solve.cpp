@@ -1,5 +1,6 @@
-// The closed forms of the 6R families (subproblem decomposition), Newton polishing on the exact
-// product of exponentials, the +-2 pi copies within limits, statuses and ordering.
+// AnalyticIk: the closed form of the detected family (families.cpp), the residual check and Newton
+// polishing on the exact product of exponentials, the +-2 pi copies within limits, statuses and
+// ordering.
 #include <fmt/format.h>
 
 #include <Eigen/SVD>
@@ -12,17 +13,13 @@
 #include <utility>
 #include <vector>
 
-#include "../../detail/fast_round.hpp"
-#include "../../detail/lanes.hpp"
 #include "../target_rotation.hpp"
 #include "armkin/ik/analytic.hpp"
 #include "branch_residuals.hpp"
-#include "intersecting.hpp"
-#include "parallel_lanes.hpp"
+#include "families.hpp"
 #include "scalar_math.hpp"
 #include "solution_set.hpp"
 #include "subproblems.hpp"
-#include "wrist_lanes.hpp"
 
 namespace armkin {
 
@@ -30,16 +27,10 @@ namespace {
 
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
-using detail::Angles;
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 /// Pose residual (m, rad) a polished solution must reach to count as a solution.
 constexpr double kAcceptResidual = 1e-9;
-/// Below this |sin| the free pair of a singular wrist is one joint (the first takes the seed).
-constexpr double kSingular = 1e-9;
-/// The same test on a joint angle that subproblem 4 gave: near 0 it comes from a square root
-/// (cos q = 1 - e), so rounding of 1e-16 in the target puts it ~1e-8 away from the singularity.
-constexpr double kSingularFromRoot = 1e-7;
 /// Two base solutions closer than this (rad, every joint) are one.
 constexpr double kSame = 1e-9;
 /// ... or closer than this many times their larger residual (m + rad): a solution with residual
@@ -60,8 +51,6 @@ constexpr int kPolishSteps = 16;
 /// made no progress: the target is missed (below the floor, a fold converging slowly goes on).
 constexpr double kPolishStall = 0.9;
 constexpr double kStallFloor = 1e-6;
-/// Most branches of one target (2 x 2 x 2, plus the singular ones).
-constexpr int kMaxBranches = detail::kMaxResidualBranches;
 
 /// Rotation about the unit axis k by the angle whose cosine and sine are c and s (Rodrigues).
 Mat3 rot(const Vec3& k, double c, double s) {
@@ -79,378 +68,6 @@ Mat3 rot(const Vec3& k, double t) {
   detail::sincos_fast(t, s, c);
   return rot(k, c, s);
 }
-
-/// A unit vector perpendicular to the unit vector k.
-Vec3 perpendicular(const Vec3& k) {
-  const Vec3 a = std::abs(k.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
-  return k.cross(a).normalized();
-}
-
-/// a in (-pi, pi]. The values come from atan2 and a few Newton steps, so one rounded multiple
-/// of 2 pi is exact enough (std::remainder, exact for any size, cost a quarter of a solve).
-double wrap(double a) {
-  a -= kTwoPi * detail::round_even(a * (1.0 / kTwoPi));
-  if (a <= -std::numbers::pi) a += kTwoPi;
-  if (a > std::numbers::pi) a -= kTwoPi;
-  return a;
-}
-
-/// The branches of one target (each joint's cosine and sine, what the closed forms compute, then
-/// its angle, rad in [-pi, pi], taken for all branches at once), with the smallest gaps of the
-/// subproblems that had no exact answer.
-struct Branches {
-  double c[kMaxBranches][6], s[kMaxBranches][6], x[kMaxBranches][6];
-  bool singular[kMaxBranches];
-  int count = 0;
-  double position_gap = std::numeric_limits<double>::infinity();
-  double orientation_gap = std::numeric_limits<double>::infinity();
-  bool shoulder_free = false;  ///< the target on axis 1: joint 1 took the seed's value
-  bool track = false;          ///< follow only the roots nearest the reference (solve_tracking)
-  void add(const double* cosines, const double* sines, bool is_singular) {
-    if (count == kMaxBranches) return;
-    std::copy(cosines, cosines + 6, c[count]);
-    std::copy(sines, sines + 6, s[count]);
-    singular[count] = is_singular || shoulder_free;
-    ++count;
-  }
-};
-
-/// |a - b| around the circle, for a, b within a few turns.
-double circle_gap(double a, double b) {
-  return std::abs(wrap(a - b));
-}
-
-/// Tracking follows one root of a subproblem only when the other lies farther from the seed by
-/// more than this (rad); else both (near a singularity the two meet, and the seed's noise could
-/// pick the wrong one): the nearest of the branches followed is the answer.
-constexpr double kTrackMargin = 0.2;
-
-/// The roots [begin, end) of a subproblem to follow: all, or when tracking the one whose joint
-/// value sign * theta lies clearly nearest the reference value.
-struct Roots {
-  int begin, end;
-};
-Roots pick(double gap0, double gap1, int count, bool track) {
-  if (!track || count < 2 || std::abs(gap0 - gap1) <= kTrackMargin) return {0, count};
-  return gap1 < gap0 ? Roots{1, 2} : Roots{0, 1};
-}
-Roots follow(const Angles& a, double sign, double ref, bool track) {
-  if (!track || a.count < 2) return {0, a.count};
-  return pick(circle_gap(sign * a.angle(0), ref), circle_gap(sign * a.angle(1), ref), a.count,
-              track);
-}
-
-/// Joint 1's angles (as -theta of subproblem 4); when the target lies on axis 1 every angle
-/// solves it: joint 1 takes the seed's value (gap -1 marks it).
-Angles first_joint(Angles a, const detail::Reference& ref) {
-  if (a.count == 0 && a.exact) {
-    a.count = 1;
-    a.c[0] = ref.c(0);
-    a.s[0] = -ref.s(0);
-    a.gap = -1.0;
-  }
-  return a;
-}
-
-/// Joint i := root r of a, or (sign -1) its negative.
-void set_joint(double* c, double* s, int i, const Angles& a, int r, double sign = 1.0) {
-  c[i] = a.c[r];
-  s[i] = sign * a.s[r];
-}
-
-/// Joint i := the reference's value.
-void set_reference(double* c, double* s, int i, const detail::Reference& ref) {
-  c[i] = ref.c(i);
-  s[i] = ref.s(i);
-}
-
-using detail::rotate;
-
-/// R(k, q)^T v, q given by its cosine c and sine s.
-Vec3 rotate_back(const Vec3& k, double c, double s, const Vec3& v) {
-  return rotate(k, c, -s, v);
-}
-
-/// What the wrist must do, as two vectors: Rw h6 and Rw w6 (w6 across h6), Rw the rotation
-/// R(h4, q4) R(h5, q5) R(h6, q6) it must make.
-struct WristTarget {
-  Vec3 u, v;
-};
-
-/// The wrist target in the root frame (GR h6, GR w6), before joints 1..3 are taken off.
-WristTarget wrist_target(const AnalyticStructure& s, const Mat3& GR, const Vec3& w6) {
-  return {GR * s.h[5], GR * w6};
-}
-
-/// The wrist target with joint i (axis k, cosine c, sine s) taken off: R_i^T u, R_i^T v.
-WristTarget take_off(const WristTarget& w, const Vec3& k, double c, double s) {
-  return {rotate_back(k, c, s, w.u), rotate_back(k, c, s, w.v)};
-}
-
-/// Wrist: q4, q5, q6 that make the wrist target `w` (joints 1..3 taken off); joints 0..2 of c, s
-/// set already. w6: the unit vector across h6 of w.
-void solve_wrist(const AnalyticStructure& s, const WristTarget& w, const Vec3& w6,
-                 const detail::Reference& ref, double* c, double* sn, Branches& out) {
-  const Vec3& h4 = s.h[3];
-  const Vec3& h5 = s.h[4];
-  const Vec3& h6 = s.h[5];
-  const Vec3& u = w.u;
-  // q6 once q4 and q5 are set: the angle about h6 from w6 to R5^T R4^T v (= R6 w6).
-  auto finish = [&](bool singular) {
-    const Vec3 v6 = rotate_back(h5, c[4], sn[4], rotate_back(h4, c[3], sn[3], w.v));
-    detail::unit_angle(h6.dot(w6.cross(v6)), w6.dot(v6), c[5], sn[5]);
-    out.add(c, sn, singular);
-  };
-  if (h4.cross(u).norm() < kSingular) {
-    // R5 h6 along h4: q4 and q6 turn about one line; q4 takes the seed's value.
-    set_reference(c, sn, 3, ref);
-    const Angles a5 = detail::subproblem1(h5, h6, rotate_back(h4, c[3], sn[3], u));
-    if (!detail::usable(a5, out.orientation_gap)) return;
-    set_joint(c, sn, 4, a5, 0);
-    finish(true);
-    return;
-  }
-  const detail::AnglePairs a = detail::subproblem2(h4, h5, u, h6);
-  if (!detail::usable(a, out.orientation_gap)) return;
-  auto gap = [&](int i) {
-    return std::max(circle_gap(-a.first.angle(i), ref.q[3]),
-                    circle_gap(a.second.angle(i), ref.q[4]));
-  };
-  const Roots pair = out.track && a.count == 2 ? pick(gap(0), gap(1), 2, true) : Roots{0, a.count};
-  for (int i = pair.begin; i < pair.end; ++i) {
-    set_joint(c, sn, 3, a.first, i, -1.0);
-    set_joint(c, sn, 4, a.second, i);
-    finish(false);
-  }
-}
-
-/// An arm branch before its wrist: joints 1..3 (cosines and sines), the wrist target with them
-/// taken off, and whether a shoulder joint took the seed's value.
-struct ArmBranch {
-  double c[3], s[3];
-  WristTarget w;
-  bool free = false;
-};
-/// At most four arm branches (2 x 2).
-constexpr int kMaxArms = 4;
-
-/// The wrists of n arm branches, in their order: the regular ones four at a time in vector lanes
-/// (solve_wrist_lanes), the others (and all when tracking) by solve_wrist.
-void solve_wrists(const AnalyticStructure& s, const ArmBranch* arms, int n, const Vec3& w6,
-                  const detail::Reference& ref, Branches& out) {
-  detail::WristLaneRoots roots;
-  const bool lanes = !out.track && n > 1;
-  if (lanes) {
-    detail::WristLanes in;
-    for (int l = 0; l < 4; ++l) {
-      const WristTarget& w = arms[l < n ? l : n - 1].w;
-      for (int r = 0; r < 3; ++r) {
-        in.u[r][l] = w.u[r];
-        in.v[r][l] = w.v[r];
-      }
-    }
-    detail::solve_wrist_lanes({s.h[3], s.h[4], s.h[5], w6}, in, kSingular,
-                              detail::kSubproblem2Exact, roots);
-  }
-  for (int i = 0; i < n; ++i) {
-    double c[6], sn[6];
-    std::copy(arms[i].c, arms[i].c + 3, c);
-    std::copy(arms[i].s, arms[i].s + 3, sn);
-    out.shoulder_free = arms[i].free;  // marks this arm branch's solutions singular
-    if (!lanes || !roots.regular[i]) {
-      solve_wrist(s, arms[i].w, w6, ref, c, sn, out);
-      continue;
-    }
-    for (int root = 0; root < 2; ++root) {
-      std::copy(roots.c[i][root], roots.c[i][root] + 3, c + 3);
-      std::copy(roots.s[i][root], roots.s[i][root] + 3, sn + 3);
-      out.add(c, sn, false);
-    }
-  }
-}
-
-void solve_spherical(const AnalyticStructure& s, const Eigen::Isometry3d& G,
-                     const detail::Reference& ref, Branches& out) {
-  const Vec3 Wt = G * s.centre;
-  const Angles a1 = first_joint(
-      detail::subproblem4(s.h[1], s.h[0], Wt - s.p[0], s.h[1].dot(s.centre - s.p[0])), ref);
-  if (!detail::usable(a1, out.position_gap)) return;
-  out.shoulder_free = a1.gap < 0.0;
-  const Vec3 w6 = perpendicular(s.h[5]);
-  const WristTarget w0 = wrist_target(s, G.linear(), w6);
-  ArmBranch arms[kMaxArms];
-  int n = 0;
-  double c[6], sn[6];
-  const Roots r1 = follow(a1, -1.0, ref.q[0], out.track);
-  for (int i1 = r1.begin; i1 < r1.end; ++i1) {
-    set_joint(c, sn, 0, a1, i1, -1.0);
-    const Vec3 v = s.p[0] + rotate_back(s.h[0], c[0], sn[0], Wt - s.p[0]);
-    const WristTarget w1 = take_off(w0, s.h[0], c[0], sn[0]);
-    const Angles a3 =
-        detail::subproblem3(s.h[2], s.centre - s.p[2], s.p[1] - s.p[2], (v - s.p[1]).norm());
-    if (!detail::usable(a3, out.position_gap)) continue;
-    const Roots r3 = follow(a3, 1.0, ref.q[2], out.track);
-    for (int i3 = r3.begin; i3 < r3.end; ++i3) {
-      set_joint(c, sn, 2, a3, i3);
-      const Vec3 r3W = s.p[2] + rotate(s.h[2], c[2], sn[2], s.centre - s.p[2]);
-      const Angles a2 = detail::subproblem1_angle(s.h[1], r3W - s.p[1], v - s.p[1]);
-      if (a2.count) {
-        set_joint(c, sn, 1, a2, 0);
-      } else {
-        set_reference(c, sn, 1, ref);
-      }
-      ArmBranch& arm = arms[n++];
-      std::copy(c, c + 3, arm.c);
-      std::copy(sn, sn + 3, arm.s);
-      arm.w = take_off(take_off(w1, s.h[1], c[1], sn[1]), s.h[2], c[2], sn[2]);
-      arm.free = out.shoulder_free;
-    }
-  }
-  solve_wrists(s, arms, n, w6, ref, out);
-}
-
-/// The three-parallel family below joints 1 and 5 (c, sn hold them): q6, the turn of the parallel
-/// joints, q3, q2, q4; one (q1, q5) combination, its branches added in order.
-void solve_parallel_combination(const detail::ParallelProblem& problem,
-                                const detail::Reference& ref, double* c, double* sn,
-                                Branches& out) {
-  const AnalyticStructure& s = *problem.chain;
-  const Vec3& h2 = s.h[1];
-  const Eigen::Isometry3d& G = problem.G;
-  const Vec3& u2 = problem.u2;
-  const Vec3 g2 = G.linear().transpose() * rotate(s.h[0], c[0], sn[0], h2);
-  const Vec3 pv = rotate_back(s.h[4], c[4], sn[4], h2);
-  // h2 along axis 6: q6 turns with q2 + q3 + q4, and takes the seed's value.
-  const bool singular = s.h[5].cross(pv).norm() < problem.singular;
-  const Angles a6 = singular ? Angles{} : detail::subproblem1_angle(s.h[5], pv, g2);
-  if (a6.count) {
-    set_joint(c, sn, 5, a6, 0, -1.0);
-  } else {
-    set_reference(c, sn, 5, ref);
-  }
-  // theta = q2 + sign3 q3 + sign4 q4, the turn of the three parallel joints: it takes u2 to
-  // R1^T GR R6^T R5^T u2.
-  const Vec3 R234_u2 = rotate_back(
-      s.h[0], c[0], sn[0],
-      G.linear() * rotate_back(s.h[5], c[5], sn[5], rotate_back(s.h[4], c[4], sn[4], u2)));
-  const Angles at = detail::subproblem1_angle(h2, u2, R234_u2);
-  // e2 e3 p4 from the target: G e6^-1 e5^-1 p4, then e1^-1.
-  const Vec3 b5 = s.p[4] + rotate_back(s.h[4], c[4], sn[4], s.p[3] - s.p[4]);
-  const Vec3 b6 = s.p[5] + rotate_back(s.h[5], c[5], sn[5], b5 - s.p[5]);
-  const Vec3 Y = s.p[0] + rotate_back(s.h[0], c[0], sn[0], G * b6 - s.p[0]);
-  const Angles a3 =
-      detail::subproblem3(s.h[2], s.p[3] - s.p[2], s.p[1] - s.p[2], (Y - s.p[1]).norm());
-  if (!detail::usable(a3, out.position_gap)) return;
-  const Roots r3 = follow(a3, 1.0, ref.q[2], out.track);
-  for (int i3 = r3.begin; i3 < r3.end; ++i3) {
-    set_joint(c, sn, 2, a3, i3);
-    const Vec3 r3p4 = s.p[2] + rotate(s.h[2], c[2], sn[2], s.p[3] - s.p[2]);
-    const Angles a2 = detail::subproblem1_angle(h2, r3p4 - s.p[1], Y - s.p[1]);
-    if (a2.count) {
-      set_joint(c, sn, 1, a2, 0);
-    } else {
-      set_reference(c, sn, 1, ref);
-    }
-    // q4 = sign4 (theta - q2 - sign3 q3), as cosines and sines of differences.
-    const double s3 = problem.sign3 * sn[2];
-    const double c_d = at.c[0] * c[1] + at.s[0] * sn[1];  // theta - q2
-    const double s_d = at.s[0] * c[1] - at.c[0] * sn[1];
-    c[3] = c_d * c[2] + s_d * s3;
-    sn[3] = problem.sign4 * (s_d * c[2] - c_d * s3);
-    out.add(c, sn, singular);
-  }
-}
-
-void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G,
-                          const detail::Reference& ref, Branches& out) {
-  const Vec3& h2 = s.h[1];
-  const Angles a1 = first_joint(
-      detail::subproblem4(h2, s.h[0], G * s.centre - s.p[0], h2.dot(s.centre - s.p[0])), ref);
-  if (!detail::usable(a1, out.position_gap)) return;
-  out.shoulder_free = a1.gap < 0.0;
-  detail::ParallelProblem problem;
-  problem.chain = &s;
-  problem.G = G;
-  problem.u2 = perpendicular(h2);
-  problem.sign3 = s.h[2].dot(h2) > 0.0 ? 1.0 : -1.0;
-  problem.sign4 = s.h[3].dot(h2) > 0.0 ? 1.0 : -1.0;
-  problem.singular = kSingularFromRoot;
-  const Vec3 GR_h6 = G.linear() * s.h[5];
-  // The (q1, q5) combinations, in order.
-  double c1[4], s1[4], c5[4], s5[4];
-  int n = 0;
-  bool exact = true;
-  const Roots r1 = follow(a1, -1.0, ref.q[0], out.track);
-  for (int i1 = r1.begin; i1 < r1.end; ++i1) {
-    const double c = a1.c[i1], sn = -a1.s[i1];
-    const Angles a5 = detail::subproblem4(h2, s.h[4], s.h[5], rotate(s.h[0], c, sn, h2).dot(GR_h6));
-    if (!detail::usable(a5, out.orientation_gap)) continue;
-    exact = exact && a5.exact;
-    const Roots r5 = follow(a5, 1.0, ref.q[4], out.track);
-    for (int i5 = r5.begin; i5 < r5.end; ++i5, ++n) {
-      c1[n] = c, s1[n] = sn;
-      c5[n] = a5.c[i5], s5[n] = a5.s[i5];
-    }
-  }
-  // Four at once in vector lanes where the roots are regular (not when tracking: it follows
-  // fewer); the rest one at a time.
-  detail::ParallelLaneRoots roots;
-  const bool lanes = !out.track && n == 4 && exact && a1.exact;
-  if (lanes) {
-    detail::ParallelLanes in;
-    std::copy(c1, c1 + 4, in.c1);
-    std::copy(s1, s1 + 4, in.s1);
-    std::copy(c5, c5 + 4, in.c5);
-    std::copy(s5, s5 + 4, in.s5);
-    detail::solve_parallel_lanes(problem, in, roots);
-  }
-  for (int i = 0; i < n; ++i) {
-    double c[6], sn[6];
-    if (lanes && roots.regular[i]) {
-      out.add(roots.c[i][0], roots.s[i][0], false);
-      out.add(roots.c[i][1], roots.s[i][1], false);
-      continue;
-    }
-    c[0] = c1[i], sn[0] = s1[i];
-    c[4] = c5[i], sn[4] = s5[i];
-    solve_parallel_combination(problem, ref, c, sn, out);
-  }
-}
-
-/// Spherical wrist, intersecting shoulder: the arm from solve_intersecting.cpp, then the wrist.
-void solve_intersecting(const AnalyticStructure& s, const Eigen::Isometry3d& G,
-                        const detail::Reference& ref, Branches& out) {
-  detail::ArmBranches arm;
-  detail::solve_intersecting_arm(s, G * s.centre, ref, arm);
-  out.position_gap = std::min(out.position_gap, arm.gap);
-  const Vec3 w6 = perpendicular(s.h[5]);
-  const WristTarget w0 = wrist_target(s, G.linear(), w6);
-  ArmBranch arms[kMaxArms];
-  for (int i = 0; i < arm.count; ++i) {
-    std::copy(arm.c[i], arm.c[i] + 3, arms[i].c);
-    std::copy(arm.s[i], arm.s[i] + 3, arms[i].s);
-    arms[i].w = w0;
-    for (int j = 0; j < 3; ++j) arms[i].w = take_off(arms[i].w, s.h[j], arm.c[i][j], arm.s[i][j]);
-    arms[i].free = arm.free[i];
-  }
-  solve_wrists(s, arms, arm.count, w6, ref, out);
-  out.shoulder_free = arm.shoulder_free;
-}
-
-/// x[k] := atan2(s[k], c[k]) for the n unit pairs (|c| or |s| >= 1/sqrt 2: the kernel's domain).
-/// GCC vectorises the loop in the AVX2 clone; clang (the fuzz build) does not, and says so.
-#if defined(__clang__)
-#pragma clang diagnostic push
-#pragma clang diagnostic ignored "-Wpass-failed"
-#endif
-ARMKIN_CLONES void angles_of(const double* __restrict c, const double* __restrict s,
-                             double* __restrict x, int n) {
-#pragma omp simd
-  for (int k = 0; k < n; ++k) x[k] = detail::atan2_one(s[k], c[k]);
-}
-#if defined(__clang__)
-#pragma clang diagnostic pop
-#endif
 
 /// Position and orientation residual of x against T, and the 6 x 6 Jacobian when asked.
 void residual(const AnalyticStructure& s, const double* x, const Eigen::Isometry3d& T,
@@ -668,29 +285,23 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
   const detail::Reference reference(ref_f);
   const Eigen::Isometry3d G =
       reversed ? T.inverse(Eigen::Isometry) * s_.M : T * s_.M.inverse(Eigen::Isometry);
-  Branches br;
+  detail::Branches br;
   br.track = answer == Answer::tracking;
-  if (f.family == AnalyticFamily::spherical_wrist) {
-    solve_spherical(f, G, reference, br);
-  } else if (f.family == AnalyticFamily::intersecting_shoulder) {
-    solve_intersecting(f, G, reference, br);
-  } else {
-    solve_three_parallel(f, G, reference, br);
-  }
+  detail::solve_family(f, G, reference, br);
   if (reversed) {
     for (int b = 0; b < br.count; ++b) {
       std::reverse(br.c[b], br.c[b] + 6);
       std::reverse(br.s[b], br.s[b] + 6);
     }
   }
-  angles_of(br.c[0], br.s[0], br.x[0], 6 * br.count);
+  detail::take_angles(br);
 
   // Check every branch on the exact model; polish those the closed form left off (an ideal
   // geometry within the detection tolerance, or rounding near a singularity); keep the true
   // solutions, drop repeats.
-  double pos[kMaxBranches], ori[kMaxBranches];
+  double pos[detail::kMaxBranches], ori[detail::kMaxBranches];
   detail::branch_residuals({s_.h, s_.p, s_.M}, br.c, br.s, br.count, T, pos, ori);
-  detail::PolishedBranch kept[2 * kMaxBranches];
+  detail::PolishedBranch kept[2 * detail::kMaxBranches];
   int n_kept = 0;
   double best_miss = std::numeric_limits<double>::infinity();  // the closest attempt: m, rad
   double best_miss_orientation = std::numeric_limits<double>::infinity();
@@ -698,7 +309,7 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
   auto keep = [&](double* x, double p, double o, bool singular) {
     if (p < best_miss) best_miss = p, best_miss_orientation = o;
     if (!(p <= kAcceptResidual && o <= kAcceptResidual)) return;
-    for (double& v : std::span(x, 6)) v = wrap(v);
+    for (double& v : std::span(x, 6)) v = detail::wrap_angle(v);
     int slot = n_kept;
     for (int k = 0; k < n_kept; ++k) {
       // One solution, when closer than its residuals determine it (a polish that stopped near
