@@ -1,7 +1,7 @@
 #pragma once
 // The arm of the "spherical wrist, intersecting shoulder" family (solve_intersecting.cpp): the
 // first three joints that put the wrist centre at a point. The wrist (joints 4, 5, 6) is the
-// spherical family's (solve.cpp).
+// spherical family's (families.cpp).
 #include <Eigen/Core>
 #include <limits>
 

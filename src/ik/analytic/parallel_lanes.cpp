@@ -6,7 +6,7 @@ namespace armkin::detail {
 
 using namespace lane;
 
-// The steps of solve_three_parallel (solve.cpp) below joints 1 and 5, the same formulas.
+// The steps of solve_parallel_combination (families.cpp) below joints 1 and 5, the same formulas.
 ARMKIN_CLONES void solve_parallel_lanes(const ParallelProblem& problem, const ParallelLanes& in,
                                         ParallelLaneRoots& out) {
   const AnalyticStructure& s = *problem.chain;

@@ -2,7 +2,7 @@
 // 5, 6 in the wrist centre C. Joints 1 and 2 turn about S, so only joint 3 changes |C - S|:
 //   |e3 C - S| = |W - S|                      subproblem 3 -> q3 (up to 2)
 //   R1 R2 (e3 C - S) = W - S                  subproblem 2 -> (q1, q2) (up to 2 each)
-// where W is the target's wrist centre. The wrist is then the spherical family's (solve.cpp).
+// where W is the target's wrist centre. The wrist is then the spherical family's (families.cpp).
 #include <Eigen/Geometry>
 
 #include "intersecting.hpp"
