@@ -129,6 +129,21 @@ def test_low_level_numeric_solver(ur5):
     assert ik.solve(free_yaw).ok()
 
 
+def test_closed_form_solves_a_rotation_rounded_by_hand(ur5):
+    # A pose accepts a rotation within 1e-6 of orthonormal; the closed form solves the nearest
+    # rotation (it used to refuse every branch of it as unreachable).
+    q = random_configurations(ur5, 1, rng(31))[0]
+    T = ur5.fk(q).matrix.copy()
+    T[0, 1] += 1e-8
+    result = ur5.ik(T, all=True)
+    assert result.ok() and result.iterations == 0, result.message
+    assert any(np.allclose(s.q, q, atol=1e-6) for s in result.solutions)
+    skewed = ur5.fk(q).matrix.copy()
+    skewed[0, 1] += 1e-3
+    with pytest.raises(armkin.Error, match="expected a rigid transform"):
+        ur5.ik(skewed)
+
+
 def test_rrp_detected_inside_a_general_model(rrp):
     structure = armkin.detect_rrp(rrp.model)
     assert structure is not None and structure.parameters.L1 == pytest.approx(0.31)
