@@ -16,7 +16,7 @@
 #include "armkin/kinematics.hpp"
 #include "armkin/pose.hpp"
 #include "armkin/robots/dh_arms.hpp"
-#include "fuzzed_rotation.hpp"
+#include "fuzzed_pose.hpp"
 #include "ik_checks.hpp"
 
 namespace armkin::fuzz {
@@ -85,12 +85,7 @@ void fuzz_analytic_ik(const std::uint8_t* data, std::size_t size) {
       for (int i = 0; i < dof; ++i) q[i] = in.uniform(-3.2, 3.2);
       if (in.flag()) q[4] = in.flag() ? 0.0 : in.any_double(0.0, 1e-6);
       if (in.flag()) q[in.integer(0, dof - 1)] = in.any_double(0.0, 4.0);
-      if (q.allFinite()) {
-        Data d(model);
-        forward_kinematics(model, d, q);
-        T = d.T_root_frame[static_cast<size_t>(model.tool_frame())];
-        break;
-      }
+      if (tool_pose(model, q, T)) break;
       [[fallthrough]];
     }
     case 1:  // anything, the shoulder axis included (x = y = 0)

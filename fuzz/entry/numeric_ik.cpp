@@ -14,11 +14,10 @@
 #include "armkin/error.hpp"
 #include "armkin/ik/numeric.hpp"
 #include "armkin/io/dh.hpp"
-#include "armkin/kinematics.hpp"
 #include "armkin/robots/dh_arms.hpp"
 #include "armkin/robots/planar.hpp"
 #include "armkin/robots/rrp.hpp"
-#include "fuzzed_rotation.hpp"
+#include "fuzzed_pose.hpp"
 #include "ik_checks.hpp"
 
 namespace armkin::fuzz {
@@ -90,12 +89,7 @@ void fuzz_numeric_ik(const std::uint8_t* data, std::size_t size) {
     case 0: {  // the pose of a configuration (within limits or not)
       Eigen::VectorXd q = ik->default_seed();
       for (int i = 0; i < dof; ++i) q[i] = in.any_double(q[i], 4.0);
-      if (q.allFinite()) {
-        Data d(model);
-        forward_kinematics(model, d, q);
-        T = d.T_root_frame[static_cast<size_t>(model.tool_frame())];
-        break;
-      }
+      if (tool_pose(model, q, T)) break;
       [[fallthrough]];
     }
     case 1:

@@ -80,12 +80,6 @@ void set_reference(double* c, double* s, int i, const Reference& ref) {
   s[i] = ref.s(i);
 }
 
-
-/// R(k, q)^T v, q given by its cosine c and sine s.
-Vec3 rotate_back(const Vec3& k, double c, double s, const Vec3& v) {
-  return rotate(k, c, -s, v);
-}
-
 /// What the wrist must do, as two vectors: Rw h6 and Rw w6 (w6 across h6), Rw the rotation
 /// R(h4, q4) R(h5, q5) R(h6, q6) it must make.
 struct WristTarget {

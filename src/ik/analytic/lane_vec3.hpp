@@ -26,12 +26,6 @@ struct V3 {
   for (int l = 0; l < 4; ++l) r[l] = std::sqrt(v[l]);
   return r;
 }
-[[gnu::always_inline]] inline V3 operator+(const V3& a, const V3& b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-[[gnu::always_inline]] inline V3 operator-(const V3& a, const V3& b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
 [[gnu::always_inline]] inline V3 operator+(const V3& a, const Eigen::Vector3d& b) {
   return {a.x + b.x(), a.y + b.y(), a.z + b.z()};
 }

@@ -305,10 +305,11 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
   int n_kept = 0;
   double best_miss = std::numeric_limits<double>::infinity();  // the closest attempt: m, rad
   double best_miss_orientation = std::numeric_limits<double>::infinity();
-  // Keeps x (polished, residuals pos and ori) unless it misses the target or repeats a kept one.
+  // Keeps x (polished, residuals pos and ori) unless it misses the target or repeats a kept one;
+  // says whether x reaches the target.
   auto keep = [&](double* x, double p, double o, bool singular) {
     if (p < best_miss) best_miss = p, best_miss_orientation = o;
-    if (!(p <= kAcceptResidual && o <= kAcceptResidual)) return;
+    if (!(p <= kAcceptResidual && o <= kAcceptResidual)) return false;
     for (double& v : std::span(x, 6)) v = detail::wrap_angle(v);
     int slot = n_kept;
     for (int k = 0; k < n_kept; ++k) {
@@ -323,7 +324,7 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
         distinct = std::min(gap, kTwoPi - gap) >= same;
       }
       if (distinct) continue;
-      if (p + o >= kept[k].position_error + kept[k].orientation_error) return;
+      if (p + o >= kept[k].position_error + kept[k].orientation_error) return true;
       slot = k;
       break;
     }
@@ -333,6 +334,7 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
     k.position_error = p;
     k.orientation_error = o;
     k.singular = singular;
+    return true;
   };
   for (int b = 0; b < br.count; ++b) {
     double* x = br.x[b];
@@ -352,9 +354,7 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
       mirror[i] = 2.0 * start[i] - x[i];
       moved = std::max(moved, std::abs(x[i] - start[i]));
     }
-    const bool found = pos[b] <= kAcceptResidual && ori[b] <= kAcceptResidual;
-    keep(x, pos[b], ori[b], br.singular[b]);
-    if (found && moved > kFoldMove) {
+    if (keep(x, pos[b], ori[b], br.singular[b]) && moved > kFoldMove) {
       double p = 0.0, o = 0.0;
       polish(s_, mirror, T, p, o);
       keep(mirror, p, o, br.singular[b]);

@@ -97,6 +97,12 @@ inline Eigen::Vector3d rotate(const Eigen::Vector3d& k, double c, double s,
   return c * v + s * k.cross(v) + ((1.0 - c) * k.dot(v)) * k;
 }
 
+/// R(k, theta)^T v.
+inline Eigen::Vector3d rotate_back(const Eigen::Vector3d& k, double c, double s,
+                                   const Eigen::Vector3d& v) {
+  return rotate(k, c, -s, v);
+}
+
 /// Largest miss (m, or 1 for unit vectors) of a least-squares root that a closed form still
 /// follows: a chain within the detection tolerance of its family's ideal geometry can reach a
 /// target that the ideal geometry misses, near a fold (an elbow or shoulder stretched), where a

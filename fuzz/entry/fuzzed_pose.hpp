@@ -1,13 +1,16 @@
 #pragma once
-// A fuzzed 3 x 3 matrix for IK targets: the identity, a unit quaternion's rotation, a rotation of a
-// special angle (0, pi, tiny) about a fuzzed axis, or anything (not a rotation, NaN, huge).
+// IK targets for the fuzz targets: a fuzzed 3 x 3 matrix, and the tool pose of a configuration.
 #include <Eigen/Geometry>
 #include <numbers>
 
 #include "../fuzz_input.hpp"
+#include "armkin/data.hpp"
+#include "armkin/kinematics.hpp"
 
 namespace armkin::fuzz {
 
+/// The identity, a unit quaternion's rotation, a rotation of a special angle (0, pi, tiny) about a
+/// fuzzed axis, or anything (not a rotation, NaN, huge).
 inline Eigen::Matrix3d fuzzed_rotation(FuzzInput& in) {
   switch (in.integer(0, 3)) {
     case 0:
@@ -30,6 +33,15 @@ inline Eigen::Matrix3d fuzzed_rotation(FuzzInput& in) {
       return R;
     }
   }
+}
+
+/// T := the pose of the model's tool frame at q; false (T untouched) when q is not finite.
+inline bool tool_pose(const Model& model, const Eigen::VectorXd& q, Eigen::Isometry3d& T) {
+  if (!q.allFinite()) return false;
+  Data data(model);
+  forward_kinematics(model, data, q);
+  T = data.T_root_frame[static_cast<size_t>(model.tool_frame())];
+  return true;
 }
 
 }  // namespace armkin::fuzz
