@@ -70,6 +70,7 @@ set(ARMKIN_SOURCES
   src/ik/analytic/families.cpp
   src/ik/analytic/solution_set.cpp
   src/ik/analytic/solve.cpp
+  src/ik/analytic/parallel_batch.cpp
   src/ik/analytic/parallel_lanes.cpp
   src/ik/analytic/solve_intersecting.cpp
   src/ik/analytic/subproblems.cpp

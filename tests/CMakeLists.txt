@@ -30,6 +30,7 @@ set(ARMKIN_TEST_SOURCES
   test_hostile_models.cpp
   test_huge_input.cpp
   test_ik_analytic.cpp
+  test_ik_batch_lanes.cpp
   test_ik_lanes.cpp
   test_ik_lock.cpp
   test_ik_reversed.cpp

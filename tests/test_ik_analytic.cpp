@@ -548,7 +548,8 @@ TEST(AnalyticIkNearest, IsTheFirstSolutionOfTheFullSetOnEveryArm) {
 
 TEST(AnalyticIkNearest, BatchesAndPathsGetThePreferredSolution) {
   // IkSolver's preferred-solution entry points (solve_preferred, the q/status batch) answer
-  // solutions.front() of solve(), on a URDF arm and a built-in one.
+  // solutions.front() of solve(), on a URDF arm and a built-in one: the same values, but for the
+  // UR family's batch lanes, which round in another order (within 1e-12, test_ik_batch_lanes).
   for (const char* name : {"ur5.urdf", "builtin puma560"}) {
     const Model m = std::string(name).rfind("builtin", 0) == 0
                         ? make_builtin_robot("puma560")
@@ -568,9 +569,11 @@ TEST(AnalyticIkNearest, BatchesAndPathsGetThePreferredSolution) {
     for (std::size_t n = 0; n < targets.size(); ++n) {
       const IkResult full = solver.solve(targets[n]);
       EXPECT_EQ(status[n], full.status) << name;
+      const double tolerance = solver.analytic()->has_lanes() ? 1e-12 : 0.0;
       for (int j = 0; j < m.dof(); ++j) {
-        ASSERT_EQ(q[n * static_cast<std::size_t>(m.dof()) + static_cast<std::size_t>(j)],
-                  full.solutions.front().q[j])
+        ASSERT_LE(std::abs(q[n * static_cast<std::size_t>(m.dof()) + static_cast<std::size_t>(j)] -
+                           full.solutions.front().q[j]),
+                  tolerance)
             << name << " target " << n;
       }
       const IkResult& one = solver.solve_preferred(targets[n]);

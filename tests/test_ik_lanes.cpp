@@ -99,12 +99,8 @@ TEST(IkLanes, ParallelLanesGiveBothElbowRootsOfEachRegularLane) {
         T = T * e;
       }
       detail::ParallelProblem problem;
-      problem.chain = &s;
+      problem.k = detail::parallel_constants(s, 1e-7);
       problem.G = T;  // T M M^-1
-      problem.u2 = s.h[1].unitOrthogonal();
-      problem.sign3 = s.h[2].dot(s.h[1]) > 0.0 ? 1.0 : -1.0;
-      problem.sign4 = s.h[3].dot(s.h[1]) > 0.0 ? 1.0 : -1.0;
-      problem.singular = 1e-7;
       detail::ParallelLanes in;
       for (int l = 0; l < 4; ++l) {
         in.c1[l] = std::cos(q[0]), in.s1[l] = std::sin(q[0]);

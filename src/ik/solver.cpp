@@ -343,10 +343,52 @@ void IkSolver::solve(std::span<const IkTarget> targets, std::span<double> q,
   const std::size_t dof = static_cast<std::size_t>(model_.dof());
   check_q_size(n, dof, q.size(), status.size(), "IkSolver::solve");
   check_seeds(n, seeds, "IkSolver::solve");
-  for_each_target(n, options, [&](Worker& w, std::size_t i) {
+  auto one_by_one = [&](Worker& w, std::size_t i) {
     const IkResult& result = solve_into(w, targets[i], seed_of(w, seeds, i));
     status[i] = result.status;
     store_front(result, q.data() + i * dof, dof);
+  };
+  if (!analytic_ || locked_ || !analytic_->has_lanes()) {
+    for_each_target(n, options, one_by_one);
+    return;
+  }
+  // The closed form's vector lanes, four targets at a time; what they leave one at a time.
+  const ParallelPlan plan = plan_parallel(n, options, grain());
+  if (workers_.size() < static_cast<std::size_t>(plan.workers)) {
+    workers_.resize(static_cast<std::size_t>(plan.workers));
+  }
+  parallel_for(plan, [&](std::size_t begin, std::size_t end, int k) {
+    Worker& w = worker(k);
+    for (std::size_t i = begin; i < end; i += 4) {
+      const int m = static_cast<int>(std::min<std::size_t>(4, end - i));
+      const Eigen::Isometry3d* T[4];
+      const double* seed[4];
+      double* row[4];
+      int index[4];
+      int lanes = 0;
+      for (int j = 0; j < m; ++j) {
+        const IkTarget& target = targets[i + static_cast<std::size_t>(j)];
+        if (target.position_only || !(target.weights.array() == 1.0).all()) continue;
+        T[lanes] = &target.T_root_tip;
+        seed[lanes] = seeds.empty()          ? nullptr
+                      : seeds.size() == dof ? seeds.data()
+                                            : seeds.data() + (i + static_cast<std::size_t>(j)) * dof;
+        row[lanes] = q.data() + (i + static_cast<std::size_t>(j)) * dof;
+        index[lanes++] = j;
+      }
+      const unsigned solved = analytic_->solve_nearest_lanes(T, seed, row, lanes);
+      unsigned done = 0;
+      for (int l = 0; l < lanes; ++l) {
+        if ((solved >> l) & 1u) done |= 1u << index[l];
+      }
+      for (int j = 0; j < m; ++j) {
+        if ((done >> j) & 1u) {
+          status[i + static_cast<std::size_t>(j)] = IkStatus::solved;
+        } else {
+          one_by_one(w, i + static_cast<std::size_t>(j));
+        }
+      }
+    }
   });
 }
 

@@ -7,6 +7,7 @@
 // with joint 7 locked: T^-1 solved on the reversed chain). Every branch, every in-limit +-2 pi
 // copy, each polished by Newton steps on the exact model.
 #include <Eigen/Geometry>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -15,6 +16,10 @@
 #include "armkin/model.hpp"
 
 namespace armkin {
+
+namespace detail {
+struct ParallelBatchChain;
+}
 
 enum class AnalyticFamily {
   spherical_wrist,        ///< axes 4, 5, 6 meet in a point; axes 2 and 3 parallel
@@ -94,6 +99,18 @@ class AnalyticIk {
   /// Largest joint distance (rad) from the seed that solve_tracking accepts from its branch.
   static constexpr double kTrackGap = 0.5;
 
+  /// solve_nearest for up to four targets at once, for batches: the three-parallel family read
+  /// from the base (the UR arms) in vector lanes, one target per lane. Each target i < n that
+  /// it solves as a regular case (valid, not singular, reached on the exact chain without
+  /// polishing, apart from other branches and from ties of the order) gets its model q (dof
+  /// values) in q[i] and bit i set in the answer; the caller answers the others by
+  /// solve_nearest. seed[i]: model q, or null for mid-limits. The values agree with
+  /// solve_nearest's within 1e-12: the same branch and copies, rounded in another order.
+  unsigned solve_nearest_lanes(const Eigen::Isometry3d* const* T, const double* const* seed,
+                               double* const* q, int n) const;
+  /// Whether solve_nearest_lanes serves this chain (else it answers 0).
+  bool has_lanes() const { return lanes_ != nullptr; }
+
   AnalyticFamily family() const { return s_.family; }
   const AnalyticStructure& structure() const { return s_; }
   /// "analytic (" + to_string(family()) + ")", with ", read from the tip" when reversed.
@@ -108,6 +125,9 @@ class AnalyticIk {
   /// The status message of a singular answer, naming the joints (shoulder: a free joint of the
   /// arm's first two; else of the wrist).
   void singular_message(bool shoulder, std::string& message) const;
+  /// The reference of a solve (chain order, rad): the seed (model q; null: mid-limits), each
+  /// value clamped to within kSeedReach of its limits.
+  void reference(const double* seed, double* ref) const;
 
   AnalyticStructure s_;
   AnalyticStructure family_chain_;  ///< s_, or reversed_chain(s_): what the closed form solves
@@ -115,6 +135,7 @@ class AnalyticIk {
   Eigen::VectorXd default_q_;  ///< model q for the joints off the chain, and the default seed
   std::string names_[6];       ///< joint names (chain order), for messages
   double reach_m_ = 0.0;       ///< the tip lies at most this far from joint 1's point, m
+  std::shared_ptr<const detail::ParallelBatchChain> lanes_;  ///< solve_nearest_lanes' chain
 };
 
 }  // namespace armkin

@@ -3,16 +3,13 @@
 #include <cmath>
 
 #include "../../detail/lanes.hpp"
+#include "residual_lanes.hpp"
 
 namespace armkin::detail {
 
 namespace {
 
 constexpr int kLanes = 4;
-
-Lane4 splat(double v) {
-  return Lane4{v, v, v, v};
-}
 
 /// One group of four branches: s[i * 4 + l] and c[i * 4 + l] are the sine and cosine of joint i
 /// of branch lane l. Writes |p_T - p_tip|^2, and the squared sine and the cosine of the
@@ -21,51 +18,13 @@ ARMKIN_CLONES void group_residuals(const double* axes, const double* points, con
                                    const double* A, const double* Tt, const double* s,
                                    const double* c, double* pos2, double* sin_err,
                                    double* cos_err) {
-  const Lane4 one = splat(1.0), zero = splat(0.0);
-  Lane4 R[9] = {one, zero, zero, zero, one, zero, zero, zero, one};  // row-major
-  Lane4 t[3] = {zero, zero, zero};
-  for (int i = 0; i < 6; ++i) {
-    const double hx = axes[3 * i], hy = axes[3 * i + 1], hz = axes[3 * i + 2];
-    const Lane4 si = load4(s + kLanes * i), ci = load4(c + kLanes * i);
-    const Lane4 v = one - ci;
-    // Rodrigues: Ri = c I + v h h^T + s [h]x.
-    const Lane4 Ri[9] = {ci + v * (hx * hx),      v * (hx * hy) - si * hz, v * (hx * hz) + si * hy,
-                         v * (hx * hy) + si * hz, ci + v * (hy * hy),      v * (hy * hz) - si * hx,
-                         v * (hx * hz) - si * hy, v * (hy * hz) + si * hx, ci + v * (hz * hz)};
-    const double px = points[3 * i], py = points[3 * i + 1], pz = points[3 * i + 2];
-    // d = p - Ri p, then t += R d, R = R Ri.
-    Lane4 d[3];
-    for (int r = 0; r < 3; ++r) {
-      d[r] = splat(points[3 * i + r]) - (Ri[3 * r] * px + Ri[3 * r + 1] * py + Ri[3 * r + 2] * pz);
-    }
-    Lane4 next[9];
-    for (int r = 0; r < 3; ++r) {
-      t[r] += R[3 * r] * d[0] + R[3 * r + 1] * d[1] + R[3 * r + 2] * d[2];
-      for (int col = 0; col < 3; ++col) {
-        next[3 * r + col] =
-            R[3 * r] * Ri[col] + R[3 * r + 1] * Ri[3 + col] + R[3 * r + 2] * Ri[6 + col];
-      }
-    }
-    for (int k = 0; k < 9; ++k) R[k] = next[k];
-  }
-  // Position: p_tip = R M_t + t. Orientation: E = A R^T with A = R_T M_R^T.
-  Lane4 e2 = zero;
-  for (int r = 0; r < 3; ++r) {
-    const Lane4 e =
-        splat(Tt[r]) - (R[3 * r] * Mt[0] + R[3 * r + 1] * Mt[1] + R[3 * r + 2] * Mt[2] + t[r]);
-    e2 += e * e;
-  }
-  Lane4 E[9];
-  for (int a = 0; a < 3; ++a) {
-    for (int b = 0; b < 3; ++b) {
-      E[3 * a + b] =
-          A[3 * a] * R[3 * b] + A[3 * a + 1] * R[3 * b + 1] + A[3 * a + 2] * R[3 * b + 2];
-    }
-  }
-  const Lane4 wx = E[7] - E[5], wy = E[2] - E[6], wz = E[3] - E[1];
+  Lane4 sl[6], cl[6];
+  for (int i = 0; i < 6; ++i) sl[i] = load4(s + kLanes * i), cl[i] = load4(c + kLanes * i);
+  Lane4 e2, sin2, cosine;
+  lane::residual_lanes(axes, points, Mt, A, Tt, sl, cl, e2, sin2, cosine);
   store4(pos2, e2);
-  store4(sin_err, (wx * wx + wy * wy + wz * wz) * 0.25);  // sin^2 for now
-  store4(cos_err, (E[0] + E[4] + E[8] - 1.0) * 0.5);
+  store4(sin_err, sin2);  // sin^2 for now
+  store4(cos_err, cosine);
 }
 
 }  // namespace

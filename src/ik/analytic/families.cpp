@@ -21,15 +21,6 @@ using Mat3 = Eigen::Matrix3d;
 
 /// Below this |sin| the free pair of a singular wrist is one joint (the first takes the seed).
 constexpr double kSingular = 1e-9;
-/// The same test on a joint angle that subproblem 4 gave: near 0 it comes from a square root
-/// (cos q = 1 - e), so rounding of 1e-16 in the target puts it ~1e-8 away from the singularity.
-constexpr double kSingularFromRoot = 1e-7;
-
-/// A unit vector perpendicular to the unit vector k.
-Vec3 perpendicular(const Vec3& k) {
-  const Vec3 a = std::abs(k.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
-  return k.cross(a).normalized();
-}
 
 /// |a - b| around the circle, for a, b within a few turns.
 double circle_gap(double a, double b) {
@@ -220,14 +211,15 @@ void solve_spherical(const AnalyticStructure& s, const Eigen::Isometry3d& G, con
 /// joints, q3, q2, q4; one (q1, q5) combination, its branches added in order.
 void solve_parallel_combination(const ParallelProblem& problem, const Reference& ref, double* c,
                                 double* sn, Branches& out) {
-  const AnalyticStructure& s = *problem.chain;
+  const ParallelConstants& k = problem.k;
+  const AnalyticStructure& s = *k.chain;
   const Vec3& h2 = s.h[1];
   const Eigen::Isometry3d& G = problem.G;
-  const Vec3& u2 = problem.u2;
+  const Vec3& u2 = k.u2;
   const Vec3 g2 = G.linear().transpose() * rotate(s.h[0], c[0], sn[0], h2);
   const Vec3 pv = rotate_back(s.h[4], c[4], sn[4], h2);
   // h2 along axis 6: q6 turns with q2 + q3 + q4, and takes the seed's value.
-  const bool singular = s.h[5].cross(pv).norm() < problem.singular;
+  const bool singular = s.h[5].cross(pv).norm() < k.singular;
   const Angles a6 = singular ? Angles{} : subproblem1_angle(s.h[5], pv, g2);
   if (a6.count) {
     set_joint(c, sn, 5, a6, 0, -1.0);
@@ -257,11 +249,11 @@ void solve_parallel_combination(const ParallelProblem& problem, const Reference&
       set_reference(c, sn, 1, ref);
     }
     // q4 = sign4 (theta - q2 - sign3 q3), as cosines and sines of differences.
-    const double s3 = problem.sign3 * sn[2];
+    const double s3 = k.sign3 * sn[2];
     const double c_d = at.c[0] * c[1] + at.s[0] * sn[1];  // theta - q2
     const double s_d = at.s[0] * c[1] - at.c[0] * sn[1];
     c[3] = c_d * c[2] + s_d * s3;
-    sn[3] = problem.sign4 * (s_d * c[2] - c_d * s3);
+    sn[3] = k.sign4 * (s_d * c[2] - c_d * s3);
     out.add(c, sn, singular);
   }
 }
@@ -274,12 +266,8 @@ void solve_three_parallel(const AnalyticStructure& s, const Eigen::Isometry3d& G
   if (!usable(a1, out.position_gap)) return;
   out.shoulder_free = a1.gap < 0.0;
   ParallelProblem problem;
-  problem.chain = &s;
+  problem.k = parallel_constants(s, kSingularFromRoot);
   problem.G = G;
-  problem.u2 = perpendicular(h2);
-  problem.sign3 = s.h[2].dot(h2) > 0.0 ? 1.0 : -1.0;
-  problem.sign4 = s.h[3].dot(h2) > 0.0 ? 1.0 : -1.0;
-  problem.singular = kSingularFromRoot;
   const Vec3 GR_h6 = G.linear() * s.h[5];
   // The (q1, q5) combinations, in order.
   double c1[4], s1[4], c5[4], s5[4];

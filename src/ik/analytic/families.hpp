@@ -11,6 +11,11 @@
 
 namespace armkin::detail {
 
+/// Below this |h6 x R5^T h2| the UR family's wrist is singular: a joint angle that subproblem 4
+/// gave comes near 0 from a square root (cos q = 1 - e), so rounding of 1e-16 in the target puts
+/// it ~1e-8 away from the singularity.
+inline constexpr double kSingularFromRoot = 1e-7;
+
 /// Most branches of one target (2 x 2 x 2, plus the singular ones).
 inline constexpr int kMaxBranches = kMaxResidualBranches;
 

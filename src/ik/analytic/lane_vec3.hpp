@@ -15,6 +15,15 @@ struct V3 {
   Lane4 x, y, z;
 };
 
+/// A comparison's answer per lane: all bits set where true.
+typedef long Mask4 __attribute__((vector_size(32)));
+
+/// A rigid transform per lane: rotation R (row-major) and translation t.
+struct Pose {
+  Lane4 R[9];
+  Lane4 t[3];
+};
+
 [[gnu::always_inline]] inline Lane4 splat(double v) {
   return Lane4{v, v, v, v};
 }
@@ -49,6 +58,34 @@ struct V3 {
   return {M(0, 0) * v.x + M(0, 1) * v.y + M(0, 2) * v.z,
           M(1, 0) * v.x + M(1, 1) * v.y + M(1, 2) * v.z,
           M(2, 0) * v.x + M(2, 1) * v.y + M(2, 2) * v.z};
+}
+/// R v, R^T v and R v + t of one transform for every lane.
+[[gnu::always_inline]] inline V3 times(const Eigen::Isometry3d& G, const V3& v) {
+  return times(G.linear(), v);
+}
+[[gnu::always_inline]] inline V3 times_transposed(const Eigen::Isometry3d& G, const V3& v) {
+  const Eigen::Matrix3d& M = G.linear();
+  return {M(0, 0) * v.x + M(1, 0) * v.y + M(2, 0) * v.z,
+          M(0, 1) * v.x + M(1, 1) * v.y + M(2, 1) * v.z,
+          M(0, 2) * v.x + M(1, 2) * v.y + M(2, 2) * v.z};
+}
+[[gnu::always_inline]] inline V3 apply(const Eigen::Isometry3d& G, const V3& v) {
+  return times(G, v) + G.translation();
+}
+/// The same with a transform per lane.
+[[gnu::always_inline]] inline V3 times(const Pose& G, const V3& v) {
+  const Lane4* R = G.R;
+  return {R[0] * v.x + R[1] * v.y + R[2] * v.z, R[3] * v.x + R[4] * v.y + R[5] * v.z,
+          R[6] * v.x + R[7] * v.y + R[8] * v.z};
+}
+[[gnu::always_inline]] inline V3 times_transposed(const Pose& G, const V3& v) {
+  const Lane4* R = G.R;
+  return {R[0] * v.x + R[3] * v.y + R[6] * v.z, R[1] * v.x + R[4] * v.y + R[7] * v.z,
+          R[2] * v.x + R[5] * v.y + R[8] * v.z};
+}
+[[gnu::always_inline]] inline V3 apply(const Pose& G, const V3& v) {
+  const V3 r = times(G, v);
+  return {r.x + G.t[0], r.y + G.t[1], r.z + G.t[2]};
 }
 /// R(k, q) v with cos q = c, sin q = s: c v + s (k x v) + (1 - c)(k . v) k.
 [[gnu::always_inline]] inline V3 rotate(const Eigen::Vector3d& k, Lane4 c, Lane4 s, const V3& v) {

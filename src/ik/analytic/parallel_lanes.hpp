@@ -6,17 +6,14 @@
 #include <Eigen/Geometry>
 
 #include "armkin/ik/analytic.hpp"
+#include "parallel_roots.hpp"
 
 namespace armkin::detail {
 
-/// What the lanes share: the family chain, the target G = T_root_tip M^-1, u2 (a unit vector
-/// across h2), the signs of axes 3 and 4 against axis 2.
+/// What the lanes share: the chain's constants and the target G = T_root_tip M^-1.
 struct ParallelProblem {
-  const AnalyticStructure* chain = nullptr;
+  ParallelConstants k;
   Eigen::Isometry3d G = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d u2 = Eigen::Vector3d::UnitX();
-  double sign3 = 1.0, sign4 = 1.0;
-  double singular = 0.0;  ///< |h6 x R5^T h2| below this: wrist singular (left to the caller)
 };
 
 /// Lane l: cosine and sine of q1 and q5.

@@ -17,6 +17,7 @@
 #include "armkin/ik/analytic.hpp"
 #include "branch_residuals.hpp"
 #include "families.hpp"
+#include "parallel_batch.hpp"
 #include "scalar_math.hpp"
 #include "solution_set.hpp"
 #include "subproblems.hpp"
@@ -138,6 +139,8 @@ AnalyticIk::AnalyticIk(const Model& model, const AnalyticStructure& structure)
   // sum of the distances from point to point (and to the tip) of joint 1's point.
   for (int i = 0; i < 5; ++i) reach_m_ += (s_.p[i + 1] - s_.p[i]).norm();
   reach_m_ += (s_.M.translation() - s_.p[5]).norm();
+  auto lanes = std::make_shared<const detail::ParallelBatchChain>(s_);
+  if (lanes->usable) lanes_ = std::move(lanes);
 }
 
 std::string AnalyticIk::description() const {
@@ -191,6 +194,48 @@ void AnalyticIk::solve_tracking(const Eigen::Isometry3d& T_root_tip, const Eigen
   }
 }
 
+unsigned AnalyticIk::solve_nearest_lanes(const Eigen::Isometry3d* const* T,
+                                         const double* const* seed, double* const* q,
+                                         int n) const {
+  if (!lanes_) return 0;
+  // The targets solve_impl takes as they are (finite, a rotation to rounding, within reach) go
+  // to the lanes; unused lanes repeat the first.
+  detail::BatchTargets in;
+  int lane_of[detail::kBatchLanes];
+  int used = 0;
+  for (int i = 0; i < n && i < detail::kBatchLanes; ++i) {
+    const Eigen::Isometry3d& Ti = *T[i];
+    const bool finite_seed =
+        seed[i] == nullptr || Eigen::Map<const Eigen::VectorXd>(seed[i], dof_).allFinite();
+    if (!Ti.matrix().allFinite() || !finite_seed ||
+        detail::rotation_orthonormality(Ti.linear()) > kRotationRounding ||
+        Ti.linear().determinant() <= 0.0 || (Ti.translation() - s_.p[0]).norm() > reach_m_) {
+      continue;
+    }
+    double ref[6];
+    reference(seed[i], ref);
+    in.T[used] = &Ti;
+    for (int j = 0; j < 6; ++j) in.ref[j][used] = ref[j];
+    lane_of[used++] = i;
+  }
+  if (used == 0) return 0;
+  for (int l = used; l < detail::kBatchLanes; ++l) {
+    in.T[l] = in.T[0];
+    for (int j = 0; j < 6; ++j) in.ref[j][l] = in.ref[j][0];
+  }
+  detail::BatchAnswers out;
+  detail::solve_parallel_batch(*lanes_, in, out);
+  unsigned solved = 0;
+  for (int l = 0; l < used; ++l) {
+    if (!out.solved[l]) continue;
+    const int i = lane_of[l];
+    for (int k = 0; k < dof_; ++k) q[i][k] = seed[i] != nullptr ? seed[i][k] : default_q_[k];
+    for (int j = 0; j < 6; ++j) q[i][s_.q_index[j]] = out.q[l][j];
+    solved |= 1u << i;
+  }
+  return solved;
+}
+
 void AnalyticIk::singular_message(bool shoulder, std::string& message) const {
   // Chain joint k (1-based) of the family is joint k here, or 7 - k read from the tip.
   auto name = [&](int k) -> const std::string& { return names_[s_.reversed ? 6 - k : k - 1]; };
@@ -220,6 +265,16 @@ void AnalyticIk::singular_message(bool shoulder, std::string& message) const {
         "wrist singular: the axis of '{}' is parallel to those of '{}', '{}' and '{}'; '{}' takes "
         "the seed's value (or mid-limits)",
         name(6), name(2), name(3), name(4), name(6));
+  }
+}
+
+void AnalyticIk::reference(const double* seed, double* ref) const {
+  // A seed value farther than kSeedReach beyond the limits counts as that far (the squared
+  // distances would lose the other joints' terms, or overflow).
+  for (int i = 0; i < 6; ++i) {
+    const double lo = std::isfinite(s_.lower[i]) ? s_.lower[i] - kSeedReach : -kSeedReach;
+    const double hi = std::isfinite(s_.upper[i]) ? s_.upper[i] + kSeedReach : kSeedReach;
+    ref[i] = seed != nullptr ? std::clamp(seed[s_.q_index[i]], lo, hi) : default_q_[s_.q_index[i]];
   }
 }
 
@@ -267,15 +322,8 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
     return;
   }
   // Reference of the ordering and values of free joints: the seed, else mid-limits.
-  // A seed value farther than kSeedReach beyond the limits counts as that far (the squared
-  // distances would lose the other joints' terms, or overflow).
   double ref[6];
-  for (int i = 0; i < 6; ++i) {
-    const double lo = std::isfinite(s_.lower[i]) ? s_.lower[i] - kSeedReach : -kSeedReach;
-    const double hi = std::isfinite(s_.upper[i]) ? s_.upper[i] + kSeedReach : kSeedReach;
-    ref[i] =
-        seed != nullptr ? std::clamp((*seed)[s_.q_index[i]], lo, hi) : default_q_[s_.q_index[i]];
-  }
+  reference(seed != nullptr ? seed->data() : nullptr, ref);
   // A family read from the tip solves T^-1 on the reversed chain (its joint i is joint 5 - i
   // here); its branches come back in this chain's order.
   const AnalyticStructure& f = family_chain_;

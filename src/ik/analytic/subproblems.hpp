@@ -103,6 +103,13 @@ inline Eigen::Vector3d rotate_back(const Eigen::Vector3d& k, double c, double s,
   return rotate(k, c, -s, v);
 }
 
+/// A unit vector perpendicular to the unit vector k.
+inline Eigen::Vector3d perpendicular(const Eigen::Vector3d& k) {
+  const Eigen::Vector3d a =
+      std::abs(k.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  return k.cross(a).normalized();
+}
+
 /// Largest miss (m, or 1 for unit vectors) of a least-squares root that a closed form still
 /// follows: a chain within the detection tolerance of its family's ideal geometry can reach a
 /// target that the ideal geometry misses, near a fold (an elbow or shoulder stretched), where a

@@ -1,0 +1,148 @@
+// The closed form's batch lanes (AnalyticIk::solve_nearest_lanes: four targets of the UR family
+// at once, src/ik/analytic/parallel_batch.cpp) against solve_nearest, on UR arms from URDF, DH
+// and built-in models: random targets, wrist singular, elbow stretched, unreachable, rounded and
+// weighted ones among them, with and without seeds, through IkSolver's q/status batch.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "armkin/data.hpp"
+#include "armkin/ik/analytic.hpp"
+#include "armkin/ik/solver.hpp"
+#include "armkin/io/dh.hpp"
+#include "armkin/io/urdf.hpp"
+#include "armkin/kinematics.hpp"
+#include "armkin/robots/registry.hpp"
+#include "robot_catalog.hpp"
+
+namespace armkin {
+namespace {
+
+using testing::robot_file;
+
+struct UrArm {
+  std::string name;
+  Model model;
+};
+
+std::vector<UrArm> ur_arms() {
+  std::vector<UrArm> arms;
+  for (const char* file : {"ur5.urdf", "ur10.urdf", "ur5e.urdf"}) {
+    arms.push_back({file, load_urdf_file(robot_file(file), {.base = "", .tip = "tool0"})});
+  }
+  arms.push_back({"ur5.dh", load_dh_file(robot_file("ur5.dh"))});
+  arms.push_back({"builtin ur5e", make_builtin_robot("ur5e")});
+  return arms;
+}
+
+/// What kind of target n is: most regular, some at the closed form's special cases.
+enum class Kind { regular, wrist_singular, stretched, unreachable, rounded, weighted };
+Kind kind_of(int n) {
+  switch (n % 16) {
+    case 3:
+      return Kind::wrist_singular;
+    case 6:
+      return Kind::stretched;
+    case 9:
+      return Kind::unreachable;
+    case 12:
+      return Kind::rounded;
+    case 15:
+      return Kind::weighted;
+    default:
+      return Kind::regular;
+  }
+}
+
+TEST(IkBatchLanes, AgreeWithSolveNearestOnUrModels) {
+  const int count = testing::test_count(320);
+  for (const UrArm& arm : ur_arms()) {
+    const Model& m = arm.model;
+    const std::size_t dof = static_cast<std::size_t>(m.dof());
+    IkSolver solver(m, m.tool_frame());
+    ASSERT_EQ(solver.method(), IkMethod::analytic) << arm.name;
+    ASSERT_TRUE(solver.analytic()->has_lanes()) << arm.name;
+    Data data(m);
+    std::mt19937_64 rng(testing::test_seed() + 17);
+    std::normal_distribution<double> noise(0.0, 0.05);
+    std::vector<IkTarget> targets;
+    std::vector<double> seeds;
+    for (int n = 0; n < count; ++n) {
+      Eigen::VectorXd q = testing::random_configuration(m, rng);
+      const Kind kind = kind_of(n);
+      if (kind == Kind::wrist_singular) q[4] = 0.0;
+      if (kind == Kind::stretched) q[2] = 0.0;
+      forward_kinematics(m, data, q);
+      Eigen::Isometry3d T = data.T_root_frame[static_cast<std::size_t>(m.tool_frame())];
+      if (kind == Kind::unreachable) T.translation() += Eigen::Vector3d(5.0, 0.0, 0.0);
+      if (kind == Kind::rounded) T.linear()(0, 1) += 1e-9;
+      IkTarget target = IkTarget::pose(T);
+      if (kind == Kind::weighted) target.weights[5] = 0.5;
+      targets.push_back(target);
+      for (std::size_t j = 0; j < dof; ++j) {
+        seeds.push_back(q[static_cast<Eigen::Index>(j)] + noise(rng));
+      }
+    }
+    for (const bool seeded : {false, true}) {
+      const std::span<const double> seed_rows =
+          seeded ? std::span<const double>(seeds) : std::span<const double>();
+      std::vector<double> q(targets.size() * dof), q2(targets.size() * dof);
+      std::vector<IkStatus> status(targets.size()), status2(targets.size());
+      solver.solve(targets, q, status, {.threads = 1}, seed_rows);
+      solver.solve(targets, q2, status2, {.threads = 2}, seed_rows);
+      EXPECT_EQ(q, q2) << arm.name << ": the thread count changed an answer";
+      EXPECT_EQ(status, status2) << arm.name;
+      // The lanes alone, four targets at a time: which they solve themselves.
+      int in_lanes = 0;
+      for (std::size_t i = 0; i < targets.size(); i += 4) {
+        const Eigen::Isometry3d* T[4];
+        const double* seed[4];
+        std::vector<double> rows(4 * dof);
+        double* row[4];
+        for (int l = 0; l < 4; ++l) {
+          const std::size_t n = std::min(i + static_cast<std::size_t>(l), targets.size() - 1);
+          T[l] = &targets[n].T_root_tip;
+          seed[l] = seeded ? &seeds[n * dof] : nullptr;
+          row[l] = &rows[static_cast<std::size_t>(l) * dof];
+        }
+        const unsigned solved = solver.analytic()->solve_nearest_lanes(T, seed, row, 4);
+        for (int l = 0; l < 4 && i + static_cast<std::size_t>(l) < targets.size(); ++l) {
+          if (((solved >> l) & 1u) == 0) continue;
+          const Kind kind = kind_of(static_cast<int>(i) + l);
+          if (kind == Kind::weighted) continue;  // the batch gives it to the numerical solver
+          ++in_lanes;
+          EXPECT_TRUE(kind == Kind::regular || kind == Kind::stretched)
+              << arm.name << " target " << i + static_cast<std::size_t>(l)
+              << ": a special case solved in the lanes";
+          for (std::size_t j = 0; j < dof; ++j) {
+            EXPECT_EQ(rows[static_cast<std::size_t>(l) * dof + j],
+                      q[(i + static_cast<std::size_t>(l)) * dof + j])
+                << arm.name;
+          }
+        }
+      }
+      // Regular targets are 11 in 16: nearly all of them go through the lanes.
+      EXPECT_GT(in_lanes, count * 10 / 16) << arm.name << (seeded ? " seeded" : "");
+      for (std::size_t n = 0; n < targets.size(); ++n) {
+        Eigen::VectorXd seed;
+        if (seeded) seed = Eigen::Map<const Eigen::VectorXd>(&seeds[n * dof], m.dof());
+        const IkResult& one = solver.solve_preferred(targets[n], seeded ? &seed : nullptr);
+        ASSERT_EQ(status[n], one.status) << arm.name << " target " << n;
+        double gap = 0.0;
+        for (std::size_t j = 0; j < dof; ++j) {
+          const double expected =
+              one.solutions.empty() ? 0.0 : one.solutions.front().q[static_cast<Eigen::Index>(j)];
+          gap = std::max(gap, std::abs(q[n * dof + j] - expected));
+        }
+        EXPECT_LT(gap, 1e-12) << arm.name << " target " << n << (seeded ? " seeded" : "");
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace armkin
