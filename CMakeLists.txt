@@ -140,6 +140,13 @@ target_compile_options(armkin PRIVATE ${ARMKIN_WARNINGS} -fopenmp-simd)  # `omp 
 # so that their instruction-set variants give the same bits (they call std::fma explicitly).
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ik/rrp_batch_kernels.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
+# The closed forms' lane kernels: std::sqrt vectorises only when it need not set errno (the same
+# results; their arguments are never negative).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ik/analytic/branch_residuals.cpp
+                            ${PROJECT_SOURCE_DIR}/src/ik/analytic/parallel_batch.cpp
+                            ${PROJECT_SOURCE_DIR}/src/ik/analytic/parallel_lanes.cpp
+                            ${PROJECT_SOURCE_DIR}/src/ik/analytic/wrist_lanes.cpp
+                            PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 if(NOT ARMKIN_CLONES)
   target_compile_definitions(armkin PRIVATE ARMKIN_NO_CLONES)
 endif()

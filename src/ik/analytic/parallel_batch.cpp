@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <numbers>
 
+#include "batch_choice.hpp"
 #include "families.hpp"
-#include "scalar_math.hpp"
 #include "lane_vec3.hpp"
 #include "parallel_roots.hpp"
-#include "residual_lanes.hpp"
+#include "scalar_math.hpp"
 #include "subproblems.hpp"
 
 namespace armkin::detail {
@@ -19,50 +18,57 @@ using namespace lane;
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-constexpr int kBranches = 8;
-/// Another branch within this (rad, every joint) of the nearest: solve_nearest may have merged
-/// the two (or polished one), so the lane is left to it.
-constexpr double kApart = 1e-6;
-/// Distances to the reference within this relative gap, or a joint's copies within this of
-/// equally near (rad): a tie solve_nearest decides (lexicographic order), left to it.
-constexpr double kTieRelative = 1e-12;
-constexpr double kTieCopy = 1e-9;
 
-/// The two roots theta of A cos + B sin = d as (cos, sin), where |d / r| < 1 (else the lane is
-/// not regular); r = |(A, B)|, as detail::subproblem4.
-[[gnu::always_inline]] inline void two_roots(Lane4 A, Lane4 B, Lane4 r, Lane4 d, Lane4 (&c)[2],
-                                             Lane4 (&s)[2], Mask4& regular) {
+/// Both roots theta = phi +- a of A cos + B sin = d, as (cos, sin), where |cos a| = |d / r| < 1
+/// (else the lane is not regular); r = |(A, B)|, as detail::subproblem4. cos a and sin a >= 0
+/// too, for the angle.
+struct TwoRoots {
+  Lane4 c[2], s[2];
+  Lane4 cosa, sina;
+};
+[[gnu::always_inline]] inline TwoRoots two_roots(Lane4 A, Lane4 B, Lane4 r, Lane4 d,
+                                                 Mask4& regular) {
+  TwoRoots out;
   regular &= r > 1e-9;
   const Lane4 inv_r = 1.0 / (r > 1e-9 ? r : splat(1.0));
-  const Lane4 cq = d * inv_r;
-  regular &= (cq < 1.0) & (cq > -1.0);
-  const Lane4 sin2 = (1.0 - cq) * (1.0 + cq);
-  const Lane4 sa = sqrt4(sin2 > 0.0 ? sin2 : splat(0.0));
+  out.cosa = d * inv_r;
+  regular &= (out.cosa < 1.0) & (out.cosa > -1.0);
+  const Lane4 sin2 = (1.0 - out.cosa) * (1.0 + out.cosa);
+  out.sina = sqrt4(sin2 > 0.0 ? sin2 : splat(0.0));
   const Lane4 c_phi = A * inv_r, s_phi = B * inv_r;
-  c[0] = c_phi * cq - s_phi * sa;
-  s[0] = s_phi * cq + c_phi * sa;
-  c[1] = c_phi * cq + s_phi * sa;
-  s[1] = s_phi * cq - c_phi * sa;
+  out.c[0] = c_phi * out.cosa - s_phi * out.sina;
+  out.s[0] = s_phi * out.cosa + c_phi * out.sina;
+  out.c[1] = c_phi * out.cosa + s_phi * out.sina;
+  out.s[1] = s_phi * out.cosa - c_phi * out.sina;
+  return out;
 }
 
-[[gnu::always_inline]] inline Lane4 abs4(Lane4 v) {
-  return v < 0.0 ? -v : v;
-}
-
-/// x rounded to the nearest integer, ties to even, for |x| < 2^51 (detail::round_even).
-[[gnu::always_inline]] inline Lane4 round4(Lane4 x) {
-  constexpr double magic = 6755399441055744.0;
-  return (x + magic) - magic;
-}
-[[gnu::always_inline]] inline Lane4 ceil4(Lane4 x) {
-  const Lane4 r = round4(x);
-  return r < x ? r + 1.0 : r;
-}
+/// The angles the kernel takes by atan2 (the others are sums of them): per target, phi1 and a1,
+/// a5 of each q1 root, and per (q1, q5) combination q6, theta, a3 and q2 of both q3 roots.
+constexpr int kAtan2 = 4 + 4 * 5;
+constexpr int kPhi1 = 0, kA1 = 1, kA5 = 2, kCombination = 4;
 
 }  // namespace
 
+BatchChoiceChain batch_choice_chain(const AnalyticStructure& s) {
+  BatchChoiceChain ch;
+  for (int j = 0; j < 6; ++j) {
+    const double lo = s.lower[j], hi = s.upper[j];
+    ch.lower[j] = lo;
+    ch.upper[j] = hi;
+    ch.continuous[j] = !std::isfinite(lo) || !std::isfinite(hi);
+    ch.m_lo[j] = ch.continuous[j] ? 0.0 : std::ceil((lo - std::numbers::pi) / kTwoPi);
+    ch.m_hi[j] = ch.continuous[j] ? 0.0 : std::floor((hi - std::numbers::pi) / kTwoPi);
+    if (!ch.continuous[j]) ch.usable = ch.usable && std::abs(lo) <= 1e6 && std::abs(hi) <= 1e6;
+    for (int r = 0; r < 3; ++r) ch.axes[3 * j + r] = s.h[j][r], ch.points[3 * j + r] = s.p[j][r];
+  }
+  for (int r = 0; r < 3; ++r) ch.Mt[r] = s.M.translation()[r];
+  return ch;
+}
+
 ParallelBatchChain::ParallelBatchChain(const AnalyticStructure& structure) : s(structure) {
   k = parallel_constants(s, kSingularFromRoot);
+  choice = batch_choice_chain(s);
   M_inv = s.M.inverse(Eigen::Isometry);
   centre_d = s.h[1].dot(s.centre - s.p[0]);
   const Eigen::Vector3d kxp = s.h[4].cross(s.h[5]);
@@ -70,20 +76,15 @@ ParallelBatchChain::ParallelBatchChain(const AnalyticStructure& structure) : s(s
   B5 = s.h[1].dot(kxp);
   C5 = s.h[1].dot(s.h[4]) * s.h[4].dot(s.h[5]);
   r5 = hypot_fast(A5, B5);
+  phi5 = std::atan2(B5, A5);
+  phi3 = std::atan2(k.s_phi, k.c_phi);
   // A miss of the elbow's subproblem 3 by delta (m) puts |cos a| beyond 1 by at least
   // delta r / (|P| + |Q|); solve_nearest follows a miss up to kNearMiss, twice that is sure.
   elbow_margin = 2.0 * kNearMiss * (k.P.norm() + k.Q.norm()) / std::max(k.r, 1e-300);
-  for (int i = 0; i < 6; ++i) {
-    for (int r = 0; r < 3; ++r) axes[3 * i + r] = s.h[i][r], points[3 * i + r] = s.p[i][r];
-  }
-  for (int r = 0; r < 3; ++r) Mt[r] = s.M.translation()[r];
-  usable = s.family == AnalyticFamily::three_parallel && !s.reversed && k.turns && r5 > 1e-9;
+  usable = s.family == AnalyticFamily::three_parallel && !s.reversed && k.turns && r5 > 1e-9 &&
+           choice.usable;
   for (int j = 0; j < 6; ++j) {
-    const double lo = s.lower[j], hi = s.upper[j];
-    continuous[j] = !std::isfinite(lo) || !std::isfinite(hi);
-    if (!continuous[j]) {
-      usable = usable && std::abs(lo) <= 1e6 && std::abs(hi) <= 1e6 && hi - lo < 3.0 * kTwoPi;
-    }
+    usable = usable && (choice.continuous[j] || s.upper[j] - s.lower[j] < 3.0 * kTwoPi);
   }
 }
 
@@ -96,137 +97,90 @@ ARMKIN_CLONES void solve_parallel_batch(const ParallelBatchChain& ch, const Batc
   Pose G;
   Lane4 Tt[3];
   for (int l = 0; l < kBatchLanes; ++l) {
-    const Eigen::Isometry3d Gl = *in.T[l] * ch.M_inv;
+    const Eigen::Matrix3d& R = in.T[l]->linear();
+    const Eigen::Vector3d& t = in.T[l]->translation();
+    const Eigen::Matrix3d& Ri = ch.M_inv.linear();
+    const Eigen::Vector3d& ti = ch.M_inv.translation();
     for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) G.R[3 * r + c][l] = Gl.linear()(r, c);
-      G.t[r][l] = Gl.translation()[r];
-      Tt[r][l] = in.T[l]->translation()[r];
+      for (int c = 0; c < 3; ++c) {
+        G.R[3 * r + c][l] = R(r, 0) * Ri(0, c) + R(r, 1) * Ri(1, c) + R(r, 2) * Ri(2, c);
+      }
+      G.t[r][l] = R(r, 0) * ti[0] + R(r, 1) * ti[1] + R(r, 2) * ti[2] + t[r];
+      Tt[r][l] = t[r];
     }
   }
+  // What atan2 takes: y[k], x[k].
+  Lane4 y[kAtan2], x[kAtan2];
   // q1 = -theta, h2^T R(h1, theta) (G centre - p1) = h2^T (centre - p1) (subproblem 4).
   const V3 p = apply(G, splat(s.centre)) - s.p[0];
   const V3 kxp = cross(h1, p);
   const Lane4 A1 = -dot(h2, cross(h1, kxp)), B1 = dot(h2, kxp);
   const Lane4 C1 = h2.dot(h1) * dot(h1, p);
   Mask4 regular = Mask4{} == Mask4{};
-  Lane4 c1[2], s1[2];
-  two_roots(A1, B1, sqrt4(A1 * A1 + B1 * B1), ch.centre_d - C1, c1, s1, regular);
-  s1[0] = -s1[0];
-  s1[1] = -s1[1];
+  const TwoRoots a1 = two_roots(A1, B1, sqrt4(A1 * A1 + B1 * B1), ch.centre_d - C1, regular);
+  y[kPhi1] = B1, x[kPhi1] = A1;
+  y[kA1] = a1.sina, x[kA1] = a1.cosa;
   // q5: h2^T R(h5, q5) h6 = (R1 h2)^T GR h6, for each q1; then the rest of each (q1, q5).
   const V3 GR_h6 = times(G, splat(s.h[5]));
-  Lane4 C[kBranches][6], S[kBranches][6];
-  Mask4 exists[kBranches];
+  LaneBranches br;
   for (int i1 = 0; i1 < 2; ++i1) {
-    const Lane4 d5 = dot(rotate(h1, c1[i1], s1[i1], splat(h2)), GR_h6);
-    Lane4 c5[2], s5[2];
-    two_roots(splat(ch.A5), splat(ch.B5), splat(ch.r5), d5 - ch.C5, c5, s5, regular);
+    const Lane4 c1 = a1.c[i1], s1 = -a1.s[i1];
+    const Lane4 d5 = dot(rotate(h1, c1, s1, splat(h2)), GR_h6);
+    const TwoRoots a5 = two_roots(splat(ch.A5), splat(ch.B5), splat(ch.r5), d5 - ch.C5, regular);
+    y[kA5 + i1] = a5.sina, x[kA5 + i1] = a5.cosa;
     for (int i5 = 0; i5 < 2; ++i5) {
-      Lane4 c[2][6], sn[2][6], cosa;
-      Mask4 combination;
-      parallel_roots(ch.k, G, c1[i1], s1[i1], c5[i5], s5[i5], c, sn, combination, cosa);
+      ParallelRoots roots;
+      parallel_roots(ch.k, G, c1, s1, a5.c[i5], a5.s[i5], roots);
       // The elbow reaches (two roots), or misses by more than solve_nearest follows (none);
       // between the two, solve_nearest decides.
-      const Mask4 reaches = (cosa < 1.0) & (cosa > -1.0);
-      const Mask4 misses = abs4(cosa) > 1.0 + ch.elbow_margin;
-      regular &= (reaches & combination) | misses;
+      const Mask4 reaches = (roots.cosa < 1.0) & (roots.cosa > -1.0);
+      const Mask4 misses = abs4(roots.cosa) > 1.0 + ch.elbow_margin;
+      regular &= (reaches & roots.regular) | misses;
+      const int n = kCombination + 5 * (2 * i1 + i5);
+      y[n] = roots.s[0][5], x[n] = roots.c[0][5];
+      y[n + 1] = roots.st, x[n + 1] = roots.ct;
+      y[n + 2] = roots.sina, x[n + 2] = roots.cosa;
       for (int root = 0; root < 2; ++root) {
         const int b = 4 * i1 + 2 * i5 + root;  // solve_three_parallel's order
-        exists[b] = reaches;
-        for (int j = 0; j < 6; ++j) C[b][j] = c[root][j], S[b][j] = sn[root][j];
+        br.exists[b] = reaches;
+        for (int j = 0; j < 6; ++j) br.c[b][j] = roots.c[root][j], br.s[b][j] = roots.s[root][j];
+        y[n + 3 + root] = roots.s[root][1], x[n + 3 + root] = roots.c[root][1];
       }
     }
   }
-  // Angles in (-pi, pi] (detail::wrap_angle of atan2's), in one vector pass (|c| or |s| >=
-  // 1/sqrt 2: atan2_one's domain).
-  Lane4 X[kBranches][6];
+  // The angles, in one vector pass (unit pairs but (B1, A1): atan2_one's domain as r > 1e-9).
+  Lane4 angle[kAtan2];
   {
-    const double* __restrict c = reinterpret_cast<const double*>(C);
-    const double* __restrict sn = reinterpret_cast<const double*>(S);
-    double* __restrict x = reinterpret_cast<double*>(X);
+    const double* __restrict ys = reinterpret_cast<const double*>(y);
+    const double* __restrict xs = reinterpret_cast<const double*>(x);
+    double* __restrict a = reinterpret_cast<double*>(angle);
 #pragma omp simd
-    for (int i = 0; i < kBranches * 6 * kBatchLanes; ++i) x[i] = atan2_one(sn[i], c[i]);
+    for (int i = 0; i < kAtan2 * kBatchLanes; ++i) a[i] = atan2_one(ys[i], xs[i]);
   }
-  // Each branch's copy nearest the reference (write_nearest_solution's rule: each joint's nearest
-  // copy within limits, ties to the smaller), its squared distance; +inf without one.
+  // Each branch's joints in (-pi, pi]: q1 = -(phi1 +- a1), q5 = phi5 +- a5, q3 = phi3 +- a3,
+  // q4 = sign4 (theta - q2 - sign3 q3).
+  for (int i1 = 0; i1 < 2; ++i1) {
+    const Lane4 sign = i1 == 0 ? splat(1.0) : splat(-1.0);
+    const Lane4 q1 = wrap4(-(angle[kPhi1] + sign * angle[kA1]));
+    for (int i5 = 0; i5 < 2; ++i5) {
+      const Lane4 q5 = wrap4(ch.phi5 + (i5 == 0 ? angle[kA5 + i1] : -angle[kA5 + i1]));
+      const int n = kCombination + 5 * (2 * i1 + i5);
+      for (int root = 0; root < 2; ++root) {
+        Lane4* q = br.x[4 * i1 + 2 * i5 + root];
+        const Lane4 q3 = wrap4(ch.phi3 + (root == 0 ? angle[n + 2] : -angle[n + 2]));
+        const Lane4 q2 = angle[n + 3 + root];
+        q[0] = q1;
+        q[1] = q2 <= -std::numbers::pi ? q2 + kTwoPi : q2;
+        q[2] = q3;
+        q[3] = wrap4(ch.k.sign4 * (angle[n + 1] - q2 - ch.k.sign3 * q3));
+        q[4] = q5;
+        q[5] = angle[n] <= -std::numbers::pi ? angle[n] + kTwoPi : angle[n];
+      }
+    }
+  }
   Lane4 ref[6];
   for (int j = 0; j < 6; ++j) ref[j] = load4(in.ref[j]);
-  const Lane4 inf = splat(std::numeric_limits<double>::infinity());
-  Lane4 Q[kBranches][6], d2[kBranches];
-  Mask4 tie = Mask4{};
-  for (int b = 0; b < kBranches; ++b) {
-    Lane4 d = splat(0.0);
-    Mask4 valid = Mask4{} == Mask4{};
-    for (int j = 0; j < 6; ++j) {
-      Lane4& x = X[b][j];
-      x = x <= -std::numbers::pi ? x + kTwoPi : x;
-      Lane4 q;
-      if (ch.continuous[j]) {
-        const Lane4 t = (ref[j] - x) * (1.0 / kTwoPi);
-        const Lane4 m = round4(t);
-        tie |= abs4(t - m) > 0.5 - kTieCopy;
-        q = x + kTwoPi * m;
-      } else {
-        const double lo = s.lower[j], hi = s.upper[j];
-        const Lane4 m = ceil4((lo - x) * (1.0 / kTwoPi));
-        q = x + kTwoPi * m;
-        tie |= q < lo;  // the division rounded across an integer
-        valid &= q <= hi;
-        Lane4 best = abs4(q - ref[j]);
-        for (int copy = 1; copy < 3; ++copy) {
-          const Lane4 next = x + kTwoPi * (m + copy);
-          const Lane4 gap = abs4(next - ref[j]);
-          const Mask4 within = next <= hi;
-          tie |= within & (abs4(gap - best) < kTieCopy);
-          const Mask4 take = within & (gap < best);
-          q = take ? next : q;
-          best = take ? gap : best;
-        }
-      }
-      Q[b][j] = q;
-      d += (q - ref[j]) * (q - ref[j]);
-    }
-    d2[b] = valid & exists[b] ? d : inf;
-  }
-  // The nearest branch, its joints gathered.
-  Lane4 best_d = inf, best_b = splat(-1.0);
-  for (int b = 0; b < kBranches; ++b) {
-    const Mask4 take = d2[b] < best_d;
-    best_b = take ? splat(b) : best_b;
-    best_d = take ? d2[b] : best_d;
-  }
-  regular &= best_d < inf;
-  Lane4 Cb[6], Sb[6], Xb[6], Qb[6];
-  for (int j = 0; j < 6; ++j) Cb[j] = Sb[j] = Xb[j] = Qb[j] = splat(0.0);
-  for (int b = 0; b < kBranches; ++b) {
-    const Mask4 is = best_b == b;
-    for (int j = 0; j < 6; ++j) {
-      Cb[j] = is ? C[b][j] : Cb[j];
-      Sb[j] = is ? S[b][j] : Sb[j];
-      Xb[j] = is ? X[b][j] : Xb[j];
-      Qb[j] = is ? Q[b][j] : Qb[j];
-    }
-  }
-  // Ties of distance, and branches next to the nearest.
-  for (int b = 0; b < kBranches; ++b) {
-    const Mask4 other = best_b != b;
-    tie |= other & (d2[b] <= best_d * (1.0 + kTieRelative));
-    Mask4 near = other;
-    for (int j = 0; j < 6; ++j) {
-      const Lane4 gap = abs4(X[b][j] - Xb[j]);
-      near &= (gap < kApart) | (kTwoPi - gap < kApart);
-    }
-    tie |= near;
-  }
-  // The nearest on the exact chain, as solve_impl accepts it without polishing.
-  Lane4 pos2, sin2, cosine;
-  residual_lanes(ch.axes, ch.points, ch.Mt, G.R, Tt, Sb, Cb, pos2, sin2, cosine);
-  regular &= (pos2 + sin2 <= 1e-26) & (cosine > 0.0);
-  regular &= ~tie;
-  for (int l = 0; l < kBatchLanes; ++l) {
-    out.solved[l] = regular[l] != 0;
-    for (int j = 0; j < 6; ++j) out.q[l][j] = Qb[j][l];
-  }
+  choose_nearest(ch.choice, br, ref, G.R, Tt, regular, out.q, out.solved);
 }
 
 }  // namespace armkin::detail

@@ -1,11 +1,12 @@
 #pragma once
 // Batches of the three-parallel family (the UR arms, read from the base): four targets at once,
-// one per vector lane, from the pose to the preferred solution (every branch, the residual check
-// of the nearest, its +-2 pi copies within limits). Only the regular case; the caller solves the
-// other targets one at a time (AnalyticIk::solve_nearest). Internal to armkin.
+// one per vector lane, from the pose to the preferred solution (every branch, then
+// batch_choice.hpp's last steps). Only the regular case; the caller solves the other targets one
+// at a time (AnalyticIk::solve_nearest). Internal to armkin.
 #include <Eigen/Geometry>
 
 #include "armkin/ik/analytic.hpp"
+#include "batch_choice.hpp"
 #include "parallel_roots.hpp"
 
 namespace armkin::detail {
@@ -22,15 +23,16 @@ struct ParallelBatchChain {
 
   AnalyticStructure s;
   ParallelConstants k;
+  BatchChoiceChain choice;
   Eigen::Isometry3d M_inv = Eigen::Isometry3d::Identity();
   double centre_d = 0.0;  ///< h2^T (centre - p1): subproblem 4 of q1
   double A5 = 0.0, B5 = 0.0, C5 = 0.0, r5 = 0.0;  ///< subproblem 4 of q5: h2^T R5 h6
+  double phi3 = 0.0, phi5 = 0.0;  ///< q3 = phi3 +- a3, q5 = phi5 +- a5 (rad)
   /// |cos a| of the elbow beyond 1 + this: a miss solve_nearest does not follow either.
   double elbow_margin = 0.0;
-  double axes[18], points[18], Mt[3];               ///< the residual check's chain
-  bool continuous[6];  ///< a joint without two finite limits: its copy nearest the reference
   /// Whether the kernel serves this chain: the family read from the base, subproblems that turn
-  /// with their angle, and finite limits within 1e6 rad spanning less than 6 pi (3 copies).
+  /// with their angle, limits batch_choice_chain takes, spanning less than 6 pi where finite
+  /// (solve_nearest keeps up to 4 copies of a joint: these have at most 3).
   bool usable = false;
 };
 
@@ -48,10 +50,8 @@ struct BatchAnswers {
 };
 
 /// Solves the four lanes. A lane is solved when every subproblem has two exact, regular roots
-/// (no singular wrist or shoulder, no elbow stretched), its nearest branch reaches the target on
-/// the exact chain without polishing, has a copy of every joint within limits, and lies apart
-/// from the other branches and from ties (so that solve_nearest, which decides those cases,
-/// would pick it too).
+/// or misses clearly (no singular wrist or shoulder, no elbow stretched) and
+/// lane::choose_nearest is sure of its answer.
 void solve_parallel_batch(const ParallelBatchChain& chain, const BatchTargets& in,
                           BatchAnswers& out);
 

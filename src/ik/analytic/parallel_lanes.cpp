@@ -31,17 +31,15 @@ ParallelConstants parallel_constants(const AnalyticStructure& s, double singular
 
 ARMKIN_CLONES void solve_parallel_lanes(const ParallelProblem& problem, const ParallelLanes& in,
                                         ParallelLaneRoots& out) {
-  Lane4 c[2][6], s[2][6];
-  Mask4 regular;
-  Lane4 cosa;
-  parallel_roots(problem.k, problem.G, load4(in.c1), load4(in.s1), load4(in.c5), load4(in.s5), c,
-                 s, regular, cosa);
-  regular &= (cosa < 1.0) & (cosa > -1.0);
+  ParallelRoots roots;
+  parallel_roots(problem.k, problem.G, load4(in.c1), load4(in.s1), load4(in.c5), load4(in.s5),
+                 roots);
+  const Mask4 regular = roots.regular & (roots.cosa < 1.0) & (roots.cosa > -1.0);
   for (int l = 0; l < 4; ++l) {
     for (int root = 0; root < 2; ++root) {
       for (int j = 0; j < 6; ++j) {
-        out.c[l][root][j] = c[root][j][l];
-        out.s[l][root][j] = s[root][j][l];
+        out.c[l][root][j] = roots.c[root][j][l];
+        out.s[l][root][j] = roots.s[root][j][l];
       }
     }
     out.regular[l] = regular[l] != 0;

@@ -31,16 +31,27 @@ ParallelConstants parallel_constants(const AnalyticStructure& s, double singular
 
 namespace lane {
 
-/// Root r of q3 (r = 0, 1) for each lane's (q1, q5): the six joints' cosines and sines; which
-/// lanes are regular (wrist not singular, every subproblem 1 off its axis, the chain's q3 turns);
-/// and cos a of q3 = phi +- a: both roots exist (exactly) where |cos a| < 1, the lane's values
-/// are meaningless elsewhere. G: the target T_root_tip M^-1, an Eigen::Isometry3d for all lanes
-/// or a lane::Pose.
+/// One (q1, q5) combination per lane, both roots of q3: the six joints' cosines and sines; theta
+/// (the parallel joints' turn) and a (q3 = phi +- a, root 0 +) as cosines and sines; which lanes
+/// are regular (wrist not singular, every subproblem 1 off its axis, the chain's q3 turns). Both
+/// roots exist (exactly) where |cos a| < 1; the lane's values are meaningless elsewhere.
+struct ParallelRoots {
+  Lane4 c[2][6], s[2][6];  ///< [root][joint]
+  Lane4 ct, st;            ///< theta = q2 + sign3 q3 + sign4 q4
+  Lane4 cosa, sina;        ///< sina >= 0
+  Mask4 regular;
+};
+
+/// The roots of each lane's (q1, q5). G: the target T_root_tip M^-1, an Eigen::Isometry3d for
+/// all lanes or a lane::Pose.
 template <class PoseG>
 [[gnu::always_inline]] inline void parallel_roots(const ParallelConstants& k, const PoseG& G,
                                                   Lane4 c1, Lane4 s1, Lane4 c5, Lane4 s5,
-                                                  Lane4 (&c)[2][6], Lane4 (&s)[2][6],
-                                                  Mask4& regular, Lane4& cosa) {
+                                                  ParallelRoots& out) {
+  Mask4& regular = out.regular;
+  Lane4& ct = out.ct;
+  Lane4& st = out.st;
+  Lane4& cosa = out.cosa;
   const AnalyticStructure& ch = *k.chain;
   const Eigen::Vector3d& h2 = ch.h[1];
   const V3 H2 = splat(h2);
@@ -57,7 +68,6 @@ template <class PoseG>
   const V3 R234_u2 = rotate_back(
       ch.h[0], c1, s1,
       times(G, rotate_back(ch.h[5], c6, s6, rotate_back(ch.h[4], c5, s5, splat(k.u2)))));
-  Lane4 ct, st;
   regular &= subproblem1_angle(h2, splat(k.u2), R234_u2, ct, st);
   // e2 e3 p4 from the target: G e6^-1 e5^-1 p4, then e1^-1.
   const V3 b5 = rotate_back(ch.h[4], c5, s5, splat(Eigen::Vector3d(ch.p[3] - ch.p[4]))) + ch.p[4];
@@ -68,7 +78,8 @@ template <class PoseG>
   const Lane4 d = 0.5 * (k.P.squaredNorm() + k.Q.squaredNorm() - dot(Yp1, Yp1));
   cosa = (d - k.C) * (k.turns ? 1.0 / k.r : 0.0);
   const Lane4 sin2 = (1.0 - cosa) * (1.0 + cosa);
-  const Lane4 sina = sqrt4(sin2 > 0.0 ? sin2 : splat(0.0));
+  out.sina = sqrt4(sin2 > 0.0 ? sin2 : splat(0.0));
+  const Lane4 sina = out.sina;
   for (int root = 0; root < 2; ++root) {
     const Lane4 sa = root == 0 ? sina : -sina;
     const Lane4 c3 = k.c_phi * cosa - k.s_phi * sa, s3 = k.s_phi * cosa + k.c_phi * sa;
@@ -86,8 +97,8 @@ template <class PoseG>
                             {c5, s5},
                             {c6, s6}};
     for (int j = 0; j < 6; ++j) {
-      c[root][j] = cs[j][0];
-      s[root][j] = cs[j][1];
+      out.c[root][j] = cs[j][0];
+      out.s[root][j] = cs[j][1];
     }
   }
   if (!k.turns) regular = Mask4{};
