@@ -147,6 +147,19 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ik/analytic/branch_residua
                             ${PROJECT_SOURCE_DIR}/src/ik/analytic/parallel_lanes.cpp
                             ${PROJECT_SOURCE_DIR}/src/ik/analytic/wrist_lanes.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+# The UR family's batch kernel, also compiled for x86-64-v3 and v4 and picked at run time
+# (src/ik/analytic/parallel_batch_kernel.hpp).
+if(ARMKIN_CLONES AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND
+   CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_sources(armkin PRIVATE src/ik/analytic/parallel_batch_v3.cpp
+                                src/ik/analytic/parallel_batch_v4.cpp)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ik/analytic/parallel_batch_v3.cpp
+                              PROPERTIES COMPILE_OPTIONS "-march=x86-64-v3;-fno-math-errno")
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ik/analytic/parallel_batch_v4.cpp
+                              PROPERTIES COMPILE_OPTIONS "-march=x86-64-v4;-fno-math-errno")
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ik/analytic/parallel_batch.cpp
+                              PROPERTIES COMPILE_DEFINITIONS ARMKIN_BATCH_VARIANTS=1)
+endif()
 if(NOT ARMKIN_CLONES)
   target_compile_definitions(armkin PRIVATE ARMKIN_NO_CLONES)
 endif()

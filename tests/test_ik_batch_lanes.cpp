@@ -1,4 +1,4 @@
-// The closed form's batch lanes (AnalyticIk::solve_nearest_lanes: four targets of the UR family
+// The closed form's batch lanes (AnalyticIk::solve_nearest_lanes: eight targets of the UR family
 // at once, src/ik/analytic/parallel_batch.cpp) against solve_nearest, on UR arms from URDF, DH
 // and built-in models: random targets, wrist singular, elbow stretched, unreachable, rounded and
 // weighted ones among them, with and without seeds, through IkSolver's q/status batch.
@@ -96,21 +96,22 @@ TEST(IkBatchLanes, AgreeWithSolveNearestOnUrModels) {
       solver.solve(targets, q2, status2, {.threads = 2}, seed_rows);
       EXPECT_EQ(q, q2) << arm.name << ": the thread count changed an answer";
       EXPECT_EQ(status, status2) << arm.name;
-      // The lanes alone, four targets at a time: which they solve themselves.
+      // The lanes alone, AnalyticIk::kLanes targets at a time: which they solve themselves.
+      constexpr int width = AnalyticIk::kLanes;
       int in_lanes = 0;
-      for (std::size_t i = 0; i < targets.size(); i += 4) {
-        const Eigen::Isometry3d* T[4];
-        const double* seed[4];
-        std::vector<double> rows(4 * dof);
-        double* row[4];
-        for (int l = 0; l < 4; ++l) {
+      for (std::size_t i = 0; i < targets.size(); i += width) {
+        const Eigen::Isometry3d* T[width];
+        const double* seed[width];
+        std::vector<double> rows(width * dof);
+        double* row[width];
+        for (int l = 0; l < width; ++l) {
           const std::size_t n = std::min(i + static_cast<std::size_t>(l), targets.size() - 1);
           T[l] = &targets[n].T_root_tip;
           seed[l] = seeded ? &seeds[n * dof] : nullptr;
           row[l] = &rows[static_cast<std::size_t>(l) * dof];
         }
-        const unsigned solved = solver.analytic()->solve_nearest_lanes(T, seed, row, 4);
-        for (int l = 0; l < 4 && i + static_cast<std::size_t>(l) < targets.size(); ++l) {
+        const unsigned solved = solver.analytic()->solve_nearest_lanes(T, seed, row, width);
+        for (int l = 0; l < width && i + static_cast<std::size_t>(l) < targets.size(); ++l) {
           if (((solved >> l) & 1u) == 0) continue;
           const Kind kind = kind_of(static_cast<int>(i) + l);
           if (kind == Kind::weighted) continue;  // the batch gives it to the numerical solver

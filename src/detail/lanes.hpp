@@ -6,6 +6,12 @@ namespace armkin::detail {
 
 /// GCC/Clang vector extension; aligned(8) and may_alias make loads from any double* legal.
 typedef double Lane4 __attribute__((vector_size(32), aligned(8), may_alias));
+/// Eight doubles: one AVX-512 register, two AVX ones.
+typedef double Lane8 __attribute__((vector_size(64), aligned(8), may_alias));
+/// The same vectors as values (naturally aligned, no may_alias: template arguments drop those
+/// attributes). Memory goes through load4/load8/store4 or memcpy.
+typedef double Lane4v __attribute__((vector_size(32)));
+typedef double Lane8v __attribute__((vector_size(64)));
 
 // Always inlined, so that each clone uses its own registers and no out-of-line copy with the
 // baseline's calling convention for 32-byte vectors exists: -Wpsabi, which warns about that
@@ -16,6 +22,9 @@ typedef double Lane4 __attribute__((vector_size(32), aligned(8), may_alias));
 }
 [[gnu::always_inline]] inline void store4(double* p, Lane4 v) {
   *reinterpret_cast<Lane4*>(p) = v;
+}
+[[gnu::always_inline]] inline Lane8 load8(const double* p) {
+  return *reinterpret_cast<const Lane8*>(p);
 }
 
 /// ARMKIN_CLONES: compiles a hot function for x86-64-v3 (AVX2 with FMA) and the baseline, the

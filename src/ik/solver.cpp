@@ -352,19 +352,19 @@ void IkSolver::solve(std::span<const IkTarget> targets, std::span<double> q,
     for_each_target(n, options, one_by_one);
     return;
   }
-  // The closed form's vector lanes, four targets at a time; what they leave one at a time.
+  // The closed form's vector lanes, AnalyticIk::kLanes targets at a time; what they leave one at a time.
   const ParallelPlan plan = plan_parallel(n, options, grain());
   if (workers_.size() < static_cast<std::size_t>(plan.workers)) {
     workers_.resize(static_cast<std::size_t>(plan.workers));
   }
   parallel_for(plan, [&](std::size_t begin, std::size_t end, int k) {
     Worker& w = worker(k);
-    for (std::size_t i = begin; i < end; i += 4) {
-      const int m = static_cast<int>(std::min<std::size_t>(4, end - i));
-      const Eigen::Isometry3d* T[4];
-      const double* seed[4];
-      double* row[4];
-      int index[4];
+    for (std::size_t i = begin; i < end; i += AnalyticIk::kLanes) {
+      const int m = static_cast<int>(std::min<std::size_t>(AnalyticIk::kLanes, end - i));
+      const Eigen::Isometry3d* T[AnalyticIk::kLanes];
+      const double* seed[AnalyticIk::kLanes];
+      double* row[AnalyticIk::kLanes];
+      int index[AnalyticIk::kLanes];
       int lanes = 0;
       for (int j = 0; j < m; ++j) {
         const IkTarget& target = targets[i + static_cast<std::size_t>(j)];

@@ -99,7 +99,9 @@ class AnalyticIk {
   /// Largest joint distance (rad) from the seed that solve_tracking accepts from its branch.
   static constexpr double kTrackGap = 0.5;
 
-  /// solve_nearest for up to four targets at once, for batches: the three-parallel family read
+  /// Most targets solve_nearest_lanes takes at once.
+  static constexpr int kLanes = 8;
+  /// solve_nearest for up to kLanes targets at once, for batches: the three-parallel family read
   /// from the base (the UR arms) in vector lanes, one target per lane. Each target i < n that
   /// it solves as a regular case (valid, not singular, reached on the exact chain without
   /// polishing, apart from other branches and from ties of the order) gets its model q (dof
@@ -126,7 +128,7 @@ class AnalyticIk {
   /// arm's first two; else of the wrist).
   void singular_message(bool shoulder, std::string& message) const;
   /// The reference of a solve (chain order, rad): the seed (model q; null: mid-limits), each
-  /// value clamped to within kSeedReach of its limits.
+  /// value clamped to within 1e6 rad of its limits.
   void reference(const double* seed, double* ref) const;
 
   AnalyticStructure s_;

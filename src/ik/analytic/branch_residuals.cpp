@@ -18,9 +18,9 @@ ARMKIN_CLONES void group_residuals(const double* axes, const double* points, con
                                    const double* A, const double* Tt, const double* s,
                                    const double* c, double* pos2, double* sin_err,
                                    double* cos_err) {
-  Lane4 sl[6], cl[6];
+  Lane4v sl[6], cl[6];
   for (int i = 0; i < 6; ++i) sl[i] = load4(s + kLanes * i), cl[i] = load4(c + kLanes * i);
-  Lane4 e2, sin2, cosine;
+  Lane4v e2, sin2, cosine;
   lane::residual_lanes(axes, points, Mt, A, Tt, sl, cl, e2, sin2, cosine);
   store4(pos2, e2);
   store4(sin_err, sin2);  // sin^2 for now

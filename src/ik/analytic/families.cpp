@@ -212,15 +212,14 @@ void solve_spherical(const AnalyticStructure& s, const Eigen::Isometry3d& G, con
 void solve_parallel_combination(const ParallelProblem& problem, const Reference& ref, double* c,
                                 double* sn, Branches& out) {
   const ParallelConstants& k = problem.k;
-  const AnalyticStructure& s = *k.chain;
-  const Vec3& h2 = s.h[1];
+  const Vec3& h2 = k.h[1];
   const Eigen::Isometry3d& G = problem.G;
   const Vec3& u2 = k.u2;
-  const Vec3 g2 = G.linear().transpose() * rotate(s.h[0], c[0], sn[0], h2);
-  const Vec3 pv = rotate_back(s.h[4], c[4], sn[4], h2);
+  const Vec3 g2 = G.linear().transpose() * rotate(k.h[0], c[0], sn[0], h2);
+  const Vec3 pv = rotate_back(k.h[4], c[4], sn[4], h2);
   // h2 along axis 6: q6 turns with q2 + q3 + q4, and takes the seed's value.
-  const bool singular = s.h[5].cross(pv).norm() < k.singular;
-  const Angles a6 = singular ? Angles{} : subproblem1_angle(s.h[5], pv, g2);
+  const bool singular = k.h[5].cross(pv).norm() < k.singular;
+  const Angles a6 = singular ? Angles{} : subproblem1_angle(k.h[5], pv, g2);
   if (a6.count) {
     set_joint(c, sn, 5, a6, 0, -1.0);
   } else {
@@ -229,20 +228,20 @@ void solve_parallel_combination(const ParallelProblem& problem, const Reference&
   // theta = q2 + sign3 q3 + sign4 q4, the turn of the three parallel joints: it takes u2 to
   // R1^T GR R6^T R5^T u2.
   const Vec3 R234_u2 = rotate_back(
-      s.h[0], c[0], sn[0],
-      G.linear() * rotate_back(s.h[5], c[5], sn[5], rotate_back(s.h[4], c[4], sn[4], u2)));
+      k.h[0], c[0], sn[0],
+      G.linear() * rotate_back(k.h[5], c[5], sn[5], rotate_back(k.h[4], c[4], sn[4], u2)));
   const Angles at = subproblem1_angle(h2, u2, R234_u2);
   // e2 e3 p4 from the target: G e6^-1 e5^-1 p4, then e1^-1.
-  const Vec3 b5 = s.p[4] + rotate_back(s.h[4], c[4], sn[4], s.p[3] - s.p[4]);
-  const Vec3 b6 = s.p[5] + rotate_back(s.h[5], c[5], sn[5], b5 - s.p[5]);
-  const Vec3 Y = s.p[0] + rotate_back(s.h[0], c[0], sn[0], G * b6 - s.p[0]);
-  const Angles a3 = subproblem3(s.h[2], s.p[3] - s.p[2], s.p[1] - s.p[2], (Y - s.p[1]).norm());
+  const Vec3 b5 = k.p[4] + rotate_back(k.h[4], c[4], sn[4], k.p[3] - k.p[4]);
+  const Vec3 b6 = k.p[5] + rotate_back(k.h[5], c[5], sn[5], b5 - k.p[5]);
+  const Vec3 Y = k.p[0] + rotate_back(k.h[0], c[0], sn[0], G * b6 - k.p[0]);
+  const Angles a3 = subproblem3(k.h[2], k.p[3] - k.p[2], k.p[1] - k.p[2], (Y - k.p[1]).norm());
   if (!usable(a3, out.position_gap)) return;
   const Roots r3 = follow(a3, 1.0, ref.q[2], out.track);
   for (int i3 = r3.begin; i3 < r3.end; ++i3) {
     set_joint(c, sn, 2, a3, i3);
-    const Vec3 r3p4 = s.p[2] + rotate(s.h[2], c[2], sn[2], s.p[3] - s.p[2]);
-    const Angles a2 = subproblem1_angle(h2, r3p4 - s.p[1], Y - s.p[1]);
+    const Vec3 r3p4 = k.p[2] + rotate(k.h[2], c[2], sn[2], k.p[3] - k.p[2]);
+    const Angles a2 = subproblem1_angle(h2, r3p4 - k.p[1], Y - k.p[1]);
     if (a2.count) {
       set_joint(c, sn, 1, a2, 0);
     } else {

@@ -1,5 +1,5 @@
 #pragma once
-// Batches of the three-parallel family (the UR arms, read from the base): four targets at once,
+// Batches of the three-parallel family (the UR arms, read from the base): eight targets at once,
 // one per vector lane, from the pose to the preferred solution (every branch, then
 // batch_choice.hpp's last steps). Only the regular case; the caller solves the other targets one
 // at a time (AnalyticIk::solve_nearest). Internal to armkin.
@@ -11,20 +11,17 @@
 
 namespace armkin::detail {
 
-/// Four lanes.
-inline constexpr int kBatchLanes = 4;
+/// Eight lanes.
+inline constexpr int kBatchLanes = 8;
 
-/// What the kernel needs of one chain, computed once: its own copy of the structure (the
-/// constants point into it: neither copied nor moved once built).
+/// What the kernel reads of one chain, computed once. Only types whose layout is the same for
+/// every instruction set (no Eigen::Isometry3d: the kernel is compiled for several, see
+/// parallel_batch_kernel.hpp).
 struct ParallelBatchChain {
-  explicit ParallelBatchChain(const AnalyticStructure& structure);
-  ParallelBatchChain(const ParallelBatchChain&) = delete;
-  ParallelBatchChain& operator=(const ParallelBatchChain&) = delete;
-
-  AnalyticStructure s;
   ParallelConstants k;
   BatchChoiceChain choice;
-  Eigen::Isometry3d M_inv = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< axes 5 and 6's meeting point, m
+  double M_inv_R[9] = {}, M_inv_t[3] = {};           ///< M^-1, row-major rotation
   double centre_d = 0.0;  ///< h2^T (centre - p1): subproblem 4 of q1
   double A5 = 0.0, B5 = 0.0, C5 = 0.0, r5 = 0.0;  ///< subproblem 4 of q5: h2^T R5 h6
   double phi3 = 0.0, phi5 = 0.0;  ///< q3 = phi3 +- a3, q5 = phi5 +- a5 (rad)
@@ -36,20 +33,23 @@ struct ParallelBatchChain {
   bool usable = false;
 };
 
-/// Lane l's target pose T_root_tip and reference (chain order, rad: the seed clamped as
-/// AnalyticIk does, or mid-limits).
+/// The kernel's view of the chain s.
+ParallelBatchChain parallel_batch_chain(const AnalyticStructure& s);
+
+/// Lane l's target pose T_root_tip (rotation R, row-major, and translation t, m) and reference
+/// (chain order, rad: the seed clamped as AnalyticIk does, or mid-limits), a row of lanes each.
 struct BatchTargets {
-  const Eigen::Isometry3d* T[kBatchLanes];
+  double R[9][kBatchLanes], t[3][kBatchLanes];
   double ref[6][kBatchLanes];
 };
 
-/// Lane l's preferred solution (chain order, rad) where solved[l].
+/// Lane l's preferred solution: q[j][l] for chain joint j (rad) where bit l of `solved` is set.
 struct BatchAnswers {
-  double q[kBatchLanes][6];
-  bool solved[kBatchLanes];
+  double q[6][kBatchLanes];
+  unsigned solved = 0;
 };
 
-/// Solves the four lanes. A lane is solved when every subproblem has two exact, regular roots
+/// Solves the eight lanes. A lane is solved when every subproblem has two exact, regular roots
 /// or misses clearly (no singular wrist or shoulder, no elbow stretched) and
 /// lane::choose_nearest is sure of its answer.
 void solve_parallel_batch(const ParallelBatchChain& chain, const BatchTargets& in,

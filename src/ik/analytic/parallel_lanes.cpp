@@ -10,7 +10,7 @@ using namespace lane;
 
 ParallelConstants parallel_constants(const AnalyticStructure& s, double singular) {
   ParallelConstants k;
-  k.chain = &s;
+  for (int i = 0; i < 6; ++i) k.h[i] = s.h[i], k.p[i] = s.p[i];
   k.u2 = perpendicular(s.h[1]);
   k.sign3 = s.h[2].dot(s.h[1]) > 0.0 ? 1.0 : -1.0;
   k.sign4 = s.h[3].dot(s.h[1]) > 0.0 ? 1.0 : -1.0;
@@ -31,7 +31,7 @@ ParallelConstants parallel_constants(const AnalyticStructure& s, double singular
 
 ARMKIN_CLONES void solve_parallel_lanes(const ParallelProblem& problem, const ParallelLanes& in,
                                         ParallelLaneRoots& out) {
-  ParallelRoots roots;
+  ParallelRoots<Lane4v> roots;
   parallel_roots(problem.k, problem.G, load4(in.c1), load4(in.s1), load4(in.c5), load4(in.s5),
                  roots);
   const Mask4 regular = roots.regular & (roots.cosa < 1.0) & (roots.cosa > -1.0);

@@ -139,8 +139,9 @@ AnalyticIk::AnalyticIk(const Model& model, const AnalyticStructure& structure)
   // sum of the distances from point to point (and to the tip) of joint 1's point.
   for (int i = 0; i < 5; ++i) reach_m_ += (s_.p[i + 1] - s_.p[i]).norm();
   reach_m_ += (s_.M.translation() - s_.p[5]).norm();
-  auto lanes = std::make_shared<const detail::ParallelBatchChain>(s_);
-  if (lanes->usable) lanes_ = std::move(lanes);
+  if (detail::ParallelBatchChain lanes = detail::parallel_batch_chain(s_); lanes.usable) {
+    lanes_ = std::make_shared<const detail::ParallelBatchChain>(std::move(lanes));
+  }
 }
 
 std::string AnalyticIk::description() const {
@@ -197,6 +198,7 @@ void AnalyticIk::solve_tracking(const Eigen::Isometry3d& T_root_tip, const Eigen
 unsigned AnalyticIk::solve_nearest_lanes(const Eigen::Isometry3d* const* T,
                                          const double* const* seed, double* const* q,
                                          int n) const {
+  static_assert(kLanes == detail::kBatchLanes);
   if (!lanes_) return 0;
   // The targets solve_impl takes as they are (finite, a rotation to rounding, within reach) go
   // to the lanes; unused lanes repeat the first.
@@ -214,23 +216,27 @@ unsigned AnalyticIk::solve_nearest_lanes(const Eigen::Isometry3d* const* T,
     }
     double ref[6];
     reference(seed[i], ref);
-    in.T[used] = &Ti;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) in.R[3 * r + c][used] = Ti.linear()(r, c);
+      in.t[r][used] = Ti.translation()[r];
+    }
     for (int j = 0; j < 6; ++j) in.ref[j][used] = ref[j];
     lane_of[used++] = i;
   }
   if (used == 0) return 0;
   for (int l = used; l < detail::kBatchLanes; ++l) {
-    in.T[l] = in.T[0];
+    for (int k = 0; k < 9; ++k) in.R[k][l] = in.R[k][0];
+    for (int r = 0; r < 3; ++r) in.t[r][l] = in.t[r][0];
     for (int j = 0; j < 6; ++j) in.ref[j][l] = in.ref[j][0];
   }
   detail::BatchAnswers out;
   detail::solve_parallel_batch(*lanes_, in, out);
   unsigned solved = 0;
   for (int l = 0; l < used; ++l) {
-    if (!out.solved[l]) continue;
+    if (((out.solved >> l) & 1u) == 0) continue;
     const int i = lane_of[l];
     for (int k = 0; k < dof_; ++k) q[i][k] = seed[i] != nullptr ? seed[i][k] : default_q_[k];
-    for (int j = 0; j < 6; ++j) q[i][s_.q_index[j]] = out.q[l][j];
+    for (int j = 0; j < 6; ++j) q[i][s_.q_index[j]] = out.q[j][l];
     solved |= 1u << i;
   }
   return solved;

@@ -22,25 +22,25 @@ ARMKIN_CLONES void solve_wrist_lanes(const WristAxes& axes, const WristLanes& in
   const double n2 = n.squaredNorm();
   const double beta = h5.dot(h6);
   const double across = 1.0 / (1.0 - k12 * k12);
-  const Lane4 alpha = dot(h4, u);
-  const Lane4 a = (alpha - k12 * beta) * across;
-  const Lane4 b = (beta - k12 * alpha) * across;
-  const Lane4 u2 = dot(u, u);
-  const Lane4 r2 = 0.5 * (u2 + h6.squaredNorm());
-  const Lane4 c2 = (r2 - a * a - b * b - 2.0 * k12 * (a * b)) * (1.0 / n2);
-  const Lane4 scale = sqrt4(r2 > 1e-300 ? r2 : splat(1e-300));
-  const Lane4 gap = sqrt4(u2) - h6.norm();
-  const Lane4 c = sqrt4(c2 > 0.0 ? c2 : splat(0.0));
+  const Lane4v alpha = dot(h4, u);
+  const Lane4v a = (alpha - k12 * beta) * across;
+  const Lane4v b = (beta - k12 * alpha) * across;
+  const Lane4v u2 = dot(u, u);
+  const Lane4v r2 = 0.5 * (u2 + h6.squaredNorm());
+  const Lane4v c2 = (r2 - a * a - b * b - 2.0 * k12 * (a * b)) * (1.0 / n2);
+  const Lane4v scale = sqrt4(r2 > 1e-300 ? r2 : splat(1e-300));
+  const Lane4v gap = sqrt4(u2) - h6.norm();
+  const Lane4v c = sqrt4(c2 > 0.0 ? c2 : splat(0.0));
   const V3 h4u = cross(h4, u);
-  const Lane4 off_axis = dot(h4u, h4u);
+  const Lane4v off_axis = dot(h4u, h4u);
   const auto regular = (off_axis >= singular * singular) & (c2 >= 0.0) & (gap <= exact * scale) &
                        (-gap <= exact * scale) & (c > 1e-12 * scale);
   for (int root = 0; root < 2; ++root) {
-    const Lane4 cc = root == 0 ? c : -c;
+    const Lane4v cc = root == 0 ? c : -c;
     const V3 x{a * h4.x() + b * h5.x() + cc * n.x(), a * h4.y() + b * h5.y() + cc * n.y(),
                a * h4.z() + b * h5.z() + cc * n.z()};
     // q4 = -(the angle about h4 from u to x); q5 = the angle about h5 from h6 to x.
-    Lane4 c4, s4, c5, s5, c6, s6;
+    Lane4v c4, s4, c5, s5, c6, s6;
     unit_angle(dot(h4, cross(u, x)), dot(u, x) - alpha * dot(h4, x), c4, s4);
     s4 = -s4;
     const V3 h6x = cross(h6, x);  // h6 x x = -(x x h6)
