@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <bit>
 #include <cmath>
 #include <random>
 #include <string>
@@ -17,6 +18,7 @@
 #include "armkin/io/urdf.hpp"
 #include "armkin/kinematics.hpp"
 #include "armkin/robots/registry.hpp"
+#include "ik/analytic/parallel_batch.hpp"
 #include "robot_catalog.hpp"
 
 namespace armkin {
@@ -70,7 +72,9 @@ TEST(IkBatchLanes, AgreeWithSolveNearestOnUrModels) {
     std::mt19937_64 rng(testing::test_seed() + 17);
     std::normal_distribution<double> noise(0.0, 0.05);
     std::vector<IkTarget> targets;
-    std::vector<double> seeds;
+    // Seeds near each generating q, and seeds beyond the limits (the copies nearest them are
+    // clamped to the limits).
+    std::vector<double> near_seeds, far_seeds;
     for (int n = 0; n < count; ++n) {
       Eigen::VectorXd q = testing::random_configuration(m, rng);
       const Kind kind = kind_of(n);
@@ -84,12 +88,17 @@ TEST(IkBatchLanes, AgreeWithSolveNearestOnUrModels) {
       if (kind == Kind::weighted) target.weights[5] = 0.5;
       targets.push_back(target);
       for (std::size_t j = 0; j < dof; ++j) {
-        seeds.push_back(q[static_cast<Eigen::Index>(j)] + noise(rng));
+        near_seeds.push_back(q[static_cast<Eigen::Index>(j)] + noise(rng));
+        const Joint& joint = m.joints()[static_cast<std::size_t>(m.dof_joint(static_cast<int>(j)))];
+        far_seeds.push_back((n + j) % 2 == 0 ? joint.lower - 1.0 : joint.upper + 2.0);
       }
     }
-    for (const bool seeded : {false, true}) {
+    for (const std::vector<double>* seeds : {static_cast<std::vector<double>*>(nullptr),
+                                             &near_seeds, &far_seeds}) {
+      const bool seeded = seeds != nullptr;
+      const std::string how = !seeded ? "" : seeds == &near_seeds ? " near seeds" : " far seeds";
       const std::span<const double> seed_rows =
-          seeded ? std::span<const double>(seeds) : std::span<const double>();
+          seeded ? std::span<const double>(*seeds) : std::span<const double>();
       std::vector<double> q(targets.size() * dof), q2(targets.size() * dof);
       std::vector<IkStatus> status(targets.size()), status2(targets.size());
       solver.solve(targets, q, status, {.threads = 1}, seed_rows);
@@ -107,7 +116,7 @@ TEST(IkBatchLanes, AgreeWithSolveNearestOnUrModels) {
         for (int l = 0; l < width; ++l) {
           const std::size_t n = std::min(i + static_cast<std::size_t>(l), targets.size() - 1);
           T[l] = &targets[n].T_root_tip;
-          seed[l] = seeded ? &seeds[n * dof] : nullptr;
+          seed[l] = seeded ? &(*seeds)[n * dof] : nullptr;
           row[l] = &rows[static_cast<std::size_t>(l) * dof];
         }
         const unsigned solved = solver.analytic()->solve_nearest_lanes(T, seed, row, width);
@@ -127,10 +136,10 @@ TEST(IkBatchLanes, AgreeWithSolveNearestOnUrModels) {
         }
       }
       // Regular targets are 11 in 16: nearly all of them go through the lanes.
-      EXPECT_GT(in_lanes, count * 10 / 16) << arm.name << (seeded ? " seeded" : "");
+      EXPECT_GT(in_lanes, count * 10 / 16) << arm.name << how;
       for (std::size_t n = 0; n < targets.size(); ++n) {
         Eigen::VectorXd seed;
-        if (seeded) seed = Eigen::Map<const Eigen::VectorXd>(&seeds[n * dof], m.dof());
+        if (seeded) seed = Eigen::Map<const Eigen::VectorXd>(&(*seeds)[n * dof], m.dof());
         const IkResult& one = solver.solve_preferred(targets[n], seeded ? &seed : nullptr);
         ASSERT_EQ(status[n], one.status) << arm.name << " target " << n;
         double gap = 0.0;
@@ -139,10 +148,54 @@ TEST(IkBatchLanes, AgreeWithSolveNearestOnUrModels) {
               one.solutions.empty() ? 0.0 : one.solutions.front().q[static_cast<Eigen::Index>(j)];
           gap = std::max(gap, std::abs(q[n * dof + j] - expected));
         }
-        EXPECT_LT(gap, 1e-12) << arm.name << " target " << n << (seeded ? " seeded" : "");
+        EXPECT_LT(gap, 1e-12) << arm.name << " target " << n << how;
       }
     }
   }
+}
+
+TEST(IkBatchLanes, EveryCompiledVariantGivesTheSameAnswers) {
+  // The kernel is compiled for the baseline and, with GCC on x86-64, for x86-64-v3 and v4: each
+  // this processor runs gives the answers of the baseline (to rounding: the baseline does not
+  // fuse multiply-adds) for the same lanes.
+  const Model m = load_urdf_file(robot_file("ur5.urdf"), {.base = "", .tip = "tool0"});
+  const AnalyticStructure s = *detect_analytic(m, m.tool_frame()).structure;
+  const detail::ParallelBatchChain chain = detail::parallel_batch_chain(s);
+  ASSERT_TRUE(chain.usable);
+  const std::vector<detail::ParallelBatchVariant> variants = detail::parallel_batch_variants();
+  ASSERT_EQ(std::string(variants.front().name), "baseline");
+  Data data(m);
+  std::mt19937_64 rng(testing::test_seed() + 29);
+  int solved = 0, differ = 0;
+  for (int group = 0; group < 40; ++group) {
+    detail::BatchTargets in;
+    for (int l = 0; l < detail::kBatchLanes; ++l) {
+      const Eigen::VectorXd q = testing::random_configuration(m, rng);
+      forward_kinematics(m, data, q);
+      const Eigen::Isometry3d& T = data.T_root_frame[static_cast<std::size_t>(m.tool_frame())];
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) in.R[3 * r + c][l] = T.linear()(r, c);
+        in.t[r][l] = T.translation()[r];
+      }
+      for (int j = 0; j < 6; ++j) in.ref[j][l] = 0.0;
+    }
+    detail::BatchAnswers expected;
+    variants.front().solve(chain, in, expected);
+    solved += std::popcount(expected.solved);
+    for (const detail::ParallelBatchVariant& v : variants) {
+      detail::BatchAnswers out;
+      v.solve(chain, in, out);
+      differ += std::popcount(out.solved ^ expected.solved);
+      for (int l = 0; l < detail::kBatchLanes; ++l) {
+        if (((out.solved & expected.solved) >> l & 1u) == 0) continue;
+        for (int j = 0; j < 6; ++j) {
+          EXPECT_NEAR(out.q[j][l], expected.q[j][l], 1e-12) << v.name << " group " << group;
+        }
+      }
+    }
+  }
+  EXPECT_GT(solved, 40 * detail::kBatchLanes * 3 / 4);
+  EXPECT_LE(differ, 2) << "variants disagree on which lanes they solve";
 }
 
 }  // namespace

@@ -65,30 +65,28 @@ ParallelBatchChain parallel_batch_chain(const AnalyticStructure& s) {
 
 namespace {
 
-using Kernel = void (*)(const ParallelBatchChain&, const BatchTargets&, BatchAnswers&);
-
 void solve_parallel_batch_baseline(const ParallelBatchChain& ch, const BatchTargets& in,
                                    BatchAnswers& out) {
   parallel_batch_kernel(ch, in, out);
 }
 
-/// The variant of this processor: eight lanes are one AVX-512 register in v4 (1.7x faster than
-/// the v3 variant's two AVX ones on a Zen 5 core). Both contract into fused multiply-adds: the
-/// same results.
-Kernel pick_kernel() {
-#if ARMKIN_BATCH_VARIANTS
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("x86-64-v4")) return solve_parallel_batch_v4;
-  if (__builtin_cpu_supports("x86-64-v3")) return solve_parallel_batch_v3;
-#endif
-  return solve_parallel_batch_baseline;
-}
-
 }  // namespace
 
+std::vector<ParallelBatchVariant> parallel_batch_variants() {
+  std::vector<ParallelBatchVariant> variants{{"baseline", solve_parallel_batch_baseline}};
+#if ARMKIN_BATCH_VARIANTS
+  // Eight lanes are one AVX-512 register in v4 (1.7x faster than v3's two AVX ones on a Zen 5
+  // core). Both contract into fused multiply-adds.
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("x86-64-v3")) variants.push_back({"x86-64-v3", solve_parallel_batch_v3});
+  if (__builtin_cpu_supports("x86-64-v4")) variants.push_back({"x86-64-v4", solve_parallel_batch_v4});
+#endif
+  return variants;
+}
+
 void solve_parallel_batch(const ParallelBatchChain& ch, const BatchTargets& in, BatchAnswers& out) {
-  static const Kernel kernel = pick_kernel();
-  kernel(ch, in, out);
+  static const auto solve = parallel_batch_variants().back().solve;
+  solve(ch, in, out);
 }
 
 }  // namespace armkin::detail

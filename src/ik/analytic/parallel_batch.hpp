@@ -4,6 +4,7 @@
 // batch_choice.hpp's last steps). Only the regular case; the caller solves the other targets one
 // at a time (AnalyticIk::solve_nearest). Internal to armkin.
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "armkin/ik/analytic.hpp"
 #include "batch_choice.hpp"
@@ -54,5 +55,14 @@ struct BatchAnswers {
 /// lane::choose_nearest is sure of its answer.
 void solve_parallel_batch(const ParallelBatchChain& chain, const BatchTargets& in,
                           BatchAnswers& out);
+
+/// One compiled variant of the kernel (tests compare them).
+struct ParallelBatchVariant {
+  const char* name;  ///< "baseline", "x86-64-v3" or "x86-64-v4"
+  void (*solve)(const ParallelBatchChain&, const BatchTargets&, BatchAnswers&);
+};
+/// The variants this build has and this processor runs, the baseline first; solve_parallel_batch
+/// calls the last.
+std::vector<ParallelBatchVariant> parallel_batch_variants();
 
 }  // namespace armkin::detail
