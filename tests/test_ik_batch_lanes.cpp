@@ -125,9 +125,11 @@ TEST(IkBatchLanes, AgreeWithSolveNearestOnUrModels) {
           const Kind kind = kind_of(static_cast<int>(i) + l);
           if (kind == Kind::weighted) continue;  // the batch gives it to the numerical solver
           ++in_lanes;
-          EXPECT_TRUE(kind == Kind::regular || kind == Kind::stretched)
+          EXPECT_EQ(status[i + static_cast<std::size_t>(l)], IkStatus::solved)
               << arm.name << " target " << i + static_cast<std::size_t>(l)
-              << ": a special case solved in the lanes";
+              << ": the lanes solved a target solve_nearest calls otherwise";
+          EXPECT_NE(kind, Kind::unreachable);
+          EXPECT_NE(kind, Kind::rounded);
           for (std::size_t j = 0; j < dof; ++j) {
             EXPECT_EQ(rows[static_cast<std::size_t>(l) * dof + j],
                       q[(i + static_cast<std::size_t>(l)) * dof + j])
@@ -137,19 +139,33 @@ TEST(IkBatchLanes, AgreeWithSolveNearestOnUrModels) {
       }
       // Regular targets are 11 in 16: nearly all of them go through the lanes.
       EXPECT_GT(in_lanes, count * 10 / 16) << arm.name << how;
+      // The same solution as solve_nearest's (branch and copies), reaching the target alike:
+      // within 1e-12 rad but near singularities, where two closed forms' rounding grows apart
+      // (8e-8 rad seen with the wrist 0.002 rad and the elbow 0.0009 rad from singular, both
+      // within 1e-14 of the target; a polish of one at 1e-13 moves it by ~1e-11).
+      int apart = 0;
       for (std::size_t n = 0; n < targets.size(); ++n) {
         Eigen::VectorXd seed;
         if (seeded) seed = Eigen::Map<const Eigen::VectorXd>(&(*seeds)[n * dof], m.dof());
         const IkResult& one = solver.solve_preferred(targets[n], seeded ? &seed : nullptr);
-        ASSERT_EQ(status[n], one.status) << arm.name << " target " << n;
+        ASSERT_EQ(status[n], one.status) << arm.name << " target " << n << how;
         double gap = 0.0;
         for (std::size_t j = 0; j < dof; ++j) {
           const double expected =
               one.solutions.empty() ? 0.0 : one.solutions.front().q[static_cast<Eigen::Index>(j)];
           gap = std::max(gap, std::abs(q[n * dof + j] - expected));
         }
-        EXPECT_LT(gap, 1e-12) << arm.name << " target " << n << how;
+        EXPECT_LT(gap, 1e-6) << arm.name << " target " << n << how;
+        apart += gap > 1e-12 ? 1 : 0;
+        const Kind kind = kind_of(static_cast<int>(n));
+        if (status[n] == IkStatus::solved && kind != Kind::weighted && kind != Kind::rounded) {
+          forward_kinematics(m, data, Eigen::Map<const Eigen::VectorXd>(&q[n * dof], m.dof()));
+          const Eigen::Isometry3d& T = data.T_root_frame[static_cast<std::size_t>(m.tool_frame())];
+          EXPECT_LT((T.matrix() - targets[n].T_root_tip.matrix()).cwiseAbs().maxCoeff(), 1e-10)
+              << arm.name << " target " << n << how;
+        }
       }
+      EXPECT_LE(apart, 1 + count / 100) << arm.name << how;
     }
   }
 }
@@ -160,7 +176,7 @@ TEST(IkBatchLanes, EveryCompiledVariantGivesTheSameAnswers) {
   // fuse multiply-adds) for the same lanes.
   const Model m = load_urdf_file(robot_file("ur5.urdf"), {.base = "", .tip = "tool0"});
   const AnalyticStructure s = *detect_analytic(m, m.tool_frame()).structure;
-  const detail::ParallelBatchChain chain = detail::parallel_batch_chain(s);
+  const detail::ParallelBatchChain chain = detail::parallel_batch_chain(s, 10.0, 1e-12);
   ASSERT_TRUE(chain.usable);
   const std::vector<detail::ParallelBatchVariant> variants = detail::parallel_batch_variants();
   ASSERT_EQ(std::string(variants.front().name), "baseline");

@@ -33,9 +33,15 @@ BatchChoiceChain batch_choice_chain(const AnalyticStructure& s) {
   return ch;
 }
 
-ParallelBatchChain parallel_batch_chain(const AnalyticStructure& s) {
+ParallelBatchChain parallel_batch_chain(const AnalyticStructure& s, double reach_m,
+                                        double rotation_slack) {
   ParallelBatchChain ch;
-  ch.k = parallel_constants(s, kSingularFromRoot);
+  ch.reach_m = reach_m;
+  ch.rotation_slack = rotation_slack;
+  // A hundred times solve_nearest's threshold of a singular wrist: a target near it, which
+  // rounding could put on either side, and where the two closed forms' rounding grows apart
+  // (~1e-15 / |h6 x R5^T h2| rad), is left to solve_nearest.
+  ch.k = parallel_constants(s, 100.0 * kSingularFromRoot);
   ch.choice = batch_choice_chain(s);
   ch.centre = s.centre;
   const Eigen::Isometry3d M_inv = s.M.inverse(Eigen::Isometry);

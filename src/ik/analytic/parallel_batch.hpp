@@ -28,14 +28,18 @@ struct ParallelBatchChain {
   double phi3 = 0.0, phi5 = 0.0;  ///< q3 = phi3 +- a3, q5 = phi5 +- a5 (rad)
   /// |cos a| of the elbow beyond 1 + this: a miss solve_nearest does not follow either.
   double elbow_margin = 0.0;
+  double reach_m = 0.0;        ///< a target farther from joint 1's point is left to the caller
+  double rotation_slack = 0.0;  ///< ... and one with max |R^T R - I| above this, or det <= 0
   /// Whether the kernel serves this chain: the family read from the base, subproblems that turn
   /// with their angle, limits batch_choice_chain takes, spanning less than 6 pi where finite
   /// (solve_nearest keeps up to 4 copies of a joint: these have at most 3).
   bool usable = false;
 };
 
-/// The kernel's view of the chain s.
-ParallelBatchChain parallel_batch_chain(const AnalyticStructure& s);
+/// The kernel's view of the chain s, with the reach bound and rotation tolerance of the targets it
+/// takes.
+ParallelBatchChain parallel_batch_chain(const AnalyticStructure& s, double reach_m,
+                                        double rotation_slack);
 
 /// Lane l's target pose T_root_tip (rotation R, row-major, and translation t, m) and reference
 /// (chain order, rad: the seed clamped as AnalyticIk does, or mid-limits), a row of lanes each.
@@ -50,7 +54,8 @@ struct BatchAnswers {
   unsigned solved = 0;
 };
 
-/// Solves the eight lanes. A lane is solved when every subproblem has two exact, regular roots
+/// Solves the eight lanes. A lane is solved when its target is a rotation (to rotation_slack)
+/// within the reach bound, every subproblem has two exact, regular roots
 /// or misses clearly (no singular wrist or shoulder, no elbow stretched) and
 /// lane::choose_nearest is sure of its answer.
 void solve_parallel_batch(const ParallelBatchChain& chain, const BatchTargets& in,

@@ -74,6 +74,20 @@ constexpr int kPhi1 = 0, kA1 = 1, kA5 = 2, kCombination = 4;
     G.t[r] = TR[3 * r] * ch.M_inv_t[0] + TR[3 * r + 1] * ch.M_inv_t[1] +
              TR[3 * r + 2] * ch.M_inv_t[2] + Tt[r];
   }
+  // A rotation to rounding (max |R^T R - I| and det > 0, as solve_impl takes it without
+  // projecting it), within reach of joint 1's point.
+  Mask regular = Mask{} == Mask{};
+  for (int a = 0; a < 3; ++a) {
+    for (int b = a; b < 3; ++b) {
+      const L d = TR[a] * TR[b] + TR[3 + a] * TR[3 + b] + TR[6 + a] * TR[6 + b];
+      regular &= abs_lanes(a == b ? d - 1.0 : d) <= ch.rotation_slack;
+    }
+  }
+  const L det = TR[0] * (TR[4] * TR[8] - TR[5] * TR[7]) - TR[1] * (TR[3] * TR[8] - TR[5] * TR[6]) +
+                TR[2] * (TR[3] * TR[7] - TR[4] * TR[6]);
+  regular &= det > 0.0;
+  const V3T<L> from_joint1{Tt[0] - s.p[0].x(), Tt[1] - s.p[0].y(), Tt[2] - s.p[0].z()};
+  regular &= dot(from_joint1, from_joint1) <= ch.reach_m * ch.reach_m;
   // What atan2 takes: y[k], x[k].
   L y[kAtan2], x[kAtan2];
   // q1 = -theta, h2^T R(h1, theta) (G centre - p1) = h2^T (centre - p1) (subproblem 4).
@@ -81,7 +95,6 @@ constexpr int kPhi1 = 0, kA1 = 1, kA5 = 2, kCombination = 4;
   const V3T<L> kxp = cross(h1, p);
   const L A1 = -dot(h2, cross(h1, kxp)), B1 = dot(h2, kxp);
   const L C1 = h2.dot(h1) * dot(h1, p);
-  Mask regular = Mask{} == Mask{};
   const TwoRoots a1 = two_roots(A1, B1, sqrt_lanes(A1 * A1 + B1 * B1), ch.centre_d - C1, regular);
   y[kPhi1] = B1, x[kPhi1] = A1;
   y[kA1] = a1.sina, x[kA1] = a1.cosa;
@@ -97,10 +110,11 @@ constexpr int kPhi1 = 0, kA1 = 1, kA5 = 2, kCombination = 4;
       ParallelRoots<L> roots;
       parallel_roots(ch.k, G, c1, s1, a5.c[i5], a5.s[i5], roots);
       // The elbow reaches (two roots), or misses by more than solve_nearest follows (none);
-      // between the two, solve_nearest decides.
+      // between the two, or with a singular wrist (q6, and the elbow's reach, free), solve_nearest
+      // decides.
       const Mask reaches = (roots.cosa < 1.0) & (roots.cosa > -1.0);
       const Mask misses = abs_lanes(roots.cosa) > 1.0 + ch.elbow_margin;
-      regular &= (reaches & roots.regular) | misses;
+      regular &= roots.wrist_regular & ((reaches & roots.regular) | misses);
       const int n = kCombination + 5 * (2 * i1 + i5);
       y[n] = roots.s[0][5], x[n] = roots.c[0][5];
       y[n + 1] = roots.st, x[n + 1] = roots.ct;

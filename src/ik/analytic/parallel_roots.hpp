@@ -42,6 +42,9 @@ struct ParallelRoots {
   L ct, st;            ///< theta = q2 + sign3 q3 + sign4 q4
   L cosa, sina;        ///< sina >= 0
   MaskOf<L> regular;
+  /// The part of `regular` that does not depend on the elbow: the wrist not singular, q6's and
+  /// theta's subproblem 1 off its axis (a singular wrist frees q6, and the elbow's reach with it).
+  MaskOf<L> wrist_regular;
 };
 
 /// The roots of each lane's (q1, q5). G: the target T_root_tip M^-1, an Eigen::Isometry3d for
@@ -70,6 +73,7 @@ template <class L, class PoseG>
       ch.h[0], c1, s1,
       times(G, rotate_back(ch.h[5], c6, s6, rotate_back(ch.h[4], c5, s5, splat_as<L>(k.u2)))));
   regular &= subproblem1_angle(h2, splat_as<L>(k.u2), R234_u2, ct, st);
+  out.wrist_regular = regular;
   // e2 e3 p4 from the target: G e6^-1 e5^-1 p4, then e1^-1.
   const V3T<L> b5 = rotate_back(ch.h[4], c5, s5, splat_as<L>(Eigen::Vector3d(ch.p[3] - ch.p[4]))) + ch.p[4];
   const V3T<L> b6 = rotate_back(ch.h[5], c6, s6, b5 - ch.p[5]) + ch.p[5];

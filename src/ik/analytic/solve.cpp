@@ -139,7 +139,9 @@ AnalyticIk::AnalyticIk(const Model& model, const AnalyticStructure& structure)
   // sum of the distances from point to point (and to the tip) of joint 1's point.
   for (int i = 0; i < 5; ++i) reach_m_ += (s_.p[i + 1] - s_.p[i]).norm();
   reach_m_ += (s_.M.translation() - s_.p[5]).norm();
-  if (detail::ParallelBatchChain lanes = detail::parallel_batch_chain(s_); lanes.usable) {
+  if (detail::ParallelBatchChain lanes =
+          detail::parallel_batch_chain(s_, reach_m_, kRotationRounding);
+      lanes.usable) {
     lanes_ = std::make_shared<const detail::ParallelBatchChain>(std::move(lanes));
   }
 }
@@ -200,8 +202,8 @@ unsigned AnalyticIk::solve_nearest_lanes(const Eigen::Isometry3d* const* T,
                                          int n) const {
   static_assert(kLanes == detail::kBatchLanes);
   if (!lanes_) return 0;
-  // The targets solve_impl takes as they are (finite, a rotation to rounding, within reach) go
-  // to the lanes; unused lanes repeat the first.
+  // Finite targets and seeds go to the lanes (which leave a rotation off by more than rounding,
+  // or a target beyond the reach bound, to solve_impl); unused lanes repeat the first.
   detail::BatchTargets in;
   int lane_of[detail::kBatchLanes];
   int used = 0;
@@ -209,11 +211,7 @@ unsigned AnalyticIk::solve_nearest_lanes(const Eigen::Isometry3d* const* T,
     const Eigen::Isometry3d& Ti = *T[i];
     const bool finite_seed =
         seed[i] == nullptr || Eigen::Map<const Eigen::VectorXd>(seed[i], dof_).allFinite();
-    if (!Ti.matrix().allFinite() || !finite_seed ||
-        detail::rotation_orthonormality(Ti.linear()) > kRotationRounding ||
-        Ti.linear().determinant() <= 0.0 || (Ti.translation() - s_.p[0]).norm() > reach_m_) {
-      continue;
-    }
+    if (!Ti.matrix().allFinite() || !finite_seed) continue;
     double ref[6];
     reference(seed[i], ref);
     for (int r = 0; r < 3; ++r) {
