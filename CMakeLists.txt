@@ -70,7 +70,7 @@ set(ARMKIN_SOURCES
   src/ik/analytic/families.cpp
   src/ik/analytic/solution_set.cpp
   src/ik/analytic/solve.cpp
-  src/ik/analytic/parallel_batch.cpp
+  src/ik/analytic/batch_kernels.cpp
   src/ik/analytic/parallel_lanes.cpp
   src/ik/analytic/solve_intersecting.cpp
   src/ik/analytic/subproblems.cpp
@@ -143,21 +143,21 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ik/rrp_batch_kernels.cpp
 # The closed forms' lane kernels: std::sqrt vectorises only when it need not set errno (the same
 # results; their arguments are never negative).
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ik/analytic/branch_residuals.cpp
-                            ${PROJECT_SOURCE_DIR}/src/ik/analytic/parallel_batch.cpp
+                            ${PROJECT_SOURCE_DIR}/src/ik/analytic/batch_kernels.cpp
                             ${PROJECT_SOURCE_DIR}/src/ik/analytic/parallel_lanes.cpp
                             ${PROJECT_SOURCE_DIR}/src/ik/analytic/wrist_lanes.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
-# The UR family's batch kernel, also compiled for x86-64-v3 and v4 and picked at run time
+# The closed forms' batch kernels, also compiled for x86-64-v3 and v4 and picked at run time
 # (src/ik/analytic/parallel_batch_kernel.hpp).
 if(ARMKIN_CLONES AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND
    CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  target_sources(armkin PRIVATE src/ik/analytic/parallel_batch_v3.cpp
-                                src/ik/analytic/parallel_batch_v4.cpp)
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ik/analytic/parallel_batch_v3.cpp
+  target_sources(armkin PRIVATE src/ik/analytic/batch_kernels_v3.cpp
+                                src/ik/analytic/batch_kernels_v4.cpp)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ik/analytic/batch_kernels_v3.cpp
                               PROPERTIES COMPILE_OPTIONS "-march=x86-64-v3;-fno-math-errno")
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ik/analytic/parallel_batch_v4.cpp
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ik/analytic/batch_kernels_v4.cpp
                               PROPERTIES COMPILE_OPTIONS "-march=x86-64-v4;-fno-math-errno")
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ik/analytic/parallel_batch.cpp
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ik/analytic/batch_kernels.cpp
                               PROPERTIES COMPILE_DEFINITIONS ARMKIN_BATCH_VARIANTS=1)
 endif()
 if(NOT ARMKIN_CLONES)

@@ -1,7 +1,8 @@
-// The closed form's batch lanes (AnalyticIk::solve_nearest_lanes: eight targets of the UR family
-// at once, src/ik/analytic/parallel_batch.cpp) against solve_nearest, on UR arms from URDF, DH
-// and built-in models: random targets, wrist singular, elbow stretched, unreachable, rounded and
-// weighted ones among them, with and without seeds, through IkSolver's q/status batch.
+// The closed forms' batch lanes (AnalyticIk::solve_nearest_lanes: eight targets at once,
+// src/ik/analytic/batch_kernels.hpp) against solve_nearest, on UR arms and spherical-wrist arms
+// from URDF, DH and built-in models: random targets, wrist singular, elbow stretched,
+// unreachable, rounded and weighted ones among them, with and without seeds, through IkSolver's
+// q/status batch.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -18,7 +19,7 @@
 #include "armkin/io/urdf.hpp"
 #include "armkin/kinematics.hpp"
 #include "armkin/robots/registry.hpp"
-#include "ik/analytic/parallel_batch.hpp"
+#include "ik/analytic/batch_kernels.hpp"
 #include "robot_catalog.hpp"
 
 namespace armkin {
@@ -26,18 +27,24 @@ namespace {
 
 using testing::robot_file;
 
-struct UrArm {
+struct Arm {
   std::string name;
   Model model;
 };
 
-std::vector<UrArm> ur_arms() {
-  std::vector<UrArm> arms;
-  for (const char* file : {"ur5.urdf", "ur10.urdf", "ur5e.urdf"}) {
+/// Arms of both families the lanes serve: three parallel axes, spherical wrist.
+std::vector<Arm> lane_arms() {
+  std::vector<Arm> arms;
+  for (const char* file : {"ur5.urdf", "ur10.urdf", "ur5e.urdf", "kuka_kr210.urdf",
+                           "abb_irb2400.urdf", "fanuc_lrmate200ic.urdf"}) {
     arms.push_back({file, load_urdf_file(robot_file(file), {.base = "", .tip = "tool0"})});
   }
-  arms.push_back({"ur5.dh", load_dh_file(robot_file("ur5.dh"))});
-  arms.push_back({"builtin ur5e", make_builtin_robot("ur5e")});
+  for (const char* file : {"ur5.dh", "puma560.dh"}) {
+    arms.push_back({file, load_dh_file(robot_file(file))});
+  }
+  for (const char* name : {"ur5e", "puma560"}) {
+    arms.push_back({std::string("builtin ") + name, make_builtin_robot(name)});
+  }
   return arms;
 }
 
@@ -60,9 +67,9 @@ Kind kind_of(int n) {
   }
 }
 
-TEST(IkBatchLanes, AgreeWithSolveNearestOnUrModels) {
+TEST(IkBatchLanes, AgreeWithSolveNearestOnEveryArm) {
   const int count = testing::test_count(320);
-  for (const UrArm& arm : ur_arms()) {
+  for (const Arm& arm : lane_arms()) {
     const Model& m = arm.model;
     const std::size_t dof = static_cast<std::size_t>(m.dof());
     IkSolver solver(m, m.tool_frame());
@@ -82,7 +89,7 @@ TEST(IkBatchLanes, AgreeWithSolveNearestOnUrModels) {
       if (kind == Kind::stretched) q[2] = 0.0;
       forward_kinematics(m, data, q);
       Eigen::Isometry3d T = data.T_root_frame[static_cast<std::size_t>(m.tool_frame())];
-      if (kind == Kind::unreachable) T.translation() += Eigen::Vector3d(5.0, 0.0, 0.0);
+      if (kind == Kind::unreachable) T.translation() += Eigen::Vector3d(50.0, 0.0, 0.0);
       if (kind == Kind::rounded) T.linear()(0, 1) += 1e-9;
       IkTarget target = IkTarget::pose(T);
       if (kind == Kind::weighted) target.weights[5] = 0.5;
@@ -171,47 +178,59 @@ TEST(IkBatchLanes, AgreeWithSolveNearestOnUrModels) {
 }
 
 TEST(IkBatchLanes, EveryCompiledVariantGivesTheSameAnswers) {
-  // The kernel is compiled for the baseline and, with GCC on x86-64, for x86-64-v3 and v4: each
+  // The kernels are compiled for the baseline and, with GCC on x86-64, for x86-64-v3 and v4: each
   // this processor runs gives the answers of the baseline (to rounding: the baseline does not
-  // fuse multiply-adds) for the same lanes.
-  const Model m = load_urdf_file(robot_file("ur5.urdf"), {.base = "", .tip = "tool0"});
-  const AnalyticStructure s = *detect_analytic(m, m.tool_frame()).structure;
-  const detail::ParallelBatchChain chain = detail::parallel_batch_chain(s, 10.0, 1e-12);
-  ASSERT_TRUE(chain.usable);
-  const std::vector<detail::ParallelBatchVariant> variants = detail::parallel_batch_variants();
+  // fuse multiply-adds) for the same lanes, on an arm of each family.
+  const std::vector<detail::BatchVariant> variants = detail::batch_variants();
   ASSERT_EQ(std::string(variants.front().name), "baseline");
-  Data data(m);
-  std::mt19937_64 rng(testing::test_seed() + 29);
-  int solved = 0, differ = 0;
-  for (int group = 0; group < 40; ++group) {
-    detail::BatchTargets in;
-    for (int l = 0; l < detail::kBatchLanes; ++l) {
-      const Eigen::VectorXd q = testing::random_configuration(m, rng);
-      forward_kinematics(m, data, q);
-      const Eigen::Isometry3d& T = data.T_root_frame[static_cast<std::size_t>(m.tool_frame())];
-      for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) in.R[3 * r + c][l] = T.linear()(r, c);
-        in.t[r][l] = T.translation()[r];
+  for (const char* file : {"ur5.urdf", "kuka_kr210.urdf"}) {
+    const Model m = load_urdf_file(robot_file(file), {.base = "", .tip = "tool0"});
+    const AnalyticStructure s = *detect_analytic(m, m.tool_frame()).structure;
+    const detail::BatchChain chain = detail::batch_chain(s, 10.0, 1e-12);
+    ASSERT_TRUE(chain.usable) << file;
+    auto solve = [&](const detail::BatchVariant& v, const detail::BatchTargets& in,
+                     detail::BatchAnswers& out) {
+      if (chain.family == AnalyticFamily::three_parallel) {
+        v.parallel(chain.parallel, in, out);
+      } else {
+        v.spherical(chain.spherical, in, out);
       }
-      for (int j = 0; j < 6; ++j) in.ref[j][l] = 0.0;
-    }
-    detail::BatchAnswers expected;
-    variants.front().solve(chain, in, expected);
-    solved += std::popcount(expected.solved);
-    for (const detail::ParallelBatchVariant& v : variants) {
-      detail::BatchAnswers out;
-      v.solve(chain, in, out);
-      differ += std::popcount(out.solved ^ expected.solved);
+    };
+    Data data(m);
+    std::mt19937_64 rng(testing::test_seed() + 29);
+    int solved = 0, differ = 0;
+    for (int group = 0; group < 40; ++group) {
+      detail::BatchTargets in;
       for (int l = 0; l < detail::kBatchLanes; ++l) {
-        if (((out.solved & expected.solved) >> l & 1u) == 0) continue;
-        for (int j = 0; j < 6; ++j) {
-          EXPECT_NEAR(out.q[j][l], expected.q[j][l], 1e-12) << v.name << " group " << group;
+        const Eigen::VectorXd q = testing::random_configuration(m, rng);
+        forward_kinematics(m, data, q);
+        const Eigen::Isometry3d& T = data.T_root_frame[static_cast<std::size_t>(m.tool_frame())];
+        for (int r = 0; r < 3; ++r) {
+          for (int c = 0; c < 3; ++c) in.R[3 * r + c][l] = T.linear()(r, c);
+          in.t[r][l] = T.translation()[r];
+        }
+        for (int j = 0; j < 6; ++j) in.ref[j][l] = 0.0;
+      }
+      detail::BatchAnswers expected;
+      solve(variants.front(), in, expected);
+      solved += std::popcount(expected.solved);
+      for (const detail::BatchVariant& v : variants) {
+        detail::BatchAnswers out;
+        solve(v, in, out);
+        differ += std::popcount(out.solved ^ expected.solved);
+        for (int l = 0; l < detail::kBatchLanes; ++l) {
+          if (((out.solved & expected.solved) >> l & 1u) == 0) continue;
+          for (int j = 0; j < 6; ++j) {
+            EXPECT_NEAR(out.q[j][l], expected.q[j][l], 1e-12) << file << " " << v.name;
+          }
         }
       }
     }
+    EXPECT_GT(solved, 40 * detail::kBatchLanes * 3 / 4) << file;
+    // A lane whose residual lies at solve_impl's 1e-13 (the KR210's URDF is within the detection
+    // tolerance of its ideal geometry, not exactly ideal) may go either way.
+    EXPECT_LE(differ, solved / 10) << file << ": variants disagree on which lanes they solve";
   }
-  EXPECT_GT(solved, 40 * detail::kBatchLanes * 3 / 4);
-  EXPECT_LE(differ, 2) << "variants disagree on which lanes they solve";
 }
 
 }  // namespace

@@ -27,7 +27,8 @@ struct BatchChoiceChain {
   /// the last within the upper limit m = m_hi or m_hi + 1.
   double m_lo[6], m_hi[6];
   double axes[18], points[18], Mt[3];
-  /// Finite limits within 1e6 rad of 0 (a continuous joint: any).
+  /// Finite limits within 1e6 rad of 0 spanning less than 6 pi (solve_nearest keeps up to 4
+  /// copies of a joint: these have at most 3); a continuous joint: any.
   bool usable = true;
 };
 

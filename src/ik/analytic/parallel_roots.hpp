@@ -1,9 +1,9 @@
 #pragma once
 // The three-parallel family's steps below joints 1 and 5 in vector lanes, written once for two
 // kernels: lanes of four (q1, q5) combinations of one target (parallel_lanes.cpp, the pose G
-// shared) and lanes of four targets (parallel_batch.cpp, a pose per lane). The same formulas as
-// solve_parallel_combination (families.cpp). Include only from ARMKIN_CLONES translation units:
-// everything is inlined into the clone. Internal to armkin.
+// shared) and lanes of targets (parallel_batch_kernel.hpp, a pose per lane). The same formulas as
+// solve_parallel_combination (families.cpp). Include only from the kernels' translation units
+// (ARMKIN_CLONES or per instruction set): everything is inlined. Internal to armkin.
 #include <Eigen/Geometry>
 #include <cmath>
 

@@ -1,8 +1,8 @@
 #pragma once
 // The residual check of closed-form branches in vector lanes, written once for two kernels: lanes
-// of four branches of one target (branch_residuals.cpp) and lanes of four targets
-// (parallel_batch.cpp). Include only from ARMKIN_CLONES translation units: it is inlined into the
-// clone. Internal to armkin.
+// of four branches of one target (branch_residuals.cpp) and lanes of targets (the batch kernels,
+// batch_choice.hpp). Include only from the kernels' translation units (ARMKIN_CLONES or per
+// instruction set): everything is inlined. Internal to armkin.
 #include "../../detail/lanes.hpp"
 
 namespace armkin::detail::lane {

@@ -17,7 +17,7 @@
 #include "armkin/ik/analytic.hpp"
 #include "branch_residuals.hpp"
 #include "families.hpp"
-#include "parallel_batch.hpp"
+#include "batch_kernels.hpp"
 #include "scalar_math.hpp"
 #include "solution_set.hpp"
 #include "subproblems.hpp"
@@ -139,10 +139,9 @@ AnalyticIk::AnalyticIk(const Model& model, const AnalyticStructure& structure)
   // sum of the distances from point to point (and to the tip) of joint 1's point.
   for (int i = 0; i < 5; ++i) reach_m_ += (s_.p[i + 1] - s_.p[i]).norm();
   reach_m_ += (s_.M.translation() - s_.p[5]).norm();
-  if (detail::ParallelBatchChain lanes =
-          detail::parallel_batch_chain(s_, reach_m_, kRotationRounding);
+  if (detail::BatchChain lanes = detail::batch_chain(s_, reach_m_, kRotationRounding);
       lanes.usable) {
-    lanes_ = std::make_shared<const detail::ParallelBatchChain>(std::move(lanes));
+    lanes_ = std::make_shared<const detail::BatchChain>(std::move(lanes));
   }
 }
 
@@ -228,7 +227,7 @@ unsigned AnalyticIk::solve_nearest_lanes(const Eigen::Isometry3d* const* T,
     for (int j = 0; j < 6; ++j) in.ref[j][l] = in.ref[j][0];
   }
   detail::BatchAnswers out;
-  detail::solve_parallel_batch(*lanes_, in, out);
+  detail::solve_batch(*lanes_, in, out);
   unsigned solved = 0;
   for (int l = 0; l < used; ++l) {
     if (((out.solved >> l) & 1u) == 0) continue;
