@@ -168,7 +168,8 @@ TEST(IkBatchLanes, AgreeWithSolveNearestOnEveryArm) {
         if (status[n] == IkStatus::solved && kind != Kind::weighted && kind != Kind::rounded) {
           forward_kinematics(m, data, Eigen::Map<const Eigen::VectorXd>(&q[n * dof], m.dof()));
           const Eigen::Isometry3d& T = data.T_root_frame[static_cast<std::size_t>(m.tool_frame())];
-          EXPECT_LT((T.matrix() - targets[n].T_root_tip.matrix()).cwiseAbs().maxCoeff(), 1e-10)
+          const double miss = (T.matrix() - targets[n].T_root_tip.matrix()).cwiseAbs().maxCoeff();
+          EXPECT_LE(miss, 1e-9)  // solve_impl accepts a polish to 1e-9 (an elbow near its fold)
               << arm.name << " target " << n << how;
         }
       }
@@ -179,8 +180,8 @@ TEST(IkBatchLanes, AgreeWithSolveNearestOnEveryArm) {
 
 TEST(IkBatchLanes, EveryCompiledVariantGivesTheSameAnswers) {
   // The kernels are compiled for the baseline and, with GCC on x86-64, for x86-64-v3 and v4: each
-  // this processor runs gives the answers of the baseline (to rounding: the baseline does not
-  // fuse multiply-adds) for the same lanes, on an arm of each family.
+  // this processor runs gives the answers of the baseline (to rounding, which the baseline does
+  // without fused multiply-adds: 2e-12 rad seen) for the same lanes, on an arm of each family.
   const std::vector<detail::BatchVariant> variants = detail::batch_variants();
   ASSERT_EQ(std::string(variants.front().name), "baseline");
   for (const char* file : {"ur5.urdf", "kuka_kr210.urdf"}) {
@@ -221,7 +222,7 @@ TEST(IkBatchLanes, EveryCompiledVariantGivesTheSameAnswers) {
         for (int l = 0; l < detail::kBatchLanes; ++l) {
           if (((out.solved & expected.solved) >> l & 1u) == 0) continue;
           for (int j = 0; j < 6; ++j) {
-            EXPECT_NEAR(out.q[j][l], expected.q[j][l], 1e-12) << file << " " << v.name;
+            EXPECT_NEAR(out.q[j][l], expected.q[j][l], 1e-10) << file << " " << v.name;
           }
         }
       }
