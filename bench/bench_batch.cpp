@@ -1,7 +1,7 @@
 // The threaded batch APIs on 1 and 2 threads (BatchOptions::threads = the benchmark argument),
-// wall-clock items per second: UR5 IK of many pose targets (IkSolver, numerical and closed
-// form), UR5 FK of one frame (fk_batch), and the RRP closed-form IK kernel (threaded
-// rrp_ik_batch). The ratio of the /2 and /1 lines is the 2-thread speed-up; run it when the
+// wall-clock items per second: UR5 and KR210 IK of many pose targets (IkSolver, numerical and
+// closed form: its batch lanes), UR5 FK of one frame (fk_batch), and the RRP closed-form IK kernel
+// (threaded rrp_ik_batch). The ratio of the /2 and /1 lines is the 2-thread speed-up; run it when the
 // machine is otherwise idle.
 #include <benchmark/benchmark.h>
 
@@ -24,9 +24,14 @@ const armkin::Model& ur5() {
   return model;
 }
 
-/// n random in-limit UR5 configurations, row-major (rad).
-std::vector<double> ur5_configurations(std::size_t n, std::uint64_t seed) {
-  const armkin::Model& model = ur5();
+const armkin::Model& kr210() {
+  static const armkin::Model model = armkin::load_urdf_file(
+      std::string(ARMKIN_DATA_DIR) + "/robots/kuka_kr210.urdf", {.base = "", .tip = "tool0"});
+  return model;
+}
+
+/// n random in-limit configurations of the model, row-major (rad).
+std::vector<double> configurations(const armkin::Model& model, std::size_t n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::vector<double> q;
   q.reserve(n * 6);
@@ -46,23 +51,20 @@ armkin::BatchOptions threads_of(const benchmark::State& state) {
   return options;
 }
 
-/// The UR5's IK of 4,000 random pose targets through IkSolver's batch entry point, with the
+/// IK of 4,000 random pose targets of the model through IkSolver's batch entry point, with the
 /// solver `choice`: items per second over the whole batch (the closed form gives each target's
 /// preferred solution, as the numerical solver does).
-void batch_ik_ur5(benchmark::State& state, armkin::IkSolverChoice choice) {
+void batch_ik(benchmark::State& state, const armkin::Model& model, armkin::IkSolverChoice choice) {
   constexpr std::size_t n = 4000;
-  const armkin::Model& model = ur5();
-  static const std::vector<armkin::IkTarget> targets = [&] {
-    const std::vector<double> q = ur5_configurations(n, 1);
-    std::vector<armkin::IkTarget> out;
-    armkin::Data data(model);
-    for (std::size_t i = 0; i < n; ++i) {
-      armkin::forward_kinematics(model, data, Eigen::Map<const Eigen::VectorXd>(&q[6 * i], 6));
-      out.push_back(
-          armkin::IkTarget::pose(data.T_root_frame[static_cast<size_t>(model.tool_frame())]));
-    }
-    return out;
-  }();
+  const std::vector<double> configuration = configurations(model, n, 1);
+  std::vector<armkin::IkTarget> targets;
+  armkin::Data data(model);
+  for (std::size_t i = 0; i < n; ++i) {
+    armkin::forward_kinematics(model, data,
+                               Eigen::Map<const Eigen::VectorXd>(&configuration[6 * i], 6));
+    targets.push_back(
+        armkin::IkTarget::pose(data.T_root_frame[static_cast<size_t>(model.tool_frame())]));
+  }
   armkin::IkSolverOptions solver_options;
   solver_options.choice = choice;
   armkin::IkSolver ik(model, model.tool_frame(), solver_options);
@@ -77,18 +79,26 @@ void batch_ik_ur5(benchmark::State& state, armkin::IkSolverChoice choice) {
 }
 
 void BM_BatchIkUr5Numeric(benchmark::State& state) {
-  batch_ik_ur5(state, armkin::IkSolverChoice::numeric);
+  batch_ik(state, ur5(), armkin::IkSolverChoice::numeric);
 }
 void BM_BatchIkUr5Analytic(benchmark::State& state) {
-  batch_ik_ur5(state, armkin::IkSolverChoice::analytic);
+  batch_ik(state, ur5(), armkin::IkSolverChoice::analytic);
+}
+void BM_BatchIkKr210Numeric(benchmark::State& state) {
+  batch_ik(state, kr210(), armkin::IkSolverChoice::numeric);
+}
+void BM_BatchIkKr210Analytic(benchmark::State& state) {
+  batch_ik(state, kr210(), armkin::IkSolverChoice::analytic);
 }
 BENCHMARK(BM_BatchIkUr5Numeric)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BatchIkUr5Analytic)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BatchIkKr210Numeric)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BatchIkKr210Analytic)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_BatchFkUr5Pose(benchmark::State& state) {
   constexpr std::size_t n = 200'000;
   const armkin::Model& model = ur5();
-  static const std::vector<double> q = ur5_configurations(n, 2);
+  static const std::vector<double> q = configurations(ur5(), n, 2);
   std::vector<Eigen::Isometry3d> T(n);
   const armkin::BatchOptions options = threads_of(state);
   for (auto _ : state) {
