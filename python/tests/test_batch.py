@@ -6,7 +6,7 @@ import threading
 import numpy as np
 
 import armkin
-from conftest import random_configurations, rng
+from conftest import ROBOTS_DIR, random_configurations, rng
 
 N = 100_000
 
@@ -108,6 +108,25 @@ def test_ik_batch_with_seeds_picks_the_nearest_branch():
     np.testing.assert_allclose(q_one_seed[0], mirrored[0], atol=1e-9)
 
 
+def test_closed_form_batch_gives_the_preferred_solution_of_each_pose(ur5):
+    """The batch lanes of both families (UR5: three parallel axes; KR210: spherical wrist), with
+    and without seeds: each row is ik()'s first solution, its status the same."""
+    kr210 = armkin.load_urdf(ROBOTS_DIR / "kuka_kr210.urdf", tip="tool0")
+    for robot in (ur5, kr210):
+        q = random_configurations(robot, 200, rng(31))
+        poses = robot.fk_batch(q, pose=True)
+        seeds = q + rng(32).normal(0.0, 0.05, q.shape)
+        for seed in (None, seeds):
+            q_ik, status = robot.ik_batch(poses, seed=seed)
+            for i in range(len(q)):
+                one = robot.ik(poses[i], seed=None if seed is None else seed[i])
+                assert status[i] == one.status
+                np.testing.assert_allclose(q_ik[i], one.solutions[0].q, rtol=0, atol=1e-9)
+            ok = status == armkin.IkStatus.solved
+            assert ok.mean() > 0.9
+            np.testing.assert_allclose(robot.fk_batch(q_ik[ok], pose=True), poses[ok], atol=1e-9)
+
+
 def test_numeric_ik_batch_of_poses(ur5):
     q = random_configurations(ur5, 40, rng(16))
     poses = ur5.fk_batch(q, pose=True)
@@ -115,7 +134,8 @@ def test_numeric_ik_batch_of_poses(ur5):
     assert np.isin(status, [armkin.IkStatus.solved, armkin.IkStatus.singular]).all()
     np.testing.assert_allclose(ur5.fk_batch(q_ik, pose=True), poses, rtol=0, atol=1e-5)
     for i in range(0, 40, 10):
-        assert np.array_equal(q_ik[i], ur5.ik(poses[i]).solutions[0].q)
+        # The closed form's batch lanes round in another order than a single solve.
+        np.testing.assert_allclose(q_ik[i], ur5.ik(poses[i]).solutions[0].q, rtol=0, atol=1e-12)
     bad = poses[:3].copy()
     bad[1, 0, 0] = 2.0  # not a rotation
     q_bad, status_bad = ur5.ik_batch(bad)

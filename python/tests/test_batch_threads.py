@@ -48,7 +48,8 @@ def test_numeric_batches_are_identical_across_thread_counts(ur5):
     q_ik, status = assert_same_for_every_thread_count(lambda t: ur5.ik_batch(targets, threads=t))
     assert status[5] == armkin.IkStatus.invalid_input
     for i in (0, 60, 119):
-        assert np.array_equal(q_ik[i], ur5.ik(targets[i]).solutions[0].q)
+        # The closed form's batch lanes round in another order than a single solve.
+        np.testing.assert_allclose(q_ik[i], ur5.ik(targets[i]).solutions[0].q, rtol=0, atol=1e-12)
     assert_same_for_every_thread_count(lambda t: ur5.ik_batch(positions[:60], threads=t))
 
 
