@@ -120,6 +120,16 @@ template <class L>
   for (int i = 0; i < n * kWidth<L>; ++i) a[i] = atan2_one(ys[i], xs[i]);
 }
 
+/// The last steps (lane::choose_nearest) with each lane's reference.
+template <class L>
+[[gnu::always_inline]] inline void answer_lanes(const BatchCommon& ch, const LaneBranches<L>& br,
+                                                const TargetLanes<L>& target, MaskOf<L> regular,
+                                                const BatchTargets& in, BatchAnswers& out) {
+  L ref[6];
+  for (int j = 0; j < 6; ++j) std::memcpy(&ref[j], in.ref[j], sizeof(L));
+  out.solved = choose_nearest(ch.choice, br, ref, target.G.R, target.Tt, regular, out.q);
+}
+
 /// atan2's -pi as pi: an angle in (-pi, pi].
 template <class L>
 [[gnu::always_inline]] inline L half_open(L a) {

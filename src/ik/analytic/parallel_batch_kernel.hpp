@@ -98,9 +98,7 @@ constexpr int kParallelPhi1 = 0, kParallelA1 = 1, kParallelA5 = 2, kParallelComb
       }
     }
   }
-  L ref[6];
-  for (int j = 0; j < 6; ++j) std::memcpy(&ref[j], in.ref[j], sizeof(L));
-  out.solved = choose_nearest(common.choice, br, ref, G.R, target.Tt, regular, out.q);
+  answer_lanes(common, br, target, regular, in, out);
 }
 
 }  // namespace

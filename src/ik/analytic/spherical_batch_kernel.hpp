@@ -102,9 +102,7 @@ constexpr int kSphericalPhi1 = 0, kSphericalA1 = 1, kSphericalA3 = 2, kSpherical
       }
     }
   }
-  L ref[6];
-  for (int j = 0; j < 6; ++j) std::memcpy(&ref[j], in.ref[j], sizeof(L));
-  out.solved = choose_nearest(common.choice, br, ref, G.R, target.Tt, regular, out.q);
+  answer_lanes(common, br, target, regular, in, out);
 }
 
 }  // namespace
