@@ -1,8 +1,8 @@
 // The threaded batch APIs on 1 and 2 threads (BatchOptions::threads = the benchmark argument),
 // wall-clock items per second: UR5 and KR210 IK of many pose targets (IkSolver, numerical and
 // closed form: its batch lanes), UR5 FK of one frame (fk_batch), and the RRP closed-form IK kernel
-// (threaded rrp_ik_batch). The ratio of the /2 and /1 lines is the 2-thread speed-up; run it when the
-// machine is otherwise idle.
+// (threaded rrp_ik_batch). The ratio of the /2 and /1 lines is the 2-thread speed-up; run it when
+// the machine is otherwise idle.
 #include <benchmark/benchmark.h>
 
 #include <random>

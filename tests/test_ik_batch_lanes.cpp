@@ -100,8 +100,8 @@ TEST(IkBatchLanes, AgreeWithSolveNearestOnEveryArm) {
         far_seeds.push_back((n + j) % 2 == 0 ? joint.lower - 1.0 : joint.upper + 2.0);
       }
     }
-    for (const std::vector<double>* seeds : {static_cast<std::vector<double>*>(nullptr),
-                                             &near_seeds, &far_seeds}) {
+    for (const std::vector<double>* seeds :
+         {static_cast<std::vector<double>*>(nullptr), &near_seeds, &far_seeds}) {
       const bool seeded = seeds != nullptr;
       const std::string how = !seeded ? "" : seeds == &near_seeds ? " near seeds" : " far seeds";
       const std::span<const double> seed_rows =

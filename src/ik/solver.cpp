@@ -290,14 +290,19 @@ IkResult IkSolver::solve_all(const IkTarget& target, const std::optional<Eigen::
   return solve_with(worker(0), target, seed ? &*seed : nullptr, true);
 }
 
-template <class PerTarget>
-void IkSolver::for_each_target(std::size_t n, const BatchOptions& options, PerTarget&& per_target) {
+template <class PerChunk>
+void IkSolver::for_each_chunk(std::size_t n, const BatchOptions& options, PerChunk&& per_chunk) {
   const ParallelPlan plan = plan_parallel(n, options, grain());
   if (workers_.size() < static_cast<std::size_t>(plan.workers)) {
     workers_.resize(static_cast<std::size_t>(plan.workers));
   }
-  parallel_for(plan, [&](std::size_t begin, std::size_t end, int k) {
-    Worker& w = worker(k);
+  parallel_for(
+      plan, [&](std::size_t begin, std::size_t end, int k) { per_chunk(worker(k), begin, end); });
+}
+
+template <class PerTarget>
+void IkSolver::for_each_target(std::size_t n, const BatchOptions& options, PerTarget&& per_target) {
+  for_each_chunk(n, options, [&](Worker& w, std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) per_target(w, i);
   });
 }
@@ -352,13 +357,9 @@ void IkSolver::solve(std::span<const IkTarget> targets, std::span<double> q,
     for_each_target(n, options, one_by_one);
     return;
   }
-  // The closed form's vector lanes, AnalyticIk::kLanes targets at a time; what they leave one at a time.
-  const ParallelPlan plan = plan_parallel(n, options, grain());
-  if (workers_.size() < static_cast<std::size_t>(plan.workers)) {
-    workers_.resize(static_cast<std::size_t>(plan.workers));
-  }
-  parallel_for(plan, [&](std::size_t begin, std::size_t end, int k) {
-    Worker& w = worker(k);
+  // The closed form's vector lanes, AnalyticIk::kLanes targets at a time; what they leave, one
+  // at a time.
+  for_each_chunk(n, options, [&](Worker& w, std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; i += AnalyticIk::kLanes) {
       const int m = static_cast<int>(std::min<std::size_t>(AnalyticIk::kLanes, end - i));
       const Eigen::Isometry3d* T[AnalyticIk::kLanes];
@@ -367,13 +368,13 @@ void IkSolver::solve(std::span<const IkTarget> targets, std::span<double> q,
       int index[AnalyticIk::kLanes];
       int lanes = 0;
       for (int j = 0; j < m; ++j) {
-        const IkTarget& target = targets[i + static_cast<std::size_t>(j)];
-        if (target.position_only || !(target.weights.array() == 1.0).all()) continue;
-        T[lanes] = &target.T_root_tip;
-        seed[lanes] = seeds.empty()          ? nullptr
+        const std::size_t t = i + static_cast<std::size_t>(j);
+        if (targets[t].position_only || !(targets[t].weights.array() == 1.0).all()) continue;
+        T[lanes] = &targets[t].T_root_tip;
+        seed[lanes] = seeds.empty()         ? nullptr
                       : seeds.size() == dof ? seeds.data()
-                                            : seeds.data() + (i + static_cast<std::size_t>(j)) * dof;
-        row[lanes] = q.data() + (i + static_cast<std::size_t>(j)) * dof;
+                                            : seeds.data() + t * dof;
+        row[lanes] = q.data() + t * dof;
         index[lanes++] = j;
       }
       const unsigned solved = analytic_->solve_nearest_lanes(T, seed, row, lanes);

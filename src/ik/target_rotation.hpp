@@ -12,15 +12,10 @@ namespace armkin::detail {
 /// Largest max |R^T R - I| of a rotation an IK target may have.
 inline constexpr double kTargetRotationTolerance = 1e-6;
 
-/// max |R^T R - I|.
-inline double rotation_orthonormality(const Eigen::Matrix3d& R) {
-  return (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-}
-
 /// Empty when R is a rotation within the tolerance, else the sentence that says it is not;
 /// `orthonormality` gets max |R^T R - I|.
 inline std::string target_rotation_problem(const Eigen::Matrix3d& R, double& orthonormality) {
-  orthonormality = rotation_orthonormality(R);
+  orthonormality = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   const double det = R.determinant();
   if (orthonormality <= kTargetRotationTolerance && det > 0.0) return {};
   return fmt::format("IK target: the rotation is not a rotation (|R^T R - I| = {:.3g}, det = {:.6g})",

@@ -103,13 +103,13 @@ class AnalyticIk {
   static constexpr int kLanes = 8;
   /// solve_nearest for up to kLanes targets at once, for batches: the three-parallel family and
   /// the spherical wrist read from the base (the UR arms; PUMA, KUKA, ABB, Fanuc) in vector
-  /// lanes, one target per lane. Each target i < n that
-  /// it solves as a regular case (valid, not singular, reached on the exact chain without
-  /// polishing, apart from other branches and from ties of the order) gets its model q (dof
-  /// values) in q[i] and bit i set in the answer; the caller answers the others by
-  /// solve_nearest. seed[i]: model q, or null for mid-limits. The answer is solve_nearest's
-  /// solution (the same branch and copies, rounded in another order: within 1e-12 rad but near
-  /// singularities, where the two grow apart, up to 1e-7 rad seen; both reach the target).
+  /// lanes, one target per lane (docs/ik.md). Each target i < n that it solves as a regular case
+  /// (valid, not singular, reached on the exact chain without polishing, apart from other
+  /// branches and from ties of the order) gets its model q (dof values) in q[i] and bit i set in
+  /// the answer; the caller answers the others by solve_nearest. seed[i]: model q, or null for
+  /// mid-limits. The answer is solve_nearest's solution (the same branch and copies, rounded in
+  /// another order: within 1e-12 rad but near singularities, where the two grow apart, up to
+  /// 1e-7 rad seen; both reach the target).
   unsigned solve_nearest_lanes(const Eigen::Isometry3d* const* T, const double* const* seed,
                                double* const* q, int n) const;
   /// Whether solve_nearest_lanes serves this chain (else it answers 0).

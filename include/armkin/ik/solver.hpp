@@ -137,6 +137,8 @@ class IkSolver {
   void check_seeds(std::size_t n, std::span<const double> seeds, const char* what) const;
   const Eigen::VectorXd* seed_of(Worker& w, std::span<const double> seeds, std::size_t i) const;
   ParallelGrain grain() const;
+  template <class PerChunk>
+  void for_each_chunk(std::size_t n, const BatchOptions& options, PerChunk&& per_chunk);
   template <class PerTarget>
   void for_each_target(std::size_t n, const BatchOptions& options, PerTarget&& per_target);
 

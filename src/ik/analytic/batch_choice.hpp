@@ -76,9 +76,9 @@ template <class L>
 /// rotation against the tip's at q = 0, and its translation.
 template <class L>
 [[gnu::always_inline]] inline unsigned choose_nearest(const BatchChoiceChain& ch,
-                                                  const LaneBranches<L>& br, const L* ref,
-                                                  const L* GR, const L* Tt, MaskOf<L> regular,
-                                                  double (*q)[kWidth<L>]) {
+                                                      const LaneBranches<L>& br, const L* ref,
+                                                      const L* GR, const L* Tt, MaskOf<L> regular,
+                                                      double (*q)[kWidth<L>]) {
   using Mask = MaskOf<L>;
   constexpr double two_pi = 2.0 * std::numbers::pi;
   constexpr double kApart = 1e-6, kTieRelative = 1e-12, kTieCopy = 1e-9;

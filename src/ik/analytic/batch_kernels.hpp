@@ -26,11 +26,11 @@ struct BatchCommon {
   Eigen::Vector3d h[6], p[6];  ///< the chain's axes and points (root frame, m)
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< the point subproblem 4 of q1 aims at, m
   double M_inv_R[9] = {}, M_inv_t[3] = {};           ///< M^-1, row-major rotation
-  double centre_d = 0.0;  ///< h2^T (centre - p1): subproblem 4 of q1
-  double phi3 = 0.0;      ///< q3 = phi3 +- a3 (rad)
+  double centre_d = 0.0;                             ///< h2^T (centre - p1): subproblem 4 of q1
+  double phi3 = 0.0;                                 ///< q3 = phi3 +- a3 (rad)
   /// |cos a| of the elbow beyond 1 + this: a miss solve_nearest does not follow either.
   double elbow_margin = 0.0;
-  double reach_m = 0.0;        ///< a target farther from joint 1's point is left to the caller
+  double reach_m = 0.0;         ///< a target farther from joint 1's point is left to the caller
   double rotation_slack = 0.0;  ///< ... and one with max |R^T R - I| above this, or det <= 0
   BatchChoiceChain choice;
 };

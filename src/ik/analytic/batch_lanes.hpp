@@ -33,7 +33,8 @@ template <class L>
   const double* Ri = ch.M_inv_R;
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) {
-      out.G.R[3 * r + c] = TR[3 * r] * Ri[c] + TR[3 * r + 1] * Ri[3 + c] + TR[3 * r + 2] * Ri[6 + c];
+      out.G.R[3 * r + c] =
+          TR[3 * r] * Ri[c] + TR[3 * r + 1] * Ri[3 + c] + TR[3 * r + 2] * Ri[6 + c];
     }
     out.G.t[r] = TR[3 * r] * ch.M_inv_t[0] + TR[3 * r + 1] * ch.M_inv_t[1] +
                  TR[3 * r + 2] * ch.M_inv_t[2] + out.Tt[r];
@@ -102,8 +103,7 @@ template <class L>
   const V3T<L> kxp = cross(h1, p);
   const L A = -dot(h2, cross(h1, kxp)), B = dot(h2, kxp);
   const L C = h2.dot(h1) * dot(h1, p);
-  const TwoRoots<L> a =
-      two_roots(A, B, sqrt_lanes(A * A + B * B), ch.centre_d - C, 1e-5, regular);
+  const TwoRoots<L> a = two_roots(A, B, sqrt_lanes(A * A + B * B), ch.centre_d - C, 1e-5, regular);
   for (int i = 0; i < 2; ++i) out.c[i] = a.c[i], out.s[i] = -a.s[i];
   out.phi_y = B, out.phi_x = A, out.a_y = a.sina, out.a_x = a.cosa;
   return out;

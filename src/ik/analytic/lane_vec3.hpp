@@ -98,8 +98,7 @@ template <class L>
   return times(G.linear(), v);
 }
 template <class L>
-[[gnu::always_inline]] inline V3T<L> times_transposed(const Eigen::Isometry3d& G,
-                                                      const V3T<L>& v) {
+[[gnu::always_inline]] inline V3T<L> times_transposed(const Eigen::Isometry3d& G, const V3T<L>& v) {
   const Eigen::Matrix3d& M = G.linear();
   return {M(0, 0) * v.x + M(1, 0) * v.y + M(2, 0) * v.z,
           M(0, 1) * v.x + M(1, 1) * v.y + M(2, 1) * v.z,
@@ -129,8 +128,7 @@ template <class L>
 }
 /// R(k, q) v with cos q = c, sin q = s: c v + s (k x v) + (1 - c)(k . v) k.
 template <class L>
-[[gnu::always_inline]] inline V3T<L> rotate(const Eigen::Vector3d& k, L c, L s,
-                                            const V3T<L>& v) {
+[[gnu::always_inline]] inline V3T<L> rotate(const Eigen::Vector3d& k, L c, L s, const V3T<L>& v) {
   const V3T<L> kv = cross(k, v);
   const L f = (1.0 - c) * dot(k, v);
   return {c * v.x + s * kv.x + f * k.x(), c * v.y + s * kv.y + f * k.y(),
@@ -153,9 +151,8 @@ template <class L>
 /// Subproblem 1's angle about k taking p to q (detail::subproblem1_angle), and whether p lies off
 /// the axis (else the angle is free: the lane is left to the scalar path).
 template <class L>
-[[gnu::always_inline]] inline MaskOf<L> subproblem1_angle(const Eigen::Vector3d& k,
-                                                          const V3T<L>& p, const V3T<L>& q, L& c,
-                                                          L& s) {
+[[gnu::always_inline]] inline MaskOf<L> subproblem1_angle(const Eigen::Vector3d& k, const V3T<L>& p,
+                                                          const V3T<L>& q, L& c, L& s) {
   const L kp = dot(k, p);
   const V3T<L> p_perp{p.x - kp * k.x(), p.y - kp * k.y(), p.z - kp * k.z()};
   unit_angle(dot(k, cross(p, q)), dot(p_perp, q), c, s);

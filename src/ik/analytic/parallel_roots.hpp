@@ -75,7 +75,8 @@ template <class L, class PoseG>
   regular &= subproblem1_angle(h2, splat_as<L>(k.u2), R234_u2, ct, st);
   out.wrist_regular = regular;
   // e2 e3 p4 from the target: G e6^-1 e5^-1 p4, then e1^-1.
-  const V3T<L> b5 = rotate_back(ch.h[4], c5, s5, splat_as<L>(Eigen::Vector3d(ch.p[3] - ch.p[4]))) + ch.p[4];
+  const V3T<L> b5 =
+      rotate_back(ch.h[4], c5, s5, splat_as<L>(Eigen::Vector3d(ch.p[3] - ch.p[4]))) + ch.p[4];
   const V3T<L> b6 = rotate_back(ch.h[5], c6, s6, b5 - ch.p[5]) + ch.p[5];
   const V3T<L> Y = rotate_back(ch.h[0], c1, s1, apply(G, b6) - ch.p[0]) + ch.p[0];
   // q3: |R3 P - Q| = |Y - p2|, as h^T R3 P = d.
@@ -95,12 +96,10 @@ template <class L, class PoseG>
     // q4 = sign4 (theta - q2 - sign3 q3).
     const L s3_signed = k.sign3 * s3;
     const L c_d = ct * c2 + st * s2, s_d = st * c2 - ct * s2;
-    const L cs[6][2] = {{c1, s1},
-                            {c2, s2},
-                            {c3, s3},
-                            {c_d * c3 + s_d * s3_signed, k.sign4 * (s_d * c3 - c_d * s3_signed)},
-                            {c5, s5},
-                            {c6, s6}};
+    const L cs[6][2] = {
+        {c1, s1}, {c2, s2},
+        {c3, s3}, {c_d * c3 + s_d * s3_signed, k.sign4 * (s_d * c3 - c_d * s3_signed)},
+        {c5, s5}, {c6, s6}};
     for (int j = 0; j < 6; ++j) {
       out.c[root][j] = cs[j][0];
       out.s[root][j] = cs[j][1];

@@ -15,8 +15,8 @@ namespace armkin::detail::lane {
 template <class L, class Scalar>
 [[gnu::always_inline]] inline void residual_lanes(const double* axes, const double* points,
                                                   const double* Mt, const Scalar* A,
-                                                  const Scalar* Tt, const L* s, const L* c,
-                                                  L& pos2, L& sin2, L& cos_err) {
+                                                  const Scalar* Tt, const L* s, const L* c, L& pos2,
+                                                  L& sin2, L& cos_err) {
   const L one = L{} + 1.0, zero = L{};
   L R[9] = {one, zero, zero, zero, one, zero, zero, zero, one};  // row-major
   L t[3] = {zero, zero, zero};
@@ -26,8 +26,8 @@ template <class L, class Scalar>
     const L v = one - ci;
     // Rodrigues: Ri = c I + v h h^T + s [h]x.
     const L Ri[9] = {ci + v * (hx * hx),      v * (hx * hy) - si * hz, v * (hx * hz) + si * hy,
-                         v * (hx * hy) + si * hz, ci + v * (hy * hy),      v * (hy * hz) - si * hx,
-                         v * (hx * hz) - si * hy, v * (hy * hz) + si * hx, ci + v * (hz * hz)};
+                     v * (hx * hy) + si * hz, ci + v * (hy * hy),      v * (hy * hz) - si * hx,
+                     v * (hx * hz) - si * hy, v * (hy * hz) + si * hx, ci + v * (hz * hz)};
     const double px = points[3 * i], py = points[3 * i + 1], pz = points[3 * i + 2];
     // d = p - Ri p, then t += R d, R = R Ri.
     L d[3];

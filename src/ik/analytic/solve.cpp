@@ -15,9 +15,9 @@
 
 #include "../target_rotation.hpp"
 #include "armkin/ik/analytic.hpp"
+#include "batch_kernels.hpp"
 #include "branch_residuals.hpp"
 #include "families.hpp"
-#include "batch_kernels.hpp"
 #include "scalar_math.hpp"
 #include "solution_set.hpp"
 #include "subproblems.hpp"
@@ -197,8 +197,7 @@ void AnalyticIk::solve_tracking(const Eigen::Isometry3d& T_root_tip, const Eigen
 }
 
 unsigned AnalyticIk::solve_nearest_lanes(const Eigen::Isometry3d* const* T,
-                                         const double* const* seed, double* const* q,
-                                         int n) const {
+                                         const double* const* seed, double* const* q, int n) const {
   static_assert(kLanes == detail::kBatchLanes);
   if (!lanes_) return 0;
   // Finite targets and seeds go to the lanes (which leave a rotation off by more than rounding,
