@@ -1,5 +1,5 @@
-// Fuzz target "analytic_ik": AnalyticIk (every solution, the nearest, tracking) on the UR5, UR5e
-// and PUMA 560 DH arms, exact or with every DH value moved by up to a tenth of the detection
+// Fuzz target "analytic_ik": AnalyticIk (every solution, the nearest, tracking, the batch lanes)
+// on the UR5, UR5e and PUMA 560 DH arms, exact or with every DH value moved by up to a tenth of the detection
 // tolerance, with fuzzed targets (a configuration's pose, wrist or shoulder singular, fuzzed,
 // far, non-finite, not a rotation) and seeds.
 #include <fmt/format.h>
@@ -122,6 +122,37 @@ void fuzz_analytic_ik(const std::uint8_t* data, std::size_t size) {
                      all.solutions.size()));
   if (!all.solutions.empty()) {
     expect(nearest.solutions[0].q == all.solutions[0].q, "the nearest is not the first of all");
+  }
+  // The batch lanes answer only what solve_nearest solves, with its solution (to rounding near
+  // singularities); the other lanes repeat the target.
+  if (ik.has_lanes()) {
+    const Eigen::Isometry3d* targets[AnalyticIk::kLanes];
+    const double* seeds[AnalyticIk::kLanes];
+    std::vector<double> rows(static_cast<size_t>(AnalyticIk::kLanes * dof));
+    double* q_rows[AnalyticIk::kLanes];
+    const int n = in.integer(1, AnalyticIk::kLanes);
+    for (int l = 0; l < AnalyticIk::kLanes; ++l) {
+      targets[l] = &T;
+      seeds[l] = seed ? seed->data() : nullptr;
+      q_rows[l] = &rows[static_cast<size_t>(l * dof)];
+    }
+    const unsigned solved = ik.solve_nearest_lanes(targets, seeds, q_rows, n);
+    expect(solved < (1u << n), "the lanes solved a lane beyond n");
+    for (int l = 0; l < n; ++l) {
+      if (((solved >> l) & 1u) == 0) continue;
+      expect(nearest.status == IkStatus::solved,
+             fmt::format("the lanes solved a target solve_nearest calls {}",
+                         to_string(nearest.status)));
+      if (nearest.solutions.empty()) break;
+      const Eigen::Map<const Eigen::VectorXd> q(q_rows[l], dof);
+      expect(q.allFinite() && (q - nearest.solutions[0].q).cwiseAbs().maxCoeff() < 1e-6,
+             "the lanes' solution is not solve_nearest's");
+      IkResult lane;
+      lane.status = IkStatus::solved;
+      lane.solutions.push_back(nearest.solutions[0]);
+      lane.solutions[0].q = q;
+      check_solutions(model, lane, T, "lanes");
+    }
   }
   if (finite && is_rotation(T.linear())) {
     check_solutions(model, all, T, "all");
