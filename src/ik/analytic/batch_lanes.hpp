@@ -111,6 +111,11 @@ template <class L>
 
 /// x[i] := atan2(y[i], x[i]) of n lane vectors in one vector pass (atan2_one's domain: max(|x|,
 /// |y|) within [1e-300, 1e300]).
+/// GCC vectorises the loop; clang (the fuzz build) does not, and says so.
+#if defined(__clang__)
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wpass-failed"
+#endif
 template <class L>
 [[gnu::always_inline]] inline void atan2_lanes(const L* y, const L* x, L* angle, int n) {
   const double* __restrict ys = reinterpret_cast<const double*>(y);
@@ -119,6 +124,9 @@ template <class L>
 #pragma omp simd
   for (int i = 0; i < n * kWidth<L>; ++i) a[i] = atan2_one(ys[i], xs[i]);
 }
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif
 
 /// The last steps (lane::choose_nearest) with each lane's reference.
 template <class L>
