@@ -3,7 +3,8 @@
 // of each lane to its preferred solution (each branch's copies nearest the reference within the
 // limits, the nearest branch, its residual check on the exact chain), with the cases that
 // solve_nearest decides otherwise (ties, merged branches, polishing) left to it. Include only from
-// ARMKIN_CLONES translation units: it is inlined into the clone. Internal to armkin.
+// the kernels' translation units (one per instruction set): everything is inlined. Internal to
+// armkin.
 #include <cmath>
 #include <cstring>
 #include <limits>
