@@ -255,17 +255,20 @@ int run_batch(const IkOptions& o, const RobotSetup& setup, const Units& units,
   constexpr std::size_t kBadRow = static_cast<std::size_t>(-2);
   std::vector<std::size_t> slot(rows.size());  // target index of each row, or why it has none
   std::vector<IkTarget> targets;
-  std::vector<IkResult> results;
+  std::vector<IkResult> results;    // every solution (--all)
+  std::vector<double> q_rows;       // else the preferred one, dof values a target
+  std::vector<IkStatus> statuses;
   std::vector<std::string> lines;
+  const std::size_t dof = static_cast<std::size_t>(model.dof());
 
   std::map<std::string, int> counts;
   long total = 0;
   bool bad = false, failed = false;
   BatchProgress progress(input, "ik");
-  auto joint_cells = [&](const IkSolution& s, std::string& out) {
+  auto joint_cells = [&](const double* q, std::string& out) {
     for (int i = 0; i < model.dof(); ++i) {
       out += ',';
-      out += csv_number(units.joint_from_si(dof_joint(model, i), s.q[i]));
+      out += csv_number(units.joint_from_si(dof_joint(model, i), q[i]));
     }
   };
   while (count > 0) {
@@ -296,28 +299,37 @@ int run_batch(const IkOptions& o, const RobotSetup& setup, const Units& units,
       slot[k] = targets.size();
       targets.push_back(target);
     }
-    results.resize(targets.size());
     lines.resize(targets.size());
-    solver.solve(targets, results, options, seeds, o.all);
+    statuses.resize(targets.size());
+    if (o.all) {
+      results.resize(targets.size());
+      solver.solve(targets, results, options, seeds, true);
+      for (std::size_t t = 0; t < targets.size(); ++t) statuses[t] = results[t].status;
+    } else {
+      // The preferred solution alone: the closed forms' batch lanes where they serve.
+      q_rows.resize(targets.size() * dof);
+      solver.solve(targets, q_rows, statuses, options, seeds);
+    }
     parallel_for(targets.size(), options, kFormatGrain,
                  [&](std::size_t begin, std::size_t end, int) {
                    for (std::size_t t = begin; t < end; ++t) {
-                     const IkResult& result = results[t];
                      std::string& line = lines[t];
                      line.clear();
-                     const std::string_view status = to_string(result.status);
-                     if (!result.ok()) {
+                     const std::string_view status = to_string(statuses[t]);
+                     const bool ok =
+                         statuses[t] == IkStatus::solved || statuses[t] == IkStatus::singular;
+                     if (!ok) {
                        line.append(status).append(empty_cells).append("\n");
                      } else if (!o.all) {
                        line.append(status);
-                       joint_cells(result.solutions.front(), line);
+                       joint_cells(&q_rows[t * dof], line);
                        line += '\n';
                      } else {
                        int index = 0;
-                       for (const IkSolution& s : result.solutions) {
+                       for (const IkSolution& s : results[t].solutions) {
                          if (!s.valid) continue;
                          fmt::format_to(std::back_inserter(line), "{},{}", status, index++);
-                         joint_cells(s, line);
+                         joint_cells(s.q.data(), line);
                          line += '\n';
                        }
                      }
@@ -335,10 +347,10 @@ int run_batch(const IkOptions& o, const RobotSetup& setup, const Units& units,
                                input.name, rows[k].line));
         continue;
       }
-      const IkResult& result = results[slot[k]];
-      ++counts[std::string(to_string(result.status))];
-      if (!result.ok()) {
-        if (result.status == IkStatus::invalid_input)
+      const IkStatus status = statuses[slot[k]];
+      ++counts[std::string(to_string(status))];
+      if (status != IkStatus::solved && status != IkStatus::singular) {
+        if (status == IkStatus::invalid_input)
           bad = true;
         else
           failed = true;

@@ -1,8 +1,10 @@
 // fk --csv and ik --csv in blocks on several threads: the same output (stdout and stderr, byte for
-// byte) for --threads 1, 2 and 7, bad rows named by their line across block boundaries, and the
-// progress line on stderr only when stderr is a terminal.
+// byte) for --threads 1, 2 and 7, bad rows named by their line across block boundaries, the
+// preferred solution of each six-axis pose, and the progress line on stderr only when stderr is a
+// terminal.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <random>
 #include <string>
@@ -122,6 +124,52 @@ TEST_F(CliBatch, IkOutputIsTheSameForAnyThreadCount) {
   const Outcome two = armkin("ik " + kUr5Options + " --csv " + quoted(poses_file) + " --threads 2");
   EXPECT_EQ(two.out, one.out);
   EXPECT_EQ(two.code, one.code);
+}
+
+TEST_F(CliBatch, IkCsvGivesEachPoseTheFirstOfItsSolutions) {
+  // ik --csv of six-axis poses (the closed form's batch lanes, eight targets at once) gives each
+  // target the first row of ik --csv --all (every solution, one target at a time): on the UR5
+  // (three parallel axes) and the KR210 (spherical wrist).
+  for (const std::string& file : {kUr5, std::string(ARMKIN_SOURCE_DIR) +
+                                             "/data/robots/kuka_kr210.urdf"}) {
+    const std::string options = "--urdf " + quoted(file) + " --tip tool0";
+    const Model model = load_urdf_file(file, {.base = "", .tip = "tool0"});
+    std::mt19937_64 rng(5);
+    std::string joints;  // within the limits and +-80 deg
+    for (int i = 0; i < 200; ++i) {
+      for (int j = 0; j < 6; ++j) {
+        const Joint& joint = model.joints()[static_cast<std::size_t>(model.dof_joint(j))];
+        const double lo = std::max(joint.lower, -1.4), hi = std::min(joint.upper, 1.4);
+        const double q = std::uniform_real_distribution<double>(lo, hi)(rng);
+        joints += num(q * 180.0 / 3.141592653589793) + (j < 5 ? "," : "\n");
+      }
+    }
+    const Outcome poses = armkin("fk " + options + " --csv -", joints);
+    ASSERT_EQ(poses.code, 0) << poses.err;
+    const std::string poses_file = write("poses.csv", poses.out);
+    const Outcome first = armkin("ik " + options + " --csv " + quoted(poses_file));
+    const Outcome all = armkin("ik " + options + " --csv " + quoted(poses_file) + " --all");
+    ASSERT_EQ(first.code, 0) << first.err;
+    ASSERT_EQ(all.code, 0) << all.err;
+    const auto rows = lines_of(first.out);
+    ASSERT_EQ(rows.size(), 201u);
+    // The --all rows of one target start at solution 0.
+    std::vector<std::vector<std::string>> firsts;
+    for (const std::string& line : lines_of(all.out)) {
+      const auto cells = split(line, ',');
+      if (cells.size() > 1 && cells[1] == "0") firsts.push_back(cells);
+    }
+    ASSERT_EQ(firsts.size(), 200u) << options;
+    for (std::size_t i = 0; i < 200; ++i) {
+      const auto cells = split(rows[i + 1], ',');
+      ASSERT_EQ(cells.size(), 7u);
+      EXPECT_EQ(cells[0], firsts[i][0]) << options << " target " << i;
+      for (std::size_t j = 1; j < 7; ++j) {
+        EXPECT_NEAR(std::stod(cells[j]), std::stod(firsts[i][j + 1]), 1e-9)
+            << options << " target " << i << " joint " << j;
+      }
+    }
+  }
 }
 
 TEST_F(CliBatch, ThreadsMustBeANonNegativeCount) {
