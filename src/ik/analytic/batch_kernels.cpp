@@ -27,10 +27,9 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 /// (~1e-15 / this rad).
 constexpr double kBatchSingular = 1e-5;
 
-/// The parts of every chain; P, Q: the elbow's subproblem 3 (|R3 P - Q| = delta).
-BatchCommon batch_common(const AnalyticStructure& s, const Eigen::Vector3d& P,
-                         const Eigen::Vector3d& Q, double c_phi, double s_phi, double r,
-                         double reach_m, double rotation_slack) {
+/// The parts of every chain, with its elbow.
+BatchCommon batch_common(const AnalyticStructure& s, const ElbowTerms& elbow, double reach_m,
+                         double rotation_slack) {
   BatchCommon ch;
   for (int i = 0; i < 6; ++i) ch.h[i] = s.h[i], ch.p[i] = s.p[i];
   ch.centre = s.centre;
@@ -40,10 +39,11 @@ BatchCommon batch_common(const AnalyticStructure& s, const Eigen::Vector3d& P,
     ch.M_inv_t[row] = M_inv.translation()[row];
   }
   ch.centre_d = s.h[1].dot(s.centre - s.p[0]);
-  ch.phi3 = std::atan2(s_phi, c_phi);
+  ch.phi3 = std::atan2(elbow.s_phi, elbow.c_phi);
   // A miss of the elbow's subproblem 3 by delta (m) puts |cos a| beyond 1 by at least
-  // delta r / (|P| + |Q|); solve_nearest follows a miss up to kNearMiss, twice that is sure.
-  ch.elbow_margin = 2.0 * kNearMiss * (P.norm() + Q.norm()) / std::max(r, 1e-300);
+  // delta r / (|p| + |q|); solve_nearest follows a miss up to kNearMiss, twice that is sure.
+  ch.elbow_margin =
+      2.0 * kNearMiss * (elbow.p.norm() + elbow.q.norm()) / std::max(elbow.r, 1e-300);
   ch.reach_m = reach_m;
   ch.rotation_slack = rotation_slack;
   ch.choice = batch_choice_chain(s);
@@ -86,31 +86,21 @@ BatchChain batch_chain(const AnalyticStructure& s, double reach_m, double rotati
   if (s.family == AnalyticFamily::three_parallel) {
     ParallelBatchChain& c = ch.parallel;
     c.k = parallel_constants(s, kBatchSingular);
-    c.common = batch_common(s, c.k.P, c.k.Q, c.k.c_phi, c.k.s_phi, c.k.r, reach_m, rotation_slack);
-    const Eigen::Vector3d kxp = s.h[4].cross(s.h[5]);
-    c.A5 = -s.h[1].dot(s.h[4].cross(kxp));
-    c.B5 = s.h[1].dot(kxp);
-    c.C5 = s.h[1].dot(s.h[4]) * s.h[4].dot(s.h[5]);
+    c.common = batch_common(s, c.k.elbow, reach_m, rotation_slack);
+    const Subproblem4Terms q5 = subproblem4_terms(s.h[1], s.h[4], s.h[5]);
+    c.A5 = q5.A;
+    c.B5 = q5.B;
+    c.C5 = q5.C;
     c.r5 = hypot_fast(c.A5, c.B5);
     c.phi5 = std::atan2(c.B5, c.A5);
-    ch.usable = c.k.turns && c.r5 > 1e-9 && c.common.choice.usable;
+    ch.usable = c.k.elbow.turns && c.r5 > 1e-9 && c.common.choice.usable;
   } else if (s.family == AnalyticFamily::spherical_wrist) {
     SphericalBatchChain& c = ch.spherical;
-    // Subproblem 3 of the elbow as detail::subproblem3/4: h = Q, k = h3, p = P.
-    c.P = s.centre - s.p[2];
-    c.Q = s.p[1] - s.p[2];
-    const Eigen::Vector3d kxp = s.h[2].cross(c.P);
-    c.A = -c.Q.dot(s.h[2].cross(kxp));
-    c.B = c.Q.dot(kxp);
-    c.C = c.Q.dot(s.h[2]) * s.h[2].dot(c.P);
-    c.r = hypot_fast(c.A, c.B);
-    const bool turns = c.r > 1e-9;
-    c.c_phi = turns ? c.A / c.r : 1.0;
-    c.s_phi = turns ? c.B / c.r : 0.0;
+    c.elbow = elbow_terms(s.h[2], s.centre - s.p[2], s.p[1] - s.p[2]);
     c.w6 = perpendicular(s.h[5]);
     c.singular = kBatchSingular;
-    c.common = batch_common(s, c.P, c.Q, c.c_phi, c.s_phi, c.r, reach_m, rotation_slack);
-    ch.usable = turns && c.common.choice.usable;
+    c.common = batch_common(s, c.elbow, reach_m, rotation_slack);
+    ch.usable = c.elbow.turns && c.common.choice.usable;
   }
   return ch;
 }

@@ -46,9 +46,7 @@ struct ParallelBatchChain {
 /// The spherical wrist: centre is the wrist centre.
 struct SphericalBatchChain {
   BatchCommon common;
-  /// The elbow: |R3 P - Q| = |v - p2| as h^T R3 P = d (detail::subproblem3/4).
-  Eigen::Vector3d P = Eigen::Vector3d::Zero(), Q = Eigen::Vector3d::Zero();
-  double A = 0.0, B = 0.0, C = 0.0, r = 0.0, c_phi = 1.0, s_phi = 0.0;
+  ElbowTerms elbow;  ///< |R3 (centre - p3) - (p2 - p3)| = |v - p2|
   Eigen::Vector3d w6 = Eigen::Vector3d::UnitX();  ///< a unit vector across h6
   double singular = 0.0;  ///< |h4 x R3^T R2^T R1^T GR h6| below this: wrist singular
 };

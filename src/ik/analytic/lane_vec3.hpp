@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "../../detail/lanes.hpp"
+#include "subproblems.hpp"
 
 namespace armkin::detail::lane {
 
@@ -158,6 +159,28 @@ template <class L>
   unit_angle(dot(k, cross(p, q)), dot(p_perp, q), c, s);
   const L p2 = dot(p, p);
   return dot(p_perp, p_perp) > 1e-28 * (p2 > 1.0 ? p2 : splat_as<L>(1.0));
+}
+
+/// Both roots of an elbow (detail::ElbowTerms) at |R p - q|^2 = delta2: cos a and sin a >= 0
+/// of theta = phi +- a, and each root's (cos, sin), root 0 the + one. Exact where |cos a| < 1
+/// and the elbow turns; meaningless elsewhere.
+template <class L>
+struct ElbowRoots {
+  L cosa, sina;
+  L c[2], s[2];
+};
+template <class L>
+[[gnu::always_inline]] inline ElbowRoots<L> elbow_roots(const ElbowTerms& e, L delta2) {
+  ElbowRoots<L> out;
+  out.cosa = (0.5 * (e.pq2 - delta2) - e.C) * (e.turns ? 1.0 / e.r : 0.0);
+  const L sin2 = (1.0 - out.cosa) * (1.0 + out.cosa);
+  out.sina = sqrt_lanes(sin2 > 0.0 ? sin2 : splat_as<L>(0.0));
+  for (int root = 0; root < 2; ++root) {
+    const L sa = root == 0 ? out.sina : -out.sina;
+    out.c[root] = e.c_phi * out.cosa - e.s_phi * sa;
+    out.s[root] = e.s_phi * out.cosa + e.c_phi * sa;
+  }
+  return out;
 }
 
 }  // namespace armkin::detail::lane

@@ -15,17 +15,7 @@ ParallelConstants parallel_constants(const AnalyticStructure& s, double singular
   k.sign3 = s.h[2].dot(s.h[1]) > 0.0 ? 1.0 : -1.0;
   k.sign4 = s.h[3].dot(s.h[1]) > 0.0 ? 1.0 : -1.0;
   k.singular = singular;
-  k.P = s.p[3] - s.p[2];
-  k.Q = s.p[1] - s.p[2];
-  const Eigen::Vector3d& h3 = s.h[2];
-  const Eigen::Vector3d kxp = h3.cross(k.P);
-  k.A = -k.Q.dot(h3.cross(kxp));
-  k.B = k.Q.dot(kxp);
-  k.C = k.Q.dot(h3) * h3.dot(k.P);
-  k.r = std::sqrt(k.A * k.A + k.B * k.B);
-  k.turns = k.r > 1e-9;
-  k.c_phi = k.turns ? k.A / k.r : 1.0;
-  k.s_phi = k.turns ? k.B / k.r : 0.0;
+  k.elbow = elbow_terms(s.h[2], s.p[3] - s.p[2], s.p[1] - s.p[2]);
   return k;
 }
 

@@ -13,18 +13,15 @@
 namespace armkin::detail {
 
 /// What the lanes share: the family chain's axes and points, u2 (a unit vector across h2), the
-/// signs of axes 3 and 4 against axis 2, the singular threshold, and subproblem 3 of q3 as
-/// subproblem 4 (all but its right-hand side constant: detail::subproblem3/4). Only types whose
-/// layout is the same for every instruction set (parallel_batch_kernel.hpp).
+/// signs of axes 3 and 4 against axis 2, the singular threshold, and subproblem 3 of q3 (the
+/// elbow: |R3 (p4 - p3) - (p2 - p3)|). Only types whose layout is the same for every instruction
+/// set (parallel_batch_kernel.hpp).
 struct ParallelConstants {
   Eigen::Vector3d h[6], p[6];
   Eigen::Vector3d u2 = Eigen::Vector3d::UnitX();
   double sign3 = 1.0, sign4 = 1.0;
   double singular = 0.0;  ///< |h6 x R5^T h2| below this: wrist singular (left to the caller)
-  Eigen::Vector3d P = Eigen::Vector3d::Zero(), Q = Eigen::Vector3d::Zero();  ///< p4 - p3, p2 - p3
-  double A = 0.0, B = 0.0, C = 0.0, r = 0.0;  ///< h^T R3 P = A cos + B sin + C, r = |(A, B)|
-  bool turns = false;  ///< r > 1e-9: |R3 P - Q| depends on q3 (else left to the caller)
-  double c_phi = 1.0, s_phi = 0.0;
+  ElbowTerms elbow;  ///< not turning: left to the caller
 };
 
 /// The constants of the chain s (three-parallel family).
@@ -79,18 +76,15 @@ template <class L, class PoseG>
       rotate_back(ch.h[4], c5, s5, splat_as<L>(Eigen::Vector3d(ch.p[3] - ch.p[4]))) + ch.p[4];
   const V3T<L> b6 = rotate_back(ch.h[5], c6, s6, b5 - ch.p[5]) + ch.p[5];
   const V3T<L> Y = rotate_back(ch.h[0], c1, s1, apply(G, b6) - ch.p[0]) + ch.p[0];
-  // q3: |R3 P - Q| = |Y - p2|, as h^T R3 P = d.
+  // q3: |R3 (p4 - p3) - (p2 - p3)| = |Y - p2|.
   const V3T<L> Yp1 = Y - ch.p[1];
-  const L d = 0.5 * (k.P.squaredNorm() + k.Q.squaredNorm() - dot(Yp1, Yp1));
-  cosa = (d - k.C) * (k.turns ? 1.0 / k.r : 0.0);
-  const L sin2 = (1.0 - cosa) * (1.0 + cosa);
-  out.sina = sqrt_lanes(sin2 > 0.0 ? sin2 : splat_as<L>(0.0));
-  const L sina = out.sina;
+  const ElbowRoots<L> elbow = elbow_roots(k.elbow, dot(Yp1, Yp1));
+  cosa = elbow.cosa;
+  out.sina = elbow.sina;
   for (int root = 0; root < 2; ++root) {
-    const L sa = root == 0 ? sina : -sina;
-    const L c3 = k.c_phi * cosa - k.s_phi * sa, s3 = k.s_phi * cosa + k.c_phi * sa;
+    const L c3 = elbow.c[root], s3 = elbow.s[root];
     // q2: subproblem 1 about h2 from e3 p4 to Y.
-    const V3T<L> r3p4 = rotate(ch.h[2], c3, s3, splat_as<L>(k.P)) + ch.p[2];
+    const V3T<L> r3p4 = rotate(ch.h[2], c3, s3, splat_as<L>(k.elbow.p)) + ch.p[2];
     L c2, s2;
     regular &= subproblem1_angle(h2, r3p4 - ch.p[1], Yp1, c2, s2);
     // q4 = sign4 (theta - q2 - sign3 q3).
@@ -105,7 +99,7 @@ template <class L, class PoseG>
       out.s[root][j] = cs[j][1];
     }
   }
-  if (!k.turns) regular = MaskOf<L>{};
+  if (!k.elbow.turns) regular = MaskOf<L>{};
 }
 
 }  // namespace lane

@@ -46,20 +46,16 @@ constexpr int kSphericalPhi1 = 0, kSphericalA1 = 1, kSphericalA3 = 2, kSpherical
     const L c1 = a1.c[i1], s1 = a1.s[i1];
     const V3T<L> v = rotate_back(h[0], c1, s1, a1.target - p[0]) + p[0];
     const V3T<L> u1 = rotate_back(h[0], c1, s1, u0), v1 = rotate_back(h[0], c1, s1, v0);
-    // q3: |R3 P - Q| = |v - p2|, as h^T R3 P = d (subproblem 3).
+    // q3: |R3 (centre - p3) - (p2 - p3)| = |v - p2| (subproblem 3).
     const V3T<L> vp2 = v - p[1];
-    const L d = 0.5 * (ch.P.squaredNorm() + ch.Q.squaredNorm() - dot(vp2, vp2));
-    const L cosa = (d - ch.C) * (1.0 / ch.r);
-    const Mask reaches = (cosa < 1.0) & (cosa > -1.0);
-    const Mask misses = abs_lanes(cosa) > 1.0 + common.elbow_margin;
-    const L sin2 = (1.0 - cosa) * (1.0 + cosa);
-    const L sina = sqrt_lanes(sin2 > 0.0 ? sin2 : splat_as<L>(0.0));
-    y[kSphericalA3 + i1] = sina, x[kSphericalA3 + i1] = cosa;
+    const ElbowRoots<L> elbow = elbow_roots(ch.elbow, dot(vp2, vp2));
+    const Mask reaches = (elbow.cosa < 1.0) & (elbow.cosa > -1.0);
+    const Mask misses = abs_lanes(elbow.cosa) > 1.0 + common.elbow_margin;
+    y[kSphericalA3 + i1] = elbow.sina, x[kSphericalA3 + i1] = elbow.cosa;
     for (int i3 = 0; i3 < 2; ++i3) {
-      const L sa = i3 == 0 ? sina : -sina;
-      const L c3 = ch.c_phi * cosa - ch.s_phi * sa, s3 = ch.s_phi * cosa + ch.c_phi * sa;
+      const L c3 = elbow.c[i3], s3 = elbow.s[i3];
       // q2: subproblem 1 about h2 from R3 (centre - p3) + p3 to v.
-      const V3T<L> r3W = rotate(h[2], c3, s3, splat_as<L>(ch.P)) + p[2];
+      const V3T<L> r3W = rotate(h[2], c3, s3, splat_as<L>(ch.elbow.p)) + p[2];
       L c2, s2;
       Mask arm = subproblem1_angle(h[1], r3W - p[1], vp2, c2, s2);
       const V3T<L> u = rotate_back(h[2], c3, s3, rotate_back(h[1], c2, s2, u1));

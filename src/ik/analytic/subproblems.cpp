@@ -34,10 +34,7 @@ Angles subproblem1_angle(const Eigen::Vector3d& k, const Eigen::Vector3d& p,
 Angles subproblem4(const Eigen::Vector3d& h, const Eigen::Vector3d& k, const Eigen::Vector3d& p,
                    double d) {
   // h^T R p = A cos(theta) + B sin(theta) + C = r cos(theta - phi) + C.
-  const Eigen::Vector3d kxp = k.cross(p);
-  const double A = -h.dot(k.cross(kxp));  // h^T (p - (k^T p) k)
-  const double B = h.dot(kxp);
-  const double C = h.dot(k) * k.dot(p);
+  const auto [A, B, C] = subproblem4_terms(h, k, p);
   const double r = hypot_fast(A, B);
   Angles out;
   const double rhs = d - C;

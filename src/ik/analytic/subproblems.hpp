@@ -34,6 +34,40 @@ Angles subproblem1(const Eigen::Vector3d& k, const Eigen::Vector3d& p, const Eig
 Angles subproblem1_angle(const Eigen::Vector3d& k, const Eigen::Vector3d& p,
                          const Eigen::Vector3d& q);
 
+/// The terms of subproblem 4: h^T R(k, theta) p = A cos theta + B sin theta + C.
+struct Subproblem4Terms {
+  double A, B, C;
+};
+inline Subproblem4Terms subproblem4_terms(const Eigen::Vector3d& h, const Eigen::Vector3d& k,
+                                          const Eigen::Vector3d& p) {
+  const Eigen::Vector3d kxp = k.cross(p);
+  return {-h.dot(k.cross(kxp)), h.dot(kxp), h.dot(k) * k.dot(p)};
+}
+
+/// Subproblem 3 with k, p and q fixed (a chain's elbow), as subproblem 4 with h = q:
+/// |R(k, theta) p - q|^2 = delta2 at theta = phi +- a, cos a = ((pq2 - delta2) / 2 - C) / r
+/// (lane::elbow_roots). Only types whose layout is the same for every instruction set.
+struct ElbowTerms {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero(), q = Eigen::Vector3d::Zero();
+  double pq2 = 0.0;  ///< |p|^2 + |q|^2
+  double C = 0.0, r = 0.0, c_phi = 1.0, s_phi = 0.0;  ///< r = |(A, B)|, (c_phi, s_phi) = (A, B) / r
+  bool turns = false;  ///< r > 1e-9: the distance depends on theta
+};
+inline ElbowTerms elbow_terms(const Eigen::Vector3d& k, const Eigen::Vector3d& p,
+                              const Eigen::Vector3d& q) {
+  ElbowTerms e;
+  e.p = p;
+  e.q = q;
+  e.pq2 = p.squaredNorm() + q.squaredNorm();
+  const Subproblem4Terms t = subproblem4_terms(q, k, p);
+  e.C = t.C;
+  e.r = std::sqrt(t.A * t.A + t.B * t.B);
+  e.turns = e.r > 1e-9;
+  e.c_phi = e.turns ? t.A / e.r : 1.0;
+  e.s_phi = e.turns ? t.B / e.r : 0.0;
+  return e;
+}
+
 /// Subproblem 4: theta with h^T R(k, theta) p = d. Two solutions (one when they coincide); none
 /// exact when |d| is out of reach: then the closest one, gap = the shortfall. count 0 when
 /// h^T R p varies by at most 1e-9 with theta (every theta, exact when d matches to 1e-9).
