@@ -47,6 +47,15 @@ std::string_view to_string(IkMethod method) {
   return "none";
 }
 
+namespace {
+
+/// A full pose with unit weights: what a 6R closed form answers.
+bool closed_form_pose(const IkTarget& target) {
+  return !target.position_only && (target.weights.array() == 1.0).all();
+}
+
+}  // namespace
+
 /// One thread's solvers and scratch.
 struct IkSolver::Worker {
   explicit Worker(const Model& model) : data(model) {}
@@ -162,11 +171,17 @@ void IkSolver::check_seeds(std::size_t n, std::span<const double> seeds, const c
   }
 }
 
-const Eigen::VectorXd* IkSolver::seed_of(Worker& w, std::span<const double> seeds,
-                                         std::size_t i) const {
+const double* IkSolver::seed_row(std::span<const double> seeds, std::size_t i) const {
   if (seeds.empty()) return nullptr;
   const std::size_t dof = static_cast<std::size_t>(model_.dof());
-  const double* row = seeds.data() + (seeds.size() == dof ? 0 : i * dof);
+  return seeds.data() + (seeds.size() == dof ? 0 : i * dof);
+}
+
+const Eigen::VectorXd* IkSolver::seed_of(Worker& w, std::span<const double> seeds,
+                                         std::size_t i) const {
+  const double* row = seed_row(seeds, i);
+  if (row == nullptr) return nullptr;
+  const std::size_t dof = static_cast<std::size_t>(model_.dof());
   w.seed.resize(static_cast<Eigen::Index>(dof));
   for (std::size_t j = 0; j < dof; ++j) w.seed[static_cast<Eigen::Index>(j)] = row[j];
   return &w.seed;
@@ -211,7 +226,7 @@ IkResult IkSolver::solve_chain(Worker& w, const IkTarget& target, const Eigen::V
                                bool all) {
   const Model& model = chain_model();
   const bool unit_weights = (target.weights.array() == 1.0).all();
-  if (analytic_ && unit_weights && !target.position_only) {
+  if (analytic_ && closed_form_pose(target)) {
     IkResult result;
     analytic_->solve(target.T_root_tip, seed, result);
     return result;
@@ -247,7 +262,7 @@ const IkResult& IkSolver::solve_into(Worker& w, const IkTarget& target, const Ei
                                      bool track) {
   // The closed forms into the worker's result, reusing its storage (no allocation once warm):
   // the preferred solution alone, or (track) the one on the seed's branch.
-  if (analytic_ && (target.weights.array() == 1.0).all() && !target.position_only) {
+  if (analytic_ && closed_form_pose(target)) {
     const Eigen::VectorXd* chain_q = locked_ ? chain_seed(w, seed) : seed;
     IkResult& out = locked_ ? w.chain_result : w.result;
     if (track && chain_q != nullptr) {
@@ -369,11 +384,9 @@ void IkSolver::solve(std::span<const IkTarget> targets, std::span<double> q,
       int lanes = 0;
       for (int j = 0; j < m; ++j) {
         const std::size_t t = i + static_cast<std::size_t>(j);
-        if (targets[t].position_only || !(targets[t].weights.array() == 1.0).all()) continue;
+        if (!closed_form_pose(targets[t])) continue;
         T[lanes] = &targets[t].T_root_tip;
-        seed[lanes] = seeds.empty()         ? nullptr
-                      : seeds.size() == dof ? seeds.data()
-                                            : seeds.data() + t * dof;
+        seed[lanes] = seed_row(seeds, t);
         row[lanes] = q.data() + t * dof;
         index[lanes++] = j;
       }

@@ -135,6 +135,7 @@ class IkSolver {
   const IkResult& solve_into(Worker& w, const IkTarget& target, const Eigen::VectorXd* seed,
                              bool track = false);
   void check_seeds(std::size_t n, std::span<const double> seeds, const char* what) const;
+  const double* seed_row(std::span<const double> seeds, std::size_t i) const;
   const Eigen::VectorXd* seed_of(Worker& w, std::span<const double> seeds, std::size_t i) const;
   ParallelGrain grain() const;
   template <class PerChunk>

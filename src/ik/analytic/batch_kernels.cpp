@@ -42,8 +42,7 @@ BatchCommon batch_common(const AnalyticStructure& s, const ElbowTerms& elbow, do
   ch.phi3 = std::atan2(elbow.s_phi, elbow.c_phi);
   // A miss of the elbow's subproblem 3 by delta (m) puts |cos a| beyond 1 by at least
   // delta r / (|p| + |q|); solve_nearest follows a miss up to kNearMiss, twice that is sure.
-  ch.elbow_margin =
-      2.0 * kNearMiss * (elbow.p.norm() + elbow.q.norm()) / std::max(elbow.r, 1e-300);
+  ch.elbow_margin = 2.0 * kNearMiss * (elbow.p.norm() + elbow.q.norm()) / std::max(elbow.r, 1e-300);
   ch.reach_m = reach_m;
   ch.rotation_slack = rotation_slack;
   ch.choice = batch_choice_chain(s);

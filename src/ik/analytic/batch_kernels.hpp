@@ -46,7 +46,7 @@ struct ParallelBatchChain {
 /// The spherical wrist: centre is the wrist centre.
 struct SphericalBatchChain {
   BatchCommon common;
-  ElbowTerms elbow;  ///< |R3 (centre - p3) - (p2 - p3)| = |v - p2|
+  ElbowTerms elbow;                               ///< |R3 (centre - p3) - (p2 - p3)| = |v - p2|
   Eigen::Vector3d w6 = Eigen::Vector3d::UnitX();  ///< a unit vector across h6
   double singular = 0.0;  ///< |h4 x R3^T R2^T R1^T GR h6| below this: wrist singular
 };

@@ -82,19 +82,21 @@ template <class L>
   return out;
 }
 
+/// The first two pairs a kernel gives atan2 are joint 1's: phi1 and a1, q1 = -(phi1 +- a1).
+inline constexpr int kFirstJointAtan2 = 2;
+
 /// The roots of joint 1 (q1 = -theta, h2^T R(h1, theta) (G centre - p1) = h2^T (centre - p1)):
-/// cosines and sines, and the pairs (phi1 as (B, A), a1) whose atan2 gives q1 = -(phi1 +- a1).
-/// A centre within 1e-5 m of axis 1 (solve_nearest: 1e-9, a free joint) is left to it, as is
-/// any threshold the two could round to either side.
+/// cosines and sines, and into y[0, 2), x[0, 2) the pairs (phi1 as (B, A), a1) whose angles
+/// first_joint_angle takes. A centre within 1e-5 m of axis 1 (solve_nearest: 1e-9, a free joint)
+/// is left to it, as is any threshold the two could round to either side.
 template <class L>
 struct FirstJoint {
   L c[2], s[2];
-  L phi_y, phi_x, a_y, a_x;
   V3T<L> target;  ///< G centre
 };
 template <class L>
 [[gnu::always_inline]] inline FirstJoint<L> first_joint(const BatchCommon& ch, const PoseT<L>& G,
-                                                        MaskOf<L>& regular) {
+                                                        MaskOf<L>& regular, L* y, L* x) {
   const Eigen::Vector3d& h1 = ch.h[0];
   const Eigen::Vector3d& h2 = ch.h[1];
   FirstJoint<L> out;
@@ -105,8 +107,15 @@ template <class L>
   const L C = h2.dot(h1) * dot(h1, p);
   const TwoRoots<L> a = two_roots(A, B, sqrt_lanes(A * A + B * B), ch.centre_d - C, 1e-5, regular);
   for (int i = 0; i < 2; ++i) out.c[i] = a.c[i], out.s[i] = -a.s[i];
-  out.phi_y = B, out.phi_x = A, out.a_y = a.sina, out.a_x = a.cosa;
+  y[0] = B, x[0] = A;
+  y[1] = a.sina, x[1] = a.cosa;
   return out;
+}
+
+/// q1 of root i1 in (-pi, pi], from the angles of first_joint's pairs.
+template <class L>
+[[gnu::always_inline]] inline L first_joint_angle(const L* angle, int i1) {
+  return wrap_lanes(-(angle[0] + (i1 == 0 ? angle[1] : -angle[1])));
 }
 
 /// x[i] := atan2(y[i], x[i]) of n lane vectors in one vector pass (atan2_one's domain: max(|x|,

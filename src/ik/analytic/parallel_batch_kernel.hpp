@@ -22,8 +22,8 @@ namespace {
 
 /// The angles the kernel takes by atan2 (the others are sums of them): per target, phi1 and a1,
 /// a5 of each q1 root, and per (q1, q5) combination q6, theta, a3 and q2 of both q3 roots.
-constexpr int kParallelAtan2 = 4 + 4 * 5;
-constexpr int kParallelPhi1 = 0, kParallelA1 = 1, kParallelA5 = 2, kParallelCombination = 4;
+constexpr int kParallelA5 = lane::kFirstJointAtan2, kParallelCombination = kParallelA5 + 2;
+constexpr int kParallelAtan2 = kParallelCombination + 4 * 5;
 
 /// The three-parallel family's kernel.
 [[gnu::always_inline]] inline void parallel_batch_kernel(const ParallelBatchChain& ch,
@@ -40,9 +40,7 @@ constexpr int kParallelPhi1 = 0, kParallelA1 = 1, kParallelA5 = 2, kParallelComb
   Mask regular = target.regular;
   // What atan2 takes: y[k], x[k].
   L y[kParallelAtan2], x[kParallelAtan2];
-  const FirstJoint<L> a1 = first_joint(common, G, regular);
-  y[kParallelPhi1] = a1.phi_y, x[kParallelPhi1] = a1.phi_x;
-  y[kParallelA1] = a1.a_y, x[kParallelA1] = a1.a_x;
+  const FirstJoint<L> a1 = first_joint(common, G, regular, y, x);
   // q5: h2^T R(h5, q5) h6 = (R1 h2)^T GR h6, for each q1; then the rest of each (q1, q5).
   const V3T<L> GR_h6 = times(G, splat_as<L>(common.h[5]));
   LaneBranches<L> br;
@@ -79,8 +77,7 @@ constexpr int kParallelPhi1 = 0, kParallelA1 = 1, kParallelA5 = 2, kParallelComb
   // Each branch's joints in (-pi, pi]: q1 = -(phi1 +- a1), q5 = phi5 +- a5, q3 = phi3 +- a3,
   // q4 = sign4 (theta - q2 - sign3 q3).
   for (int i1 = 0; i1 < 2; ++i1) {
-    const L a = i1 == 0 ? angle[kParallelA1] : -angle[kParallelA1];
-    const L q1 = wrap_lanes(-(angle[kParallelPhi1] + a));
+    const L q1 = first_joint_angle(angle, i1);
     for (int i5 = 0; i5 < 2; ++i5) {
       const L a5 = i5 == 0 ? angle[kParallelA5 + i1] : -angle[kParallelA5 + i1];
       const L q5 = wrap_lanes(ch.phi5 + a5);

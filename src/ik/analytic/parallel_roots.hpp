@@ -21,7 +21,7 @@ struct ParallelConstants {
   Eigen::Vector3d u2 = Eigen::Vector3d::UnitX();
   double sign3 = 1.0, sign4 = 1.0;
   double singular = 0.0;  ///< |h6 x R5^T h2| below this: wrist singular (left to the caller)
-  ElbowTerms elbow;  ///< not turning: left to the caller
+  ElbowTerms elbow;       ///< not turning: left to the caller
 };
 
 /// The constants of the chain s (three-parallel family).

@@ -18,8 +18,8 @@ namespace {
 
 /// The angles the kernel takes by atan2: per target phi1, a1 and a3 of each q1 root, and per
 /// arm branch (q1, q3) q2 and q4, q5, q6 of both wrist roots.
-constexpr int kSphericalAtan2 = 4 + 4 * 7;
-constexpr int kSphericalPhi1 = 0, kSphericalA1 = 1, kSphericalA3 = 2, kSphericalArm = 4;
+constexpr int kSphericalA3 = lane::kFirstJointAtan2, kSphericalArm = kSphericalA3 + 2;
+constexpr int kSphericalAtan2 = kSphericalArm + 4 * 7;
 
 /// The spherical wrist's kernel.
 [[gnu::always_inline]] inline void spherical_batch_kernel(const SphericalBatchChain& ch,
@@ -35,9 +35,7 @@ constexpr int kSphericalPhi1 = 0, kSphericalA1 = 1, kSphericalA3 = 2, kSpherical
   const PoseT<L>& G = target.G;
   Mask regular = target.regular;
   L y[kSphericalAtan2], x[kSphericalAtan2];
-  const FirstJoint<L> a1 = first_joint(common, G, regular);
-  y[kSphericalPhi1] = a1.phi_y, x[kSphericalPhi1] = a1.phi_x;
-  y[kSphericalA1] = a1.a_y, x[kSphericalA1] = a1.a_x;
+  const FirstJoint<L> a1 = first_joint(common, G, regular, y, x);
   // What the wrist must do: take h6 to GR h6 and w6 to GR w6.
   const V3T<L> u0 = times(G, splat_as<L>(h[5])), v0 = times(G, splat_as<L>(ch.w6));
   const WristAxes axes{h[3], h[4], h[5], ch.w6};
@@ -83,8 +81,7 @@ constexpr int kSphericalPhi1 = 0, kSphericalA1 = 1, kSphericalA3 = 2, kSpherical
   atan2_lanes(y, x, angle, kSphericalAtan2);
   // q1 = -(phi1 +- a1), q3 = phi3 +- a3, the others as atan2 gives them.
   for (int i1 = 0; i1 < 2; ++i1) {
-    const L a = i1 == 0 ? angle[kSphericalA1] : -angle[kSphericalA1];
-    const L q1 = wrap_lanes(-(angle[kSphericalPhi1] + a));
+    const L q1 = first_joint_angle(angle, i1);
     for (int i3 = 0; i3 < 2; ++i3) {
       const L a3 = i3 == 0 ? angle[kSphericalA3 + i1] : -angle[kSphericalA3 + i1];
       const L q3 = wrap_lanes(common.phi3 + a3);

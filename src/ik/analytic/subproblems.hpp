@@ -49,9 +49,9 @@ inline Subproblem4Terms subproblem4_terms(const Eigen::Vector3d& h, const Eigen:
 /// (lane::elbow_roots). Only types whose layout is the same for every instruction set.
 struct ElbowTerms {
   Eigen::Vector3d p = Eigen::Vector3d::Zero(), q = Eigen::Vector3d::Zero();
-  double pq2 = 0.0;  ///< |p|^2 + |q|^2
+  double pq2 = 0.0;                                   ///< |p|^2 + |q|^2
   double C = 0.0, r = 0.0, c_phi = 1.0, s_phi = 0.0;  ///< r = |(A, B)|, (c_phi, s_phi) = (A, B) / r
-  bool turns = false;  ///< r > 1e-9: the distance depends on theta
+  bool turns = false;                                 ///< r > 1e-9: the distance depends on theta
 };
 inline ElbowTerms elbow_terms(const Eigen::Vector3d& k, const Eigen::Vector3d& p,
                               const Eigen::Vector3d& q) {
