@@ -208,6 +208,23 @@ TEST(AnalyticDetection, InsideTheToleranceIsPolishedOutsideItIsNumerical) {
       << numeric.analytic_reason();
 }
 
+TEST(AnalyticDetection, MeasuresTheGapToTheIdealGeometry) {
+  // Axis 4 of the UR5 tilted by t rad: sine t times the chain's length (about 1.2 m).
+  for (double tilt : {1e-9, 1e-7}) {
+    const Model m = tilted_ur5(tilt);
+    const AnalyticDetection d = detect_analytic(m, m.tool_frame());
+    ASSERT_TRUE(d.structure) << d.reason;
+    EXPECT_GT(d.structure->ideal_gap_m, 0.5 * tilt);
+    EXPECT_LT(d.structure->ideal_gap_m, 3.0 * tilt);
+  }
+  // The URDFs of the arms the batch lanes serve are ideal to rounding.
+  for (const char* file : {"ur5.urdf", "kuka_kr210.urdf", "abb_irb2400.urdf"}) {
+    const Model m = load_urdf_file(testing::robot_file(file), {.base = "", .tip = "tool0"});
+    EXPECT_LT(detect_analytic(m, m.tool_frame()).structure->ideal_gap_m, 1e-15) << file;
+  }
+  EXPECT_EQ(AnalyticStructure{}.ideal_gap_m, std::numeric_limits<double>::infinity());
+}
+
 // ---------------------------------------------------------------------------------------------
 // The proof
 

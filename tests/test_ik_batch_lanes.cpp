@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <bit>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "armkin/io/dh.hpp"
 #include "armkin/io/urdf.hpp"
 #include "armkin/kinematics.hpp"
+#include "armkin/robots/dh_arms.hpp"
 #include "armkin/robots/registry.hpp"
 #include "ik/analytic/batch_kernels.hpp"
 #include "robot_catalog.hpp"
@@ -45,6 +47,11 @@ std::vector<Arm> lane_arms() {
   for (const char* name : {"ur5e", "puma560"}) {
     arms.push_back({std::string("builtin ") + name, make_builtin_robot(name)});
   }
+  // Off its ideal geometry by rounding's size (axis 4 tilted by 1e-14 rad): the lanes still
+  // answer (residuals within 1e-13), with a wider margin for the elbow's misses.
+  DhTable tilted = ur5_dh_table();
+  tilted.rows[2].alpha += 1e-14;
+  arms.push_back({"ur5 tilted 1e-14 rad", make_dh_model(tilted)});
   return arms;
 }
 
@@ -175,6 +182,55 @@ TEST(IkBatchLanes, AgreeWithSolveNearestOnEveryArm) {
       }
       EXPECT_LE(apart, 1 + count / 100) << arm.name << how;
     }
+  }
+}
+
+TEST(IkBatchLanes, AnElbowAtItsFoldIsLeftToSolveNearest) {
+  // Elbows stretched or folded (q3 = phi3 or phi3 + pi: cos a = +-1), on the UR arms next to a
+  // singular wrist (q5 0.01 rad from pi), where the lanes' and solve_nearest's rounding of cos a
+  // differ by up to 1e-12: solve_nearest may see one root where the lanes see two, 3e-6 rad
+  // apart (seen on the built-in UR5e). The lanes give such a target to solve_nearest, or its
+  // answer.
+  for (const Arm& arm : lane_arms()) {
+    const Model& m = arm.model;
+    IkSolver solver(m, m.tool_frame());
+    const detail::BatchChain chain =
+        detail::batch_chain(*detect_analytic(m, m.tool_frame()).structure, 10.0, 1e-12);
+    const double phi3 = chain.family == AnalyticFamily::three_parallel
+                            ? chain.parallel.common.phi3
+                            : chain.spherical.common.phi3;
+    Data data(m);
+    std::mt19937_64 rng(testing::test_seed() + 41);
+    std::uniform_real_distribution<double> off(-0.01, 0.01);
+    int answered = 0;
+    for (int group = 0; group < 250; ++group) {
+      Eigen::Isometry3d T[AnalyticIk::kLanes];
+      const Eigen::Isometry3d* target[AnalyticIk::kLanes];
+      const double* seed[AnalyticIk::kLanes] = {};
+      double rows[AnalyticIk::kLanes][6];
+      double* row[AnalyticIk::kLanes];
+      for (int l = 0; l < AnalyticIk::kLanes; ++l) {
+        Eigen::VectorXd q = testing::random_configuration(m, rng);
+        q[2] = phi3 + (group % 2 == 0 ? 0.0 : std::numbers::pi);
+        const double near_pi = (l % 2 == 0 ? std::numbers::pi : -std::numbers::pi) + off(rng);
+        if (chain.family == AnalyticFamily::three_parallel) q[4] = near_pi;
+        forward_kinematics(m, data, q);
+        T[l] = data.T_root_frame[static_cast<std::size_t>(m.tool_frame())];
+        target[l] = &T[l];
+        row[l] = rows[l];
+      }
+      const unsigned solved = solver.analytic()->solve_nearest_lanes(target, seed, row, 8);
+      for (int l = 0; l < AnalyticIk::kLanes; ++l) {
+        if (((solved >> l) & 1u) == 0) continue;
+        ++answered;
+        const IkResult& one = solver.solve_preferred(IkTarget::pose(T[l]), nullptr);
+        ASSERT_EQ(one.status, IkStatus::solved) << arm.name;
+        for (int j = 0; j < 6; ++j) {
+          EXPECT_NEAR(rows[l][j], one.solutions.front().q[j], 1e-9) << arm.name << " joint " << j;
+        }
+      }
+    }
+    RecordProperty(arm.name + " answered", answered);
   }
 }
 

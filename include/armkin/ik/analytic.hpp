@@ -7,6 +7,7 @@
 // with joint 7 locked: T^-1 solved on the reversed chain). Every branch, every in-limit +-2 pi
 // copy, each polished by Newton steps on the exact model.
 #include <Eigen/Geometry>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -50,6 +51,10 @@ struct AnalyticStructure {
   Eigen::Vector3d shoulder = Eigen::Vector3d::Zero();   ///< axes 1 and 2's meeting (intersecting)
   int q_index[6] = {0, 0, 0, 0, 0, 0};                  ///< model q index of each joint
   double lower[6] = {}, upper[6] = {};                  ///< limits, rad (+-inf: continuous)
+  /// How far the chain lies from its family's ideal geometry, m (detect_analytic measures it;
+  /// unknown: +inf): the largest miss of the axes the family has meet, and the sine of the angle
+  /// of those it has parallel times the chain's length.
+  double ideal_gap_m = std::numeric_limits<double>::infinity();
 };
 
 /// The chain read from the tip: T^-1(q) = e^[S'1 q6] ... e^[S'6 q1] M^-1, so its joint i is

@@ -95,7 +95,7 @@ template <class L>
       // convex in the copy's index); a tie of two copies is left to solve_nearest.
       const L t = (ref[j] - x) * (1.0 / two_pi);
       L m = round_lanes(t);
-      tie |= abs_lanes(t - m) > 0.5 - kTieCopy;
+      tie |= br.exists[b] & (abs_lanes(t - m) > 0.5 - kTieCopy);
       if (!ch.continuous[j]) {
         const double lo = ch.lower[j], hi = ch.upper[j];
         const L lo0 = splat_as<L>(ch.m_lo[j]), hi0 = splat_as<L>(ch.m_hi[j]);
@@ -106,7 +106,7 @@ template <class L>
         m = m > m_hi ? m_hi : m;
         const L copy = x + two_pi * m;
         const Mask within = (copy >= lo) & (copy <= hi);
-        tie |= has & ~within;  // rounding at a limit
+        tie |= br.exists[b] & has & ~within;  // rounding at a limit
         valid &= has;
         Q[b][j] = copy;
       } else {

@@ -26,6 +26,17 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 /// rounding could put it on either side, and the two closed forms' rounding grows apart there
 /// (~1e-15 / this rad).
 constexpr double kBatchSingular = 1e-5;
+/// An elbow's miss (m) past which solve_nearest surely finds nothing on the exact chain, however
+/// ideal the chain: it keeps a polished near miss within 1e-9 m of the target.
+constexpr double kMissFloor = 1e-6;
+
+/// How far (m) an elbow's miss of the ideal geometry may still reach the target on the exact
+/// chain (solve_nearest follows misses up to kNearMiss): near a fold a miss grows as the square
+/// root of the chain's gap to its ideal geometry (2e-4 m seen at 1e-5 m), here ten times that.
+double elbow_reach_m(const AnalyticStructure& s, double reach_m) {
+  if (!std::isfinite(s.ideal_gap_m)) return kNearMiss;
+  return std::min(kNearMiss, kMissFloor + 10.0 * std::sqrt(s.ideal_gap_m * reach_m));
+}
 
 /// The parts of every chain, with its elbow.
 BatchCommon batch_common(const AnalyticStructure& s, const ElbowTerms& elbow, double reach_m,
@@ -40,9 +51,10 @@ BatchCommon batch_common(const AnalyticStructure& s, const ElbowTerms& elbow, do
   }
   ch.centre_d = s.h[1].dot(s.centre - s.p[0]);
   ch.phi3 = std::atan2(elbow.s_phi, elbow.c_phi);
-  // A miss of the elbow's subproblem 3 by delta (m) puts |cos a| beyond 1 by at least
-  // delta r / (|p| + |q|); solve_nearest follows a miss up to kNearMiss, twice that is sure.
-  ch.elbow_margin = 2.0 * kNearMiss * (elbow.p.norm() + elbow.q.norm()) / std::max(elbow.r, 1e-300);
+  // A miss of the elbow's subproblem 3 by delta (m) puts |cos a| beyond 1 by at most
+  // delta (|p| + |q|) / r: beyond twice that for elbow_reach_m, the miss is surely farther.
+  ch.elbow_margin = 2.0 * elbow_reach_m(s, reach_m) * (elbow.p.norm() + elbow.q.norm()) /
+                    std::max(elbow.r, 1e-300);
   ch.reach_m = reach_m;
   ch.rotation_slack = rotation_slack;
   ch.choice = batch_choice_chain(s);

@@ -56,9 +56,14 @@ template <class L>
   return out;
 }
 
-/// Both roots theta = phi +- a of A cos + B sin = d, as (cos, sin), where |cos a| = |d / r| < 1
-/// and r = |(A, B)| > r_min (else the lane is not regular), as detail::subproblem4. cos a and
-/// sin a >= 0 too, for the angle.
+/// Two roots phi +- a with |cos a| within this of 1 (a fold: a stretched elbow, say; the roots
+/// within 3e-4 rad) are left to solve_nearest: rounding there decides whether it sees one root or
+/// two (1e-12 apart in cos a seen, near a singular wrist).
+inline constexpr double kBatchFold = 1e-8;
+
+/// Both roots theta = phi +- a of A cos + B sin = d, as (cos, sin), where |cos a| = |d / r| <
+/// 1 - kBatchFold and r = |(A, B)| > r_min (else the lane is not regular), as
+/// detail::subproblem4. cos a and sin a >= 0 too, for the angle.
 template <class L>
 struct TwoRoots {
   L c[2], s[2];
@@ -71,7 +76,7 @@ template <class L>
   regular &= r > r_min;
   const L inv_r = 1.0 / (r > r_min ? r : splat_as<L>(1.0));
   out.cosa = d * inv_r;
-  regular &= (out.cosa < 1.0) & (out.cosa > -1.0);
+  regular &= abs_lanes(out.cosa) < 1.0 - kBatchFold;
   const L sin2 = (1.0 - out.cosa) * (1.0 + out.cosa);
   out.sina = sqrt_lanes(sin2 > 0.0 ? sin2 : splat_as<L>(0.0));
   const L c_phi = A * inv_r, s_phi = B * inv_r;

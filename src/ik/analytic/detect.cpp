@@ -190,6 +190,35 @@ std::string find_family(AnalyticStructure& s, double tolerance, const Numbering&
       spherical, parallel, intersecting);
 }
 
+/// AnalyticStructure::ideal_gap_m of s, whose family is set.
+double ideal_gap(const AnalyticStructure& s) {
+  double length = (s.M.translation() - s.p[5]).norm();
+  for (int i = 0; i < 5; ++i) length += (s.p[i + 1] - s.p[i]).norm();
+  double gap = 0.0;
+  auto meet = [&](std::initializer_list<int> axes) {
+    double worst = 0.0;
+    meeting_point(s, axes, worst);
+    gap = std::max(gap, worst);
+  };
+  auto parallel = [&](int a, int b) { gap = std::max(gap, off_parallel(s.h[a], s.h[b]) * length); };
+  switch (s.family) {
+    case AnalyticFamily::spherical_wrist:
+      meet({3, 4, 5});
+      parallel(1, 2);
+      break;
+    case AnalyticFamily::three_parallel:
+      parallel(1, 2);
+      parallel(1, 3);
+      meet({4, 5});
+      break;
+    case AnalyticFamily::intersecting_shoulder:
+      meet({3, 4, 5});
+      meet({0, 1});
+      break;
+  }
+  return gap;
+}
+
 }  // namespace
 
 AnalyticDetection detect_analytic(const Model& model, int tip_frame, double tolerance) {
@@ -231,6 +260,7 @@ AnalyticDetection detect_analytic(const Model& model, int tip_frame, double tole
 
   const std::string forward = find_family(s, tolerance, Numbering{false});
   if (forward.empty()) {
+    s.ideal_gap_m = ideal_gap(s);
     out.structure = s;
     return out;
   }
@@ -242,6 +272,7 @@ AnalyticDetection detect_analytic(const Model& model, int tip_frame, double tole
     s.reversed = true;
     s.centre = r.centre;
     s.shoulder = r.shoulder;
+    s.ideal_gap_m = ideal_gap(r);
     out.structure = s;
     return out;
   }
