@@ -11,12 +11,13 @@
 
 namespace armkin::detail {
 
-/// One distinct branch of a closed form, polished on the exact model (chain order, rad).
+/// One distinct branch of a closed form, polished on the exact model (chain order, rad). No
+/// default values: solve_impl keeps up to 32 on its stack, and zeroing them cost 5% of a solve.
 struct PolishedBranch {
-  double x[6] = {};
-  double position_error = 0.0;     ///< m
-  double orientation_error = 0.0;  ///< rad
-  bool singular = false;           ///< a free joint took the reference's value
+  double x[6];
+  double position_error;     ///< m
+  double orientation_error;  ///< rad
+  bool singular;             ///< a free joint took the reference's value
 };
 
 /// The six chain joints: limits (rad; +-inf for a continuous joint) and model q indices.

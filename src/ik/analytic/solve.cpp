@@ -312,7 +312,9 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
   }
   const Eigen::Isometry3d& T = orthonormality > kRotationRounding ? T_nearest : T_root_tip;
   // Beyond every reach (and, for huge targets, before the subproblems overflow): unreachable.
-  const double from_joint1 = (T.translation() - s_.p[0]).stableNorm();
+  const Vec3 joint1_to_target = T.translation() - s_.p[0];
+  const double d2 = joint1_to_target.squaredNorm();  // stableNorm only where this overflows
+  const double from_joint1 = std::isfinite(d2) ? std::sqrt(d2) : joint1_to_target.stableNorm();
   if (from_joint1 > reach_m_ + kBeyondReach) {
     result.solutions.clear();
     result.status = IkStatus::unreachable;
@@ -360,7 +362,8 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
   auto keep = [&](double* x, double p, double o, bool singular) {
     if (p < best_miss) best_miss = p, best_miss_orientation = o;
     if (!(p <= kAcceptResidual && o <= kAcceptResidual)) return false;
-    for (double& v : std::span(x, 6)) v = detail::wrap_angle(v);
+    double w[6];
+    for (int i = 0; i < 6; ++i) w[i] = detail::wrap_angle(x[i]);
     int slot = n_kept;
     for (int k = 0; k < n_kept; ++k) {
       // One solution, when closer than its residuals determine it (a polish that stopped near
@@ -370,7 +373,7 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
       const double same = kSame + kSameResidualFactor * worse;
       bool distinct = false;
       for (int i = 0; i < 6 && !distinct; ++i) {
-        const double gap = std::abs(kept[k].x[i] - x[i]);
+        const double gap = std::abs(kept[k].x[i] - w[i]);
         distinct = std::min(gap, kTwoPi - gap) >= same;
       }
       if (distinct) continue;
@@ -380,7 +383,9 @@ void AnalyticIk::solve_impl(const Eigen::Isometry3d& T_root_tip, const Eigen::Ve
     }
     if (slot == n_kept) ++n_kept;
     detail::PolishedBranch& k = kept[slot];
-    std::copy(x, x + 6, k.x);
+    // Each value again, not a copy of w: a copy's 16-byte loads of w's 8-byte stores stall (10%
+    // of solve_impl's own time).
+    for (int i = 0; i < 6; ++i) k.x[i] = detail::wrap_angle(x[i]);
     k.position_error = p;
     k.orientation_error = o;
     k.singular = singular;
