@@ -53,10 +53,14 @@ testing::CliRun stream(long rows, long bad, Tally& tally) {
     return true;
   };
   auto line = [&](const std::string& text) {
-    if (text.rfind("status", 0) == 0) ++tally.header;
-    else if (text.rfind("solved,", 0) == 0) ++tally.solved;
-    else if (text.rfind("invalid_input,", 0) == 0) ++tally.invalid;
-    else ++tally.other;
+    if (text.rfind("status", 0) == 0)
+      ++tally.header;
+    else if (text.rfind("solved,", 0) == 0)
+      ++tally.solved;
+    else if (text.rfind("invalid_input,", 0) == 0)
+      ++tally.invalid;
+    else
+      ++tally.other;
   };
   return testing::run_cli_streaming({"ik", "--csv", "-"}, chunk, line);
 }
@@ -90,8 +94,7 @@ TEST(HugeInput, MillionRowCsvStreamsInBoundedMemoryAndKeepsEveryGoodRow) {
   RecordProperty("max_rss_kb", static_cast<int>(big.max_rss_kb));
   if (!kSanitized) {
     EXPECT_LT(big.max_rss_kb - small.max_rss_kb, 8 * 1024)
-        << rows << " rows: " << big.max_rss_kb << " KiB, 1000 rows: " << small.max_rss_kb
-        << " KiB";
+        << rows << " rows: " << big.max_rss_kb << " KiB, 1000 rows: " << small.max_rss_kb << " KiB";
   }
 }
 
@@ -133,9 +136,23 @@ TEST(HugeInput, OverlongLineIsABadRowNotAMemoryHog) {
     return true;
   };
   auto line = [&](const std::string& text) {
-    if (text.rfind("solved,", 0) == 0) ++tally.solved;
-    else if (text.rfind("invalid_input,", 0) == 0) ++tally.invalid;
+    if (text.rfind("solved,", 0) == 0)
+      ++tally.solved;
+    else if (text.rfind("invalid_input,", 0) == 0)
+      ++tally.invalid;
   };
+  // A run of one row first: the peak it reports is the baseline (a forked child's peak counts the
+  // pages of the test process it was forked from, 400 MB when every test runs in one process).
+  bool one_sent = false;
+  auto one_row = [&](std::string& out) {
+    if (one_sent) return false;
+    out = "0,450,310\n";
+    one_sent = true;
+    return true;
+  };
+  const testing::CliRun base =
+      testing::run_cli_streaming({"ik", "--csv", "-"}, one_row, [](const std::string&) {});
+  ASSERT_EQ(base.code, 0) << base.err;
   const testing::CliRun r2 = testing::run_cli_streaming({"ik", "--csv", "-"}, chunk, line);
   EXPECT_EQ(r2.code, 2);
   EXPECT_EQ(tally.invalid, 1);
@@ -144,7 +161,7 @@ TEST(HugeInput, OverlongLineIsABadRowNotAMemoryHog) {
             std::string::npos)
       << r2.err.substr(0, 400);
   if (!kSanitized) {
-    EXPECT_LT(r2.max_rss_kb, 32 * 1024);  // far below the 64 MiB it was sent
+    EXPECT_LT(r2.max_rss_kb - base.max_rss_kb, 32 * 1024);  // far below the 64 MiB it was sent
   }
 }
 
@@ -155,8 +172,8 @@ TEST(HugeInput, LongUrdfChainLoadsInLinearishTime) {
   std::string xml = "<robot name=\"long\"><link name=\"l0\"/>\n";
   for (int i = 1; i <= n; ++i) {
     const std::string s = std::to_string(i), p = std::to_string(i - 1);
-    xml += "<link name=\"l" + s + "\"/><joint name=\"j" + s + "\" type=\"revolute\"><parent link=\"l" +
-           p + "\"/><child link=\"l" + s +
+    xml += "<link name=\"l" + s + "\"/><joint name=\"j" + s +
+           "\" type=\"revolute\"><parent link=\"l" + p + "\"/><child link=\"l" + s +
            "\"/><origin xyz=\"0 0 0.01\"/><axis xyz=\"0 1 0\"/><limit lower=\"-1\" upper=\"1\" "
            "effort=\"1\" velocity=\"1\"/></joint>\n";
   }
