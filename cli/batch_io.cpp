@@ -92,14 +92,16 @@ BatchProgress::BatchProgress(const CsvInput& input, std::string command)
     const double value = std::strtod(text, &end);
     if (end != text && std::isfinite(value) && value >= 0.0) interval_s_ = value;
   }
-  struct stat st{};
+  struct stat st {};
   const bool regular = input.file != nullptr ? ::stat(input.name.c_str(), &st) == 0
                                              : ::fstat(STDIN_FILENO, &st) == 0;
   if (regular && S_ISREG(st.st_mode) && st.st_size > 0) total_bytes_ = st.st_size;
   start_ = last_ = std::chrono::steady_clock::now();
 }
 
-BatchProgress::~BatchProgress() { finish(); }
+BatchProgress::~BatchProgress() {
+  finish();
+}
 
 std::int64_t BatchProgress::bytes_read() const {
   if (total_bytes_ < 0) return -1;
@@ -119,12 +121,15 @@ void BatchProgress::update(long rows) {
   last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   std::string text = fmt::format("{}: {} rows", command_, rows);
-  if (elapsed > 0.0) text += fmt::format(", {} rows/s", count_text(static_cast<double>(rows) / elapsed));
+  if (elapsed > 0.0)
+    text += fmt::format(", {} rows/s", count_text(static_cast<double>(rows) / elapsed));
   const std::int64_t done = bytes_read();
   if (done > 0 && total_bytes_ > 0) {
-    const double share = std::min(1.0, static_cast<double>(done) / static_cast<double>(total_bytes_));
+    const double share =
+        std::min(1.0, static_cast<double>(done) / static_cast<double>(total_bytes_));
     text += fmt::format(", {:.0f}%", 100.0 * share);
-    if (share > 0.0) text += fmt::format(", ETA {}", duration_text(elapsed * (1.0 - share) / share));
+    if (share > 0.0)
+      text += fmt::format(", ETA {}", duration_text(elapsed * (1.0 - share) / share));
   }
   std::fflush(stdout);
   set_status_line(text);

@@ -50,8 +50,8 @@ Eigen::VectorXd prompt_joint_values(const Model& model, const Units& units) {
       std::string line;
       if (!std::getline(std::cin, line)) {
         fmt::print(stderr, "\n");
-        throw Error(fmt::format("fk: input ended before a value for joint '{}' was given",
-                                joint.name));
+        throw Error(
+            fmt::format("fk: input ended before a value for joint '{}' was given", joint.name));
       }
       if (line.find_first_not_of(" \t\r") == std::string::npos) {
         q[i] = default_si;
@@ -95,9 +95,10 @@ int run_single(const FkOptions& o, const RobotSetup& setup, const Units& units, 
   } else if (isatty(STDIN_FILENO)) {
     q = prompt_joint_values(model, units);
   } else {
-    throw Error(fmt::format("fk: no joint values: expected {} values ({}) as arguments, or "
-                            "--csv FILE (run `armkin fk --help`)",
-                            model.dof(), joint_list_text(model, units)));
+    throw Error(
+        fmt::format("fk: no joint values: expected {} values ({}) as arguments, or "
+                    "--csv FILE (run `armkin fk --help`)",
+                    model.dof(), joint_list_text(model, units)));
   }
   const bool within = check_limits_and_warn(model, q, units, "");
   Data data(model);
@@ -113,8 +114,8 @@ int run_single(const FkOptions& o, const RobotSetup& setup, const Units& units, 
       for (int f = 0; f < static_cast<int>(model.frames().size()); ++f) {
         Json entry = frame_pose_json(model, data, from, f, units);
         const int parent = model.frames()[static_cast<size_t>(f)].parent_frame;
-        entry["parent"] = parent < 0 ? Json(nullptr)
-                                     : Json(model.frames()[static_cast<size_t>(parent)].name);
+        entry["parent"] =
+            parent < 0 ? Json(nullptr) : Json(model.frames()[static_cast<size_t>(parent)].name);
         frames.push_back(std::move(entry));
       }
       out["frames"] = std::move(frames);
@@ -133,7 +134,8 @@ int run_single(const FkOptions& o, const RobotSetup& setup, const Units& units, 
 
   const std::string joints = joints_text(model, q, units) + (within ? "" : "  (outside limits)");
   if (o.all_frames) {
-    print_line(fmt::format("poses of every frame in frame '{}' (model {})", from_name, model.name()));
+    print_line(
+        fmt::format("poses of every frame in frame '{}' (model {})", from_name, model.name()));
     print_line(fmt::format("joints: {}", joints));
     TextTable table;
     table.align_left(1);
@@ -149,11 +151,13 @@ int run_single(const FkOptions& o, const RobotSetup& setup, const Units& units, 
       const Eigen::Isometry3d T = relative_pose(data, from, f);
       const Eigen::Vector3d rpy = rpy_from_rotation(T.linear());
       const Eigen::Vector3d p = T.translation();
-      table.add_row({frame.name,
-                     frame.parent_frame < 0 ? "-" : model.frames()[static_cast<size_t>(frame.parent_frame)].name,
-                     fixed(units.length_from_si(p.x()), ld), fixed(units.length_from_si(p.y()), ld),
-                     fixed(units.length_from_si(p.z()), ld), fixed(units.angle_from_si(rpy.x()), ad),
-                     fixed(units.angle_from_si(rpy.y()), ad), fixed(units.angle_from_si(rpy.z()), ad)});
+      table.add_row(
+          {frame.name,
+           frame.parent_frame < 0 ? "-"
+                                  : model.frames()[static_cast<size_t>(frame.parent_frame)].name,
+           fixed(units.length_from_si(p.x()), ld), fixed(units.length_from_si(p.y()), ld),
+           fixed(units.length_from_si(p.z()), ld), fixed(units.angle_from_si(rpy.x()), ad),
+           fixed(units.angle_from_si(rpy.y()), ad), fixed(units.angle_from_si(rpy.z()), ad)});
     }
     fmt::print("{}", table.render());
     return kExitOk;
@@ -174,8 +178,8 @@ int run_batch(const FkOptions& o, const RobotSetup& setup, const Units& units, i
   // One block at a time: read, convert, FK on every thread (fk_batch), format on every thread,
   // print in input order with the messages of its rows.
   std::vector<NumericRow> rows(batch_block_rows(input));
-  std::vector<double> q_block;                 // the good rows' q, SI, row-major
-  std::vector<std::size_t> good;               // their index in the block
+  std::vector<double> q_block;    // the good rows' q, SI, row-major
+  std::vector<std::size_t> good;  // their index in the block
   std::vector<Eigen::Isometry3d> poses;
   std::vector<std::string> lines(rows.size());
   std::vector<char> within(rows.size());
@@ -191,8 +195,8 @@ int run_batch(const FkOptions& o, const RobotSetup& setup, const Units& units, i
       if (!rows[k].ok()) continue;
       good.push_back(k);
       for (std::size_t i = 0; i < dof; ++i) {
-        q_block.push_back(units.joint_to_si(dof_joint(model, static_cast<int>(i)),
-                                            rows[k].values[i]));
+        q_block.push_back(
+            units.joint_to_si(dof_joint(model, static_cast<int>(i)), rows[k].values[i]));
       }
     }
     poses.resize(good.size());
@@ -208,12 +212,11 @@ int run_batch(const FkOptions& o, const RobotSetup& setup, const Units& units, i
         const Eigen::Quaterniond quat = quaternion_from_rotation(T.linear());
         std::string& line = lines[good[g]];
         line.clear();
-        fmt::format_to(std::back_inserter(line), "{},{},{},{},{},{},{},{}\n",
-                       csv_number(units.length_from_si(p.x())),
-                       csv_number(units.length_from_si(p.y())),
-                       csv_number(units.length_from_si(p.z())), csv_number(quat.x()),
-                       csv_number(quat.y()), csv_number(quat.z()), csv_number(quat.w()),
-                       in_limits ? "ok" : "outside_limits");
+        fmt::format_to(
+            std::back_inserter(line), "{},{},{},{},{},{},{},{}\n",
+            csv_number(units.length_from_si(p.x())), csv_number(units.length_from_si(p.y())),
+            csv_number(units.length_from_si(p.z())), csv_number(quat.x()), csv_number(quat.y()),
+            csv_number(quat.z()), csv_number(quat.w()), in_limits ? "ok" : "outside_limits");
       }
     });
     // In input order: a bad row's line, then its message; a row outside the limits: its
@@ -229,8 +232,8 @@ int run_batch(const FkOptions& o, const RobotSetup& setup, const Units& units, i
       }
       if (!within[k]) {
         ++outside;
-        const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(
-            q_block.data() + g * dof, static_cast<Eigen::Index>(dof));
+        const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(q_block.data() + g * dof,
+                                                                    static_cast<Eigen::Index>(dof));
         check_limits_and_warn(model, q, units,
                               fmt::format("{}: line {}", input.name, rows[k].line));
       }
@@ -245,8 +248,8 @@ int run_batch(const FkOptions& o, const RobotSetup& setup, const Units& units, i
   const long rows_total = total;
   if (bad > 0 || outside > 0) {
     note(fmt::format("{}: {} row{}: {} ok, {} outside_limits (computed anyway), {} invalid_input",
-                     input.name, rows_total, rows_total == 1 ? "" : "s",
-                     rows_total - bad - outside, outside, bad));
+                     input.name, rows_total, rows_total == 1 ? "" : "s", rows_total - bad - outside,
+                     outside, bad));
   }
   return bad > 0 ? kExitBadInput : kExitOk;
 }
@@ -298,8 +301,7 @@ Subcommand add_fk_command(CLI::App& parent) {
       "Blank lines and lines starting with # are skipped. A bad row (wrong cell count, a cell\n"
       "that is empty, not a number or not finite) gets status invalid_input with empty cells and\n"
       "a message on stderr naming its line and column; the batch goes on and exits 2.\n" +
-      batch_help_text() +
-      help_footer());
+      batch_help_text() + help_footer());
   return {app, [o] { return run_fk(*o); }};
 }
 

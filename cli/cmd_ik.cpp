@@ -255,8 +255,8 @@ int run_batch(const IkOptions& o, const RobotSetup& setup, const Units& units,
   constexpr std::size_t kBadRow = static_cast<std::size_t>(-2);
   std::vector<std::size_t> slot(rows.size());  // target index of each row, or why it has none
   std::vector<IkTarget> targets;
-  std::vector<IkResult> results;    // every solution (--all)
-  std::vector<double> q_rows;       // else the preferred one, dof values a target
+  std::vector<IkResult> results;  // every solution (--all)
+  std::vector<double> q_rows;     // else the preferred one, dof values a target
   std::vector<IkStatus> statuses;
   std::vector<std::string> lines;
   const std::size_t dof = static_cast<std::size_t>(model.dof());
@@ -310,31 +310,30 @@ int run_batch(const IkOptions& o, const RobotSetup& setup, const Units& units,
       q_rows.resize(targets.size() * dof);
       solver.solve(targets, q_rows, statuses, options, seeds);
     }
-    parallel_for(targets.size(), options, kFormatGrain,
-                 [&](std::size_t begin, std::size_t end, int) {
-                   for (std::size_t t = begin; t < end; ++t) {
-                     std::string& line = lines[t];
-                     line.clear();
-                     const std::string_view status = to_string(statuses[t]);
-                     const bool ok =
-                         statuses[t] == IkStatus::solved || statuses[t] == IkStatus::singular;
-                     if (!ok) {
-                       line.append(status).append(empty_cells).append("\n");
-                     } else if (!o.all) {
-                       line.append(status);
-                       joint_cells(&q_rows[t * dof], line);
-                       line += '\n';
-                     } else {
-                       int index = 0;
-                       for (const IkSolution& s : results[t].solutions) {
-                         if (!s.valid) continue;
-                         fmt::format_to(std::back_inserter(line), "{},{}", status, index++);
-                         joint_cells(s.q.data(), line);
-                         line += '\n';
-                       }
-                     }
-                   }
-                 });
+    parallel_for(
+        targets.size(), options, kFormatGrain, [&](std::size_t begin, std::size_t end, int) {
+          for (std::size_t t = begin; t < end; ++t) {
+            std::string& line = lines[t];
+            line.clear();
+            const std::string_view status = to_string(statuses[t]);
+            const bool ok = statuses[t] == IkStatus::solved || statuses[t] == IkStatus::singular;
+            if (!ok) {
+              line.append(status).append(empty_cells).append("\n");
+            } else if (!o.all) {
+              line.append(status);
+              joint_cells(&q_rows[t * dof], line);
+              line += '\n';
+            } else {
+              int index = 0;
+              for (const IkSolution& s : results[t].solutions) {
+                if (!s.valid) continue;
+                fmt::format_to(std::back_inserter(line), "{},{}", status, index++);
+                joint_cells(s.q.data(), line);
+                line += '\n';
+              }
+            }
+          }
+        });
     for (std::size_t k = 0; k < count; ++k) {
       ++total;
       if (slot[k] == kBadRow || slot[k] == kZeroQuaternion) {

@@ -48,8 +48,8 @@ int run_jacobian(const JacobianOptions& o) {
   const bool within = check_limits_and_warn(model, q, units, "");
   Data data(model);
   forward_kinematics(model, data, q);
-  const Jacobian J = frame_jacobian(model, data, frame,
-                                    o.local ? JacobianFrame::local : JacobianFrame::root);
+  const Jacobian J =
+      frame_jacobian(model, data, frame, o.local ? JacobianFrame::local : JacobianFrame::root);
   const Manipulability m = manipulability(J);
   const std::string frame_name = model.frames()[static_cast<size_t>(frame)].name;
   const std::string axes = o.local ? frame_name : model.frames().front().name;
@@ -58,25 +58,28 @@ int run_jacobian(const JacobianOptions& o) {
     Json rows = Json::array();
     for (int r = 0; r < 6; ++r) {
       Json row = Json::array();
-      for (int c = 0; c < model.dof(); ++c) row.push_back(json_number(display_entry(model, J, r, c, units)));
+      for (int c = 0; c < model.dof(); ++c)
+        row.push_back(json_number(display_entry(model, J, r, c, units)));
       rows.push_back(std::move(row));
     }
     Json sv = Json::array();
-    for (Eigen::Index i = 0; i < m.singular_values.size(); ++i) sv.push_back(json_number(m.singular_values[i]));
-    Json out = {{"frame", frame_name},
-                {"expressed_in", axes},
-                {"rows", {"vx", "vy", "vz", "wx", "wy", "wz"}},
-                {"columns", model.dof_names()},
-                {"jacobian", std::move(rows)},
-                {"joints", joints_json(model, q, units)},
-                {"within_limits", within},
-                {"singular_values_si", std::move(sv)},
-                {"manipulability_si", json_number(m.yoshikawa)},
-                {"condition", std::isfinite(m.condition) ? json_number(m.condition) : Json(nullptr)},
-                {"rank", m.rank},
-                {"singular", m.singular},
-                {"position_singular", m.position_singular},
-                {"units", units.to_json()}};
+    for (Eigen::Index i = 0; i < m.singular_values.size(); ++i)
+      sv.push_back(json_number(m.singular_values[i]));
+    Json out = {
+        {"frame", frame_name},
+        {"expressed_in", axes},
+        {"rows", {"vx", "vy", "vz", "wx", "wy", "wz"}},
+        {"columns", model.dof_names()},
+        {"jacobian", std::move(rows)},
+        {"joints", joints_json(model, q, units)},
+        {"within_limits", within},
+        {"singular_values_si", std::move(sv)},
+        {"manipulability_si", json_number(m.yoshikawa)},
+        {"condition", std::isfinite(m.condition) ? json_number(m.condition) : Json(nullptr)},
+        {"rank", m.rank},
+        {"singular", m.singular},
+        {"position_singular", m.position_singular},
+        {"units", units.to_json()}};
     print_line(out.dump(2));
     return kExitOk;
   }
@@ -89,15 +92,18 @@ int run_jacobian(const JacobianOptions& o) {
   table.add_row(std::move(header));
   for (int r = 0; r < 6; ++r) {
     std::vector<std::string> row = {kRowNames[r]};
-    for (int c = 0; c < model.dof(); ++c) row.push_back(fixed(display_entry(model, J, r, c, units), 6));
+    for (int c = 0; c < model.dof(); ++c)
+      row.push_back(fixed(display_entry(model, J, r, c, units), 6));
     table.add_row(std::move(row));
   }
   fmt::print("{}", table.render());
-  print_line(fmt::format("units: v rows in {0} per rad (revolute) or {0} per {0} (prismatic); "
-                         "w rows in rad per rad or rad per {0}",
-                         units.length_name()));
+  print_line(
+      fmt::format("units: v rows in {0} per rad (revolute) or {0} per {0} (prismatic); "
+                  "w rows in rad per rad or rad per {0}",
+                  units.length_name()));
   std::string sv;
-  for (Eigen::Index i = 0; i < m.singular_values.size(); ++i) sv += " " + scientific(m.singular_values[i], 4);
+  for (Eigen::Index i = 0; i < m.singular_values.size(); ++i)
+    sv += " " + scientific(m.singular_values[i], 4);
   print_line(fmt::format("singular values (SI):{}", sv));
   print_line(fmt::format("manipulability (Yoshikawa, SI): {}   condition number: {}   rank: {}",
                          scientific(m.yoshikawa, 4),
@@ -112,8 +118,9 @@ Subcommand add_jacobian_command(CLI::App& parent) {
   auto o = std::make_shared<JacobianOptions>();
   CLI::App* app = parent.add_subcommand(
       "jacobian", "Geometric Jacobian of a frame, singular values, manipulability");
-  app->add_option("q", o->q, "joint values in q order (revolute in --angle, prismatic in "
-                             "--length units)")
+  app->add_option("q", o->q,
+                  "joint values in q order (revolute in --angle, prismatic in "
+                  "--length units)")
       ->type_name("Q...");
   app->add_option("--frame", o->frame, "frame whose origin the Jacobian describes (default: tool)")
       ->type_name("FRAME");

@@ -61,7 +61,8 @@ int run_render(const RenderOptions& o) {
   }
   std::error_code ec;
   if (std::filesystem::is_directory(o.output, ec)) {
-    throw Error(fmt::format("-o: '{}' is a directory, expected a file name such as pose.svg", o.output));
+    throw Error(
+        fmt::format("-o: '{}' is a directory, expected a file name such as pose.svg", o.output));
   }
   std::ofstream file(o.output, std::ios::binary);
   if (!file) throw Error(fmt::format("-o: cannot open '{}' for writing", o.output));
@@ -83,7 +84,8 @@ Subcommand add_render_command(CLI::App& parent) {
                   "units, prismatic in --length units. None: the home pose (every joint at 0, "
                   "within its limits)")
       ->type_name("");
-  app->add_option("--view", o->view, "iso (default), front (from -y), top (from +z), side (from +x)")
+  app->add_option("--view", o->view,
+                  "iso (default), front (from -y), top (from +z), side (from +x)")
       ->check(CLI::IsMember({"iso", "front", "top", "side"}).description(""))
       ->type_name("iso|front|top|side");
   app->add_option("-o,--output", o->output, "SVG file to write ('-', the default: stdout)")

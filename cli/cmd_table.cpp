@@ -38,7 +38,7 @@ struct IkColumn {
   Eigen::Vector3d target;  // m
   IkResult result;
   Eigen::Vector3d fk = Eigen::Vector3d::Zero();  // m, FK of the preferred solution
-  double residual = 0.0;                          // m
+  double residual = 0.0;                         // m
 };
 
 void check_model(const RobotSetup& setup) {
@@ -47,23 +47,26 @@ void check_model(const RobotSetup& setup) {
                         dof_joint(m, 1).type == JointType::revolute &&
                         dof_joint(m, 2).type == JointType::prismatic;
   if (!rrp_like || !setup.has_ik()) {
-    throw Error(fmt::format("table: the seed's tables need a spherical RRP arm (revolute, "
-                            "revolute, prismatic, with a closed-form IK); model '{}' is not one",
-                            m.name()));
+    throw Error(
+        fmt::format("table: the seed's tables need a spherical RRP arm (revolute, "
+                    "revolute, prismatic, with a closed-form IK); model '{}' is not one",
+                    m.name()));
   }
 }
 
 std::string overrides_line(const RobotSetup& setup, const Units& units) {
-  if (setup.overrides.empty()) return "parameters: the defaults (the seed's L1 = 310 mm, L2 = 300 mm)";
+  if (setup.overrides.empty())
+    return "parameters: the defaults (the seed's L1 = 310 mm, L2 = 300 mm)";
   std::string out = "parameters overridden by --param:";
   for (size_t i = 0; i < setup.overrides.size(); ++i) {
     const ParameterOverride& o = setup.overrides[i];
     const std::string unit(units.parameter_unit(o.parameter));
-    out += fmt::format("{} {} = {}{} (default {}{})", i == 0 ? "" : ",", o.parameter.name,
-                       fmt::format("{:.10g}", units.parameter_from_si(o.parameter, o.parameter.value)),
-                       unit.empty() ? "" : " " + unit,
-                       fmt::format("{:.10g}", units.parameter_from_si(o.parameter, o.default_si)),
-                       unit.empty() ? "" : " " + unit);
+    out +=
+        fmt::format("{} {} = {}{} (default {}{})", i == 0 ? "" : ",", o.parameter.name,
+                    fmt::format("{:.10g}", units.parameter_from_si(o.parameter, o.parameter.value)),
+                    unit.empty() ? "" : " " + unit,
+                    fmt::format("{:.10g}", units.parameter_from_si(o.parameter, o.default_si)),
+                    unit.empty() ? "" : " " + unit);
   }
   return out + "; the seed's printed values assume the defaults";
 }
@@ -95,7 +98,8 @@ int run_table(const TableOptions& o) {
     const auto& p = kSeedPoints[i];
     q2.push_back({fmt::format("point {}", i + 1), Eigen::Vector3d(p[0], p[1], p[2]) * 1e-3, {}});
   }
-  for (size_t i = 0; i < p1.size(); ++i) q2.push_back({fmt::format("Q1 config {}", i + 1), p1[i], {}});
+  for (size_t i = 0; i < p1.size(); ++i)
+    q2.push_back({fmt::format("Q1 config {}", i + 1), p1[i], {}});
   bool all_ok = true;
   for (IkColumn& column : q2) {
     column.result = setup.solve_ik(column.target);
@@ -114,16 +118,18 @@ int run_table(const TableOptions& o) {
     out["model"] = model.name();
     Json overrides = Json::array();
     for (const ParameterOverride& ov : setup.overrides) {
-      overrides.push_back({{"name", ov.parameter.name},
-                           {"value", json_number(units.parameter_from_si(ov.parameter, ov.parameter.value))},
-                           {"default", json_number(units.parameter_from_si(ov.parameter, ov.default_si))}});
+      overrides.push_back(
+          {{"name", ov.parameter.name},
+           {"value", json_number(units.parameter_from_si(ov.parameter, ov.parameter.value))},
+           {"default", json_number(units.parameter_from_si(ov.parameter, ov.default_si))}});
     }
     out["overrides"] = std::move(overrides);
     Json question1 = Json::array();
     for (size_t i = 0; i < q1.size(); ++i) {
-      question1.push_back({{"joints", joints_json(model, q1[i], units)},
-                           {"position", {json_number(L(p1[i].x())), json_number(L(p1[i].y())),
-                                         json_number(L(p1[i].z()))}}});
+      question1.push_back(
+          {{"joints", joints_json(model, q1[i], units)},
+           {"position",
+            {json_number(L(p1[i].x())), json_number(L(p1[i].y())), json_number(L(p1[i].z()))}}});
     }
     out["question1"] = std::move(question1);
     Json question2 = Json::array();
@@ -136,7 +142,8 @@ int run_table(const TableOptions& o) {
       entry["message"] = c.result.message;
       if (c.result.ok()) {
         entry["joints"] = joints_json(model, c.result.solutions.front().q, units);
-        entry["fk"] = {json_number(L(c.fk.x())), json_number(L(c.fk.y())), json_number(L(c.fk.z()))};
+        entry["fk"] = {json_number(L(c.fk.x())), json_number(L(c.fk.y())),
+                       json_number(L(c.fk.z()))};
         entry["residual"] = json_number(L(c.residual));
       } else {
         entry["joints"] = nullptr;
@@ -175,7 +182,8 @@ int run_table(const TableOptions& o) {
   }
   fmt::print("{}", t1.render(3));
   print_line("");
-  print_line("Question 2: inverse kinematics (the seed's three points, then Question 1's positions)");
+  print_line(
+      "Question 2: inverse kinematics (the seed's three points, then Question 1's positions)");
   TextTable t2;
   std::vector<std::string> head = {""};
   for (const IkColumn& c : q2) head.push_back(c.label);
@@ -202,7 +210,8 @@ int run_table(const TableOptions& o) {
     t2.add_row(std::move(row));
   }
   std::vector<std::string> residual = {fmt::format("|FK(IK(p)) - p| ({})", Lname)};
-  for (const IkColumn& c : q2) residual.push_back(c.result.ok() ? scientific(L(c.residual), 2) : "-");
+  for (const IkColumn& c : q2)
+    residual.push_back(c.result.ok() ? scientific(L(c.residual), 2) : "-");
   t2.add_row(std::move(residual));
   std::vector<std::string> status = {"status"};
   for (const IkColumn& c : q2) status.push_back(std::string(to_string(c.result.status)));
@@ -219,8 +228,7 @@ int run_table(const TableOptions& o) {
 Subcommand add_table_command(CLI::App& parent) {
   auto o = std::make_shared<TableOptions>();
   CLI::App* app = parent.add_subcommand(
-      "table",
-      "The seed homework's two tables, recomputed (FK of Question 1, IK of Question 2)");
+      "table", "The seed homework's two tables, recomputed (FK of Question 1, IK of Question 2)");
   add_common_options(*app, o->common);
   app->footer(
       "Question 1: the tool position for the seed's three configurations. Question 2: IK of the\n"

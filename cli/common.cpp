@@ -63,8 +63,8 @@ Eigen::VectorXd parse_joint_values(const Model& model, const std::vector<std::st
   Eigen::VectorXd q(model.dof());
   for (int i = 0; i < model.dof(); ++i) {
     const Joint& joint = dof_joint(model, i);
-    const double value = parse_number_argument(
-        values[static_cast<size_t>(i)], fmt::format("{}: joint '{}'", where, joint.name));
+    const double value = parse_number_argument(values[static_cast<size_t>(i)],
+                                               fmt::format("{}: joint '{}'", where, joint.name));
     q[i] = units.joint_to_si(joint, value);
   }
   return q;

@@ -18,14 +18,20 @@ int json_nesting_depth(std::string_view text) {
   bool in_string = false, escaped = false;
   for (const char c : text) {
     if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
       continue;
     }
-    if (c == '"') in_string = true;
-    else if (c == '[' || c == '{') deepest = std::max(deepest, ++depth);
-    else if (c == ']' || c == '}') --depth;
+    if (c == '"')
+      in_string = true;
+    else if (c == '[' || c == '{')
+      deepest = std::max(deepest, ++depth);
+    else if (c == ']' || c == '}')
+      --depth;
   }
   return deepest;
 }
@@ -55,8 +61,10 @@ json parse_json_object(std::string_view body, std::string_view where,
   }
   const int depth = json_nesting_depth(body);
   if (depth > max_depth) {
-    throw Error(fmt::format("{}: the request body nests arrays and objects {} deep; at most {} "
-                            "levels are accepted", where, depth, max_depth));
+    throw Error(
+        fmt::format("{}: the request body nests arrays and objects {} deep; at most {} "
+                    "levels are accepted",
+                    where, depth, max_depth));
   }
   json value;
   // The keys of each open object, to refuse one given twice (nlohmann would keep the last).
@@ -68,8 +76,7 @@ json parse_json_object(std::string_view body, std::string_view where,
     } else if (event == json::parse_event_t::object_end && !open_objects.empty()) {
       open_objects.pop_back();
     } else if (event == json::parse_event_t::key && !open_objects.empty() &&
-               !open_objects.back().insert(parsed.get<std::string>()).second &&
-               duplicate.empty()) {
+               !open_objects.back().insert(parsed.get<std::string>()).second && duplicate.empty()) {
       duplicate = parsed.get<std::string>();
     }
     return true;
@@ -108,7 +115,8 @@ double json_finite_number(const json& value, const std::string& what) {
 }
 
 std::vector<double> json_number_array(const json& object, const std::string& key,
-                                 const std::vector<std::string>& names, std::string_view where) {
+                                      const std::vector<std::string>& names,
+                                      std::string_view where) {
   const json& value = object.at(key);
   if (!value.is_array() || value.size() != names.size()) {
     throw Error(fmt::format("{}: '{}' must be an array of {} numbers ({}), got {}", where, key,
@@ -118,7 +126,8 @@ std::vector<double> json_number_array(const json& object, const std::string& key
   }
   std::vector<double> out;
   for (size_t i = 0; i < names.size(); ++i) {
-    out.push_back(json_finite_number(value[i], fmt::format("{}: {}[{}] ({})", where, key, i, names[i])));
+    out.push_back(
+        json_finite_number(value[i], fmt::format("{}: {}[{}] ({})", where, key, i, names[i])));
   }
   return out;
 }

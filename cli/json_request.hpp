@@ -27,6 +27,7 @@ double json_finite_number(const nlohmann::json& value, const std::string& what);
 /// The array at object[key], of exactly names.size() finite numbers (names label the entries in
 /// messages); throws Error prefixed by `where`.
 std::vector<double> json_number_array(const nlohmann::json& object, const std::string& key,
-                                      const std::vector<std::string>& names, std::string_view where);
+                                      const std::vector<std::string>& names,
+                                      std::string_view where);
 
 }  // namespace armkin::cli

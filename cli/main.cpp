@@ -1,7 +1,7 @@
 // armkin: the command-line tool. Registers the subcommands, maps errors to exit codes.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <string>

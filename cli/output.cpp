@@ -17,8 +17,9 @@ namespace {
 std::string drop_negative_zero(std::string text) {
   if (text.empty() || text.front() != '-') return text;
   const size_t mantissa_end = std::min(text.find('e'), text.size());
-  const bool all_zero = std::all_of(text.begin() + 1, text.begin() + static_cast<long>(mantissa_end),
-                                    [](char c) { return c == '0' || c == '.'; });
+  const bool all_zero =
+      std::all_of(text.begin() + 1, text.begin() + static_cast<long>(mantissa_end),
+                  [](char c) { return c == '0' || c == '.'; });
   if (all_zero) text.erase(0, 1);
   return text;
 }
@@ -65,7 +66,9 @@ Json json_number(double value) {
   return value == 0.0 ? 0.0 : value;
 }
 
-void print_line(std::string_view text) { fmt::print("{}\n", text); }
+void print_line(std::string_view text) {
+  fmt::print("{}\n", text);
+}
 
 namespace {
 bool g_status_line_shown = false;  // a status line is on stderr (only the main thread writes it)
@@ -96,9 +99,13 @@ void note(std::string_view text) {
   fmt::print(stderr, "armkin: {}\n", text);
 }
 
-void TextTable::align_left(size_t column) { left_.push_back(column); }
+void TextTable::align_left(size_t column) {
+  left_.push_back(column);
+}
 
-void TextTable::add_row(std::vector<std::string> cells) { rows_.push_back(std::move(cells)); }
+void TextTable::add_row(std::vector<std::string> cells) {
+  rows_.push_back(std::move(cells));
+}
 
 std::string TextTable::render(int gap) const {
   std::vector<size_t> width;
@@ -148,9 +155,10 @@ std::string joints_text(const Model& model, const Eigen::VectorXd& q_si, const U
   for (int i = 0; i < model.dof(); ++i) {
     const Joint& joint = dof_joint(model, i);
     if (i > 0) out += ", ";
-    out += fmt::format("{} = {} {}", joint.name,
-                       fixed(units.joint_from_si(joint, q_si[i]), units.joint_decimals(joint, decimals)),
-                       units.joint_unit(joint));
+    out += fmt::format(
+        "{} = {} {}", joint.name,
+        fixed(units.joint_from_si(joint, q_si[i]), units.joint_decimals(joint, decimals)),
+        units.joint_unit(joint));
   }
   return out;
 }
@@ -189,8 +197,8 @@ void add_pose_json(Json& out, const Eigen::Isometry3d& T, const Units& units) {
   out["rpy"] = Json::array({json_number(units.angle_from_si(rpy.x())),
                             json_number(units.angle_from_si(rpy.y())),
                             json_number(units.angle_from_si(rpy.z()))});
-  out["quaternion"] = Json::array({json_number(quat.x()), json_number(quat.y()),
-                                   json_number(quat.z()), json_number(quat.w())});
+  out["quaternion"] = Json::array(
+      {json_number(quat.x()), json_number(quat.y()), json_number(quat.z()), json_number(quat.w())});
 }
 
 std::string pose_text(const Eigen::Isometry3d& T, const Units& units) {
@@ -205,13 +213,14 @@ std::string pose_text(const Eigen::Isometry3d& T, const Units& units) {
                  fixed(units.length_from_si(p.x()), ld), fixed(units.length_from_si(p.y()), ld),
                  fixed(units.length_from_si(p.z()), ld), ""});
   for (int r = 0; r < 3; ++r) {
-    table.add_row({r == 0 ? "rotation" : "", fixed(R(r, 0), 6), fixed(R(r, 1), 6),
-                   fixed(R(r, 2), 6)});
+    table.add_row(
+        {r == 0 ? "rotation" : "", fixed(R(r, 0), 6), fixed(R(r, 1), 6), fixed(R(r, 2), 6)});
   }
-  table.add_row({fmt::format("rpy ({})", units.angle_name()), fixed(units.angle_from_si(rpy.x()), ad),
-                 fixed(units.angle_from_si(rpy.y()), ad), fixed(units.angle_from_si(rpy.z()), ad)});
-  table.add_row({"quaternion (x y z w)", fixed(quat.x(), 6), fixed(quat.y(), 6),
-                 fixed(quat.z(), 6), fixed(quat.w(), 6)});
+  table.add_row({fmt::format("rpy ({})", units.angle_name()),
+                 fixed(units.angle_from_si(rpy.x()), ad), fixed(units.angle_from_si(rpy.y()), ad),
+                 fixed(units.angle_from_si(rpy.z()), ad)});
+  table.add_row({"quaternion (x y z w)", fixed(quat.x(), 6), fixed(quat.y(), 6), fixed(quat.z(), 6),
+                 fixed(quat.w(), 6)});
   return table.render();
 }
 

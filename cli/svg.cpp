@@ -28,10 +28,14 @@ struct ViewBasis {
 
 ViewBasis view_basis(SvgView view) {
   switch (view) {
-    case SvgView::front: return {Vector3d::UnitX(), Vector3d::UnitZ(), -Vector3d::UnitY()};
-    case SvgView::side: return {Vector3d::UnitY(), Vector3d::UnitZ(), Vector3d::UnitX()};
-    case SvgView::top: return {Vector3d::UnitX(), Vector3d::UnitY(), Vector3d::UnitZ()};
-    case SvgView::iso: break;
+    case SvgView::front:
+      return {Vector3d::UnitX(), Vector3d::UnitZ(), -Vector3d::UnitY()};
+    case SvgView::side:
+      return {Vector3d::UnitY(), Vector3d::UnitZ(), Vector3d::UnitX()};
+    case SvgView::top:
+      return {Vector3d::UnitX(), Vector3d::UnitY(), Vector3d::UnitZ()};
+    case SvgView::iso:
+      break;
   }
   const Vector3d toward = Vector3d(1, -1, 1).normalized();
   const Vector3d right = Vector3d(1, 1, 0).normalized();
@@ -68,17 +72,28 @@ std::string escape(std::string_view text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
 }
 
-std::string n2(double v) { return fixed(v, 2); }
+std::string n2(double v) {
+  return fixed(v, 2);
+}
 
 std::string line(const Vector2d& a, const Vector2d& b, std::string_view attributes) {
   return fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" {}/>", n2(a.x()), n2(a.y()),
@@ -97,8 +112,10 @@ std::vector<std::pair<Vector2d, std::string>> group_spots(
   for (const auto& [at, name] : spots) {
     auto it = std::find_if(groups.begin(), groups.end(),
                            [&spot = at](const auto& g) { return (g.first - spot).norm() < 6.0; });
-    if (it == groups.end()) groups.push_back({at, name});
-    else it->second += ", " + name;
+    if (it == groups.end())
+      groups.push_back({at, name});
+    else
+      it->second += ", " + name;
   }
   return groups;
 }
@@ -110,14 +127,19 @@ class LabelPlacer {
   LabelPlacer(double width, double height) : width_(width), height_(height) {}
 
   /// Keeps a square of half-size `r` px around `at` free of labels (a joint, the tool).
-  void reserve(const Vector2d& at, double r) { taken_.push_back({at.x() - r, at.y() - r, at.x() + r, at.y() + r}); }
+  void reserve(const Vector2d& at, double r) {
+    taken_.push_back({at.x() - r, at.y() - r, at.x() + r, at.y() + r});
+  }
 
   /// The <text> of `content` near `at`: the first of the `preferred` spots (0 upper right,
   /// 1 lower left, then the others around the point) that is free, else the least crowded one.
-  std::string place(const Vector2d& at, std::string_view content, std::initializer_list<int> preferred,
-                    std::string_view attributes) {
-    static constexpr struct { double dx, dy; int anchor; } spots[] = {
-        {14, -12, 0}, {-14, 22, 2}, {14, 22, 0}, {-14, -12, 2}, {18, 5, 0}, {-18, 5, 2}, {0, -18, 1}, {0, 30, 1}};
+  std::string place(const Vector2d& at, std::string_view content,
+                    std::initializer_list<int> preferred, std::string_view attributes) {
+    static constexpr struct {
+      double dx, dy;
+      int anchor;
+    } spots[] = {{14, -12, 0}, {-14, 22, 2}, {14, 22, 0}, {-14, -12, 2},
+                 {18, 5, 0},   {-18, 5, 2},  {0, -18, 1}, {0, 30, 1}};
     const double w = 0.62 * kFont * static_cast<double>(content.size());
     std::vector<int> order(preferred);
     for (int k = 0; k < 8; ++k) {
@@ -134,17 +156,21 @@ class LabelPlacer {
       const Box box{left, p.y() - 0.8 * kFont, left + w, p.y() + 0.25 * kFont};
       double cost = outside(box) * 10;
       for (const Box& t : taken_) cost += overlap(box, t);
-      if (cost < best_cost - 1e-9) best_cost = cost, best = box, best_at = p, best_anchor = spot.anchor;
+      if (cost < best_cost - 1e-9)
+        best_cost = cost, best = box, best_at = p, best_anchor = spot.anchor;
       if (cost == 0) break;
     }
     taken_.push_back(best);
     static constexpr const char* anchors[] = {"start", "middle", "end"};
-    return text(best_at, content, fmt::format("text-anchor=\"{}\" {}", anchors[best_anchor], attributes));
+    return text(best_at, content,
+                fmt::format("text-anchor=\"{}\" {}", anchors[best_anchor], attributes));
   }
 
  private:
   static constexpr double kFont = 13;
-  struct Box { double x0, y0, x1, y1; };
+  struct Box {
+    double x0, y0, x1, y1;
+  };
   static double overlap(const Box& a, const Box& b) {
     const double dx = std::min(a.x1, b.x1) - std::max(a.x0, b.x0);
     const double dy = std::min(a.y1, b.y1) - std::max(a.y0, b.y0);
@@ -167,10 +193,14 @@ const char* axis_color(int axis) {
 
 std::string_view to_string(SvgView view) {
   switch (view) {
-    case SvgView::iso: return "iso";
-    case SvgView::front: return "front";
-    case SvgView::top: return "top";
-    case SvgView::side: return "side";
+    case SvgView::iso:
+      return "iso";
+    case SvgView::front:
+      return "front";
+    case SvgView::top:
+      return "top";
+    case SvgView::side:
+      return "side";
   }
   return "iso";
 }
@@ -194,7 +224,9 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
   }
   Data data(model);
   forward_kinematics(model, data, q);
-  const auto origin = [&](int f) { return Vector3d(data.T_root_frame[static_cast<size_t>(f)].translation()); };
+  const auto origin = [&](int f) {
+    return Vector3d(data.T_root_frame[static_cast<size_t>(f)].translation());
+  };
 
   // The robot as segments and joint anchors, in the root frame (the viewer draws the same).
   const Skeleton skeleton = skeleton_at(model, data);
@@ -212,7 +244,8 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
 
   // The ground grid, on z = 0 under the robot.
   double horizontal = 0.0;
-  for (const Vector3d& p : points) horizontal = std::max({horizontal, std::abs(p.x()), std::abs(p.y())});
+  for (const Vector3d& p : points)
+    horizontal = std::max({horizontal, std::abs(p.x()), std::abs(p.y())});
   horizontal = std::max(horizontal, 0.25 * extent);
   const double grid_step = nice_floor(horizontal / 2.5);
   const double grid_half = std::ceil(horizontal * 1.1 / grid_step) * grid_step;
@@ -222,7 +255,8 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
   std::vector<int> shown_frames;
   for (int f = 0; f < static_cast<int>(model.frames().size()); ++f) {
     const int via = model.frames()[static_cast<size_t>(f)].parent_joint;
-    if (options.all_frames || f == 0 || f == tool_frame || model.joints()[static_cast<size_t>(via)].moves()) {
+    if (options.all_frames || f == 0 || f == tool_frame ||
+        model.joints()[static_cast<size_t>(via)].moves()) {
       shown_frames.push_back(f);
     }
   }
@@ -232,7 +266,8 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
   std::vector<Vector3d> fit = points;
   for (int f : shown_frames) {
     for (int a = 0; a < 3; ++a) {
-      fit.push_back(origin(f) + axis_length * data.T_root_frame[static_cast<size_t>(f)].linear().col(a));
+      fit.push_back(origin(f) +
+                    axis_length * data.T_root_frame[static_cast<size_t>(f)].linear().col(a));
     }
   }
   for (double sx : {-1.0, 1.0}) {
@@ -260,8 +295,9 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
                                 ? fmt::format("{}, {} view", model.name(), to_string(options.view))
                                 : options.title;
   out += fmt::format("<title>{}</title>\n", escape(title));
-  out += fmt::format("<rect id=\"background\" x=\"0\" y=\"0\" width=\"{}\" height=\"{}\" fill=\"#ffffff\"/>\n",
-                     options.width, options.height);
+  out += fmt::format(
+      "<rect id=\"background\" x=\"0\" y=\"0\" width=\"{}\" height=\"{}\" fill=\"#ffffff\"/>\n",
+      options.width, options.height);
 
   out += "<g id=\"ground\" stroke=\"#d5d9de\" stroke-width=\"1\">\n";
   for (double t = -grid_half; t <= grid_half + 1e-9 * grid_half; t += grid_step) {
@@ -305,10 +341,12 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
           "stroke=\"#2f3b4a\" stroke-width=\"2\" transform=\"translate({} {}) rotate({})\"/>",
           n2(c.x()), n2(c.y()), n2(angle));
     } else {
-      svg += fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"9\" fill=\"#ffffff\" stroke=\"#2f3b4a\" "
-                         "stroke-width=\"2.5\"/>",
-                         n2(c.x()), n2(c.y()));
-      svg += fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"3\" fill=\"#2f3b4a\"/>", n2(c.x()), n2(c.y()));
+      svg += fmt::format(
+          "<circle cx=\"{}\" cy=\"{}\" r=\"9\" fill=\"#ffffff\" stroke=\"#2f3b4a\" "
+          "stroke-width=\"2.5\"/>",
+          n2(c.x()), n2(c.y()));
+      svg += fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"3\" fill=\"#2f3b4a\"/>", n2(c.x()),
+                         n2(c.y()));
     }
     items.push_back({proj.depth(m.anchor) + 0.01 * extent, svg + "</g>"});
   }
@@ -317,14 +355,16 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
   for (int f : shown_frames) {
     const Vector3d o = origin(f);
     for (int a = 0; a < 3; ++a) {
-      const Vector3d tip = o + axis_length * data.T_root_frame[static_cast<size_t>(f)].linear().col(a);
-      axes.push_back({(proj.depth(o) + proj.depth(tip)) / 2,
-                       fmt::format("<g class=\"frame-axis\" data-frame=\"{}\" data-axis=\"{}\">{}</g>",
-                                   escape(model.frames()[static_cast<size_t>(f)].name), "xyz"[a],
-                                   line(proj.px(o), proj.px(tip),
-                                        fmt::format("stroke=\"{}\" stroke-width=\"2.5\" "
-                                                    "stroke-linecap=\"round\"",
-                                                    axis_color(a))))});
+      const Vector3d tip =
+          o + axis_length * data.T_root_frame[static_cast<size_t>(f)].linear().col(a);
+      axes.push_back(
+          {(proj.depth(o) + proj.depth(tip)) / 2,
+           fmt::format("<g class=\"frame-axis\" data-frame=\"{}\" data-axis=\"{}\">{}</g>",
+                       escape(model.frames()[static_cast<size_t>(f)].name), "xyz"[a],
+                       line(proj.px(o), proj.px(tip),
+                            fmt::format("stroke=\"{}\" stroke-width=\"2.5\" "
+                                        "stroke-linecap=\"round\"",
+                                        axis_color(a))))});
     }
   }
   const auto far_to_near = [](const Item& a, const Item& b) { return a.depth < b.depth; };
@@ -357,21 +397,24 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
   const std::string L(units.length_name());
   if (options.labels) {
     // A white halo under every label keeps it readable over links and grid lines.
-    out += "<g id=\"labels\" font-size=\"13\" fill=\"#1d2733\" stroke=\"#ffffff\" "
-           "stroke-width=\"3\" stroke-linejoin=\"round\" paint-order=\"stroke\">\n";
+    out +=
+        "<g id=\"labels\" font-size=\"13\" fill=\"#1d2733\" stroke=\"#ffffff\" "
+        "stroke-width=\"3\" stroke-linejoin=\"round\" paint-order=\"stroke\">\n";
     // The tool first, then joints, then frames; things drawn at the same spot share a label.
     LabelPlacer placer(W, H);
     placer.reserve(tool_px, 9);
     for (const SkeletonJoint& m : skeleton.joints) placer.reserve(proj.px(m.anchor), 9);
-    const std::string tool_text =
-        fmt::format("{} ({}, {}, {}) {}", model.frames()[static_cast<size_t>(tool_frame)].name,
-                    fixed(units.length_from_si(p_tool.x()), ld), fixed(units.length_from_si(p_tool.y()), ld),
-                    fixed(units.length_from_si(p_tool.z()), ld), L);
+    const std::string tool_text = fmt::format(
+        "{} ({}, {}, {}) {}", model.frames()[static_cast<size_t>(tool_frame)].name,
+        fixed(units.length_from_si(p_tool.x()), ld), fixed(units.length_from_si(p_tool.y()), ld),
+        fixed(units.length_from_si(p_tool.z()), ld), L);
     out += placer.place(tool_px, tool_text, {0, 3, 2, 1},
-                        "class=\"tool-label\" fill=\"#b33a17\" font-weight=\"bold\"") + "\n";
+                        "class=\"tool-label\" fill=\"#b33a17\" font-weight=\"bold\"") +
+           "\n";
     std::vector<std::pair<Vector2d, std::string>> frame_spots, joint_spots;
     for (int f : shown_frames) {
-      if (f != tool_frame) frame_spots.push_back({proj.px(origin(f)), model.frames()[static_cast<size_t>(f)].name});
+      if (f != tool_frame)
+        frame_spots.push_back({proj.px(origin(f)), model.frames()[static_cast<size_t>(f)].name});
     }
     for (const SkeletonJoint& m : skeleton.joints) {
       joint_spots.push_back({proj.px(m.anchor), model.joints()[static_cast<size_t>(m.joint)].name});
@@ -386,8 +429,12 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
   }
 
   // Title, pose caption, scale bar and the view's axes.
-  out += text({24, 34}, title, "id=\"title\" font-size=\"20\" font-weight=\"bold\" fill=\"#1d2733\"") + "\n";
-  out += text({24, 58}, joints_text(model, q, units, 2), "id=\"joints\" font-size=\"13\" fill=\"#44505e\"") + "\n";
+  out +=
+      text({24, 34}, title, "id=\"title\" font-size=\"20\" font-weight=\"bold\" fill=\"#1d2733\"") +
+      "\n";
+  out += text({24, 58}, joints_text(model, q, units, 2),
+              "id=\"joints\" font-size=\"13\" fill=\"#44505e\"") +
+         "\n";
   const Vector3d rpy = rpy_from_rotation(T_root_tool.linear());
   const int ad = units.angle_decimals(1);
   out += text({24, H - 20},
@@ -395,9 +442,11 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
                           model.frames()[0].name, fixed(units.length_from_si(p_tool.x()), ld),
                           fixed(units.length_from_si(p_tool.y()), ld),
                           fixed(units.length_from_si(p_tool.z()), ld), L,
-                          fixed(units.angle_from_si(rpy.x()), ad), fixed(units.angle_from_si(rpy.y()), ad),
+                          fixed(units.angle_from_si(rpy.x()), ad),
+                          fixed(units.angle_from_si(rpy.y()), ad),
                           fixed(units.angle_from_si(rpy.z()), ad), units.angle_name()),
-              "id=\"caption\" font-size=\"13\" fill=\"#44505e\"") + "\n";
+              "id=\"caption\" font-size=\"13\" fill=\"#44505e\"") +
+         "\n";
   const double bar_m = nice_floor(0.22 * (W - left - right) / proj.px_per_m);
   const double bar_px = bar_m * proj.px_per_m;
   const Vector2d bar0(24, H - 52);
@@ -415,10 +464,11 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
     const Vector2d d = proj.raw(Vector3d::Unit(a));
     if (d.norm() < 1e-6) {  // seen end on: a dot (toward the viewer) or a cross (away)
       const bool toward = Vector3d::Unit(a).dot(proj.basis.toward) > 0;
-      out += toward ? fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"3\" fill=\"{}\"/>", n2(triad.x()),
-                                  n2(triad.y()), axis_color(a))
-                    : fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"5\" fill=\"none\" stroke=\"{}\"/>",
-                                  n2(triad.x()), n2(triad.y()), axis_color(a));
+      out += toward
+                 ? fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"3\" fill=\"{}\"/>", n2(triad.x()),
+                               n2(triad.y()), axis_color(a))
+                 : fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"5\" fill=\"none\" stroke=\"{}\"/>",
+                               n2(triad.x()), n2(triad.y()), axis_color(a));
       out += text(triad + Vector2d(6, 14), std::string(1, "xyz"[a]),
                   fmt::format("fill=\"{}\"", axis_color(a)));
       continue;

@@ -10,9 +10,13 @@ namespace {
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 }  // namespace
 
-std::string_view Units::length_name() const { return length == LengthUnit::mm ? "mm" : "m"; }
+std::string_view Units::length_name() const {
+  return length == LengthUnit::mm ? "mm" : "m";
+}
 
-std::string_view Units::angle_name() const { return angle == AngleUnit::deg ? "deg" : "rad"; }
+std::string_view Units::angle_name() const {
+  return angle == AngleUnit::deg ? "deg" : "rad";
+}
 
 double Units::length_to_si(double value) const {
   return length == LengthUnit::mm ? value * 1e-3 : value;

@@ -32,7 +32,8 @@ struct Units {
   /// An angle in radians to display units.
   double angle_from_si(double radians) const;
 
-  /// A joint value in display units (angle for revolute and continuous, length for prismatic) to SI.
+  /// A joint value in display units (angle for revolute and continuous, length for prismatic) to
+  /// SI.
   double joint_to_si(const Joint& joint, double value) const;
   /// A joint value in SI to display units.
   double joint_from_si(const Joint& joint, double si) const;

@@ -29,12 +29,15 @@ std::string mime_type_for(std::string_view file_name) {
     std::string_view extension;
     std::string_view mime;
   };
-  static constexpr Type types[] = {
-      {".html", "text/html; charset=utf-8"},     {".js", "text/javascript; charset=utf-8"},
-      {".mjs", "text/javascript; charset=utf-8"}, {".css", "text/css; charset=utf-8"},
-      {".svg", "image/svg+xml"},                 {".png", "image/png"},
-      {".json", "application/json"},             {".txt", "text/plain; charset=utf-8"},
-      {".ico", "image/x-icon"}};
+  static constexpr Type types[] = {{".html", "text/html; charset=utf-8"},
+                                   {".js", "text/javascript; charset=utf-8"},
+                                   {".mjs", "text/javascript; charset=utf-8"},
+                                   {".css", "text/css; charset=utf-8"},
+                                   {".svg", "image/svg+xml"},
+                                   {".png", "image/png"},
+                                   {".json", "application/json"},
+                                   {".txt", "text/plain; charset=utf-8"},
+                                   {".ico", "image/x-icon"}};
   for (const Type& type : types) {
     if (file_name.size() >= type.extension.size() &&
         file_name.substr(file_name.size() - type.extension.size()) == type.extension) {
@@ -47,16 +50,18 @@ std::string mime_type_for(std::string_view file_name) {
 ViewerAssets ViewerAssets::load(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_regular_file(dir / "index.html", ec)) {
-    throw Error(fmt::format("serve: no viewer page in '{}' (expected index.html there): build "
-                            "it with `cmake --build` (it copies viewer/ next to the armkin "
-                            "binary) or pass --assets DIR",
-                            dir.string()));
+    throw Error(
+        fmt::format("serve: no viewer page in '{}' (expected index.html there): build "
+                    "it with `cmake --build` (it copies viewer/ next to the armkin "
+                    "binary) or pass --assets DIR",
+                    dir.string()));
   }
   if (!fs::is_regular_file(dir / "vendor" / "three" / "three.module.js", ec)) {
-    throw Error(fmt::format("serve: the viewer page in '{}' lacks three.js "
-                            "(vendor/three/three.module.js): run viewer/setup.sh (npm ci in "
-                            "viewer/, see docs/viewer.md), then build again",
-                            dir.string()));
+    throw Error(
+        fmt::format("serve: the viewer page in '{}' lacks three.js "
+                    "(vendor/three/three.module.js): run viewer/setup.sh (npm ci in "
+                    "viewer/, see docs/viewer.md), then build again",
+                    dir.string()));
   }
   ViewerAssets assets;
   assets.dir_ = dir;
@@ -69,15 +74,16 @@ ViewerAssets ViewerAssets::load(const fs::path& dir) {
     std::string content = read_file(it->path());
     total += content.size();
     if (total > kMaxAssetBytes) {
-      throw Error(fmt::format("serve: the viewer folder '{}' holds more than {} MiB; expected "
-                              "only the page and three.js",
-                              dir.string(), kMaxAssetBytes >> 20));
+      throw Error(
+          fmt::format("serve: the viewer folder '{}' holds more than {} MiB; expected "
+                      "only the page and three.js",
+                      dir.string(), kMaxAssetBytes >> 20));
     }
     assets.files_["/" + relative] = Asset{std::move(content), mime_type_for(relative)};
   }
   if (ec) {
-    throw Error(fmt::format("serve: cannot list the viewer folder '{}': {}", dir.string(),
-                            ec.message()));
+    throw Error(
+        fmt::format("serve: cannot list the viewer folder '{}': {}", dir.string(), ec.message()));
   }
   return assets;
 }

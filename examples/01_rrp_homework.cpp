@@ -25,11 +25,11 @@ int main() {
       return 1;
     }
     const Eigen::VectorXd& back = result.solutions.front().q;
-    std::printf("q = (%.3f deg, %.3f deg, %.3f mm) -> p = (%.4f, %.4f, %.4f) mm -> "
-                "q = (%.3f deg, %.3f deg, %.3f mm), residual %.1e mm\n",
-                c[0], c[1], c[2], p_base_tool.x() * 1e3, p_base_tool.y() * 1e3,
-                p_base_tool.z() * 1e3, back[0] / deg, back[1] / deg, back[2] * 1e3,
-                result.solutions.front().position_error * 1e3);
+    std::printf(
+        "q = (%.3f deg, %.3f deg, %.3f mm) -> p = (%.4f, %.4f, %.4f) mm -> "
+        "q = (%.3f deg, %.3f deg, %.3f mm), residual %.1e mm\n",
+        c[0], c[1], c[2], p_base_tool.x() * 1e3, p_base_tool.y() * 1e3, p_base_tool.z() * 1e3,
+        back[0] / deg, back[1] / deg, back[2] * 1e3, result.solutions.front().position_error * 1e3);
     if ((back - q).norm() > 1e-9) return 1;
   }
   return 0;

@@ -69,17 +69,22 @@ class FuzzInput {
   /// ten and nudged by a few ulps, or a uniform value in [-scale, scale].
   double any_double(double near = 1.0, double scale = 1.0) {
     switch (byte() % 6) {
-      case 0: return raw_double();
-      case 1: return special();
+      case 0:
+        return raw_double();
+      case 1:
+        return special();
       case 2: {  // near * 10^k, k in [-12, 12], then a few ulps either way
         double value = near;
         const int k = integer(-12, 12);
         for (int i = 0; i < (k < 0 ? -k : k); ++i) value = k < 0 ? value / 10.0 : value * 10.0;
         return nudge(value, integer(-4, 4));
       }
-      case 3: return nudge(near, integer(-64, 64));
-      case 4: return uniform(-scale, scale);
-      default: return near * (1.0 + uniform(-1e-11, 1e-11));
+      case 3:
+        return nudge(near, integer(-64, 64));
+      case 4:
+        return uniform(-scale, scale);
+      default:
+        return near * (1.0 + uniform(-1e-11, 1e-11));
     }
   }
 

@@ -13,7 +13,9 @@
 
 // urdfdom leaks the links of a cyclic URDF it rejects (a shared_ptr cycle through child_links):
 // that leak is urdfdom's, not armkin's (tests/test_urdf.cpp says the same to its LeakSanitizer).
-extern "C" const char* __lsan_default_suppressions() { return "leak:liburdfdom_model.so\n"; }
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:liburdfdom_model.so\n";
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

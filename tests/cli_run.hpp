@@ -12,11 +12,11 @@ namespace armkin::testing {
 
 /// What one run of armkin gave.
 struct CliRun {
-  int code = -1;          ///< exit status; -1 when it did not exit normally (a signal)
-  std::string out;        ///< stdout (only its line count when streaming, see run_streaming)
-  std::string err;        ///< stderr
-  long max_rss_kb = 0;    ///< peak resident memory of the armkin process, KiB (getrusage)
-  long out_lines = 0;     ///< lines written to stdout
+  int code = -1;        ///< exit status; -1 when it did not exit normally (a signal)
+  std::string out;      ///< stdout (only its line count when streaming, see run_streaming)
+  std::string err;      ///< stderr
+  long max_rss_kb = 0;  ///< peak resident memory of the armkin process, KiB (getrusage)
+  long out_lines = 0;   ///< lines written to stdout
 };
 
 /// Runs `armkin args...` (no shell) with `stdin_text` as its input and waits for it.

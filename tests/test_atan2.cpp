@@ -36,8 +36,12 @@ std::vector<std::pair<double, double>> atan2_inputs(int n) {
   for (int i = 0; i < n; ++i) {
     double y = 0, x = 0;
     switch (i % 4) {
-      case 0: y = u(rng), x = u(rng); break;
-      case 1: y = std::ldexp(u(rng), e(rng)), x = std::ldexp(u(rng), e(rng)); break;
+      case 0:
+        y = u(rng), x = u(rng);
+        break;
+      case 1:
+        y = std::ldexp(u(rng), e(rng)), x = std::ldexp(u(rng), e(rng));
+        break;
       case 2: {  // both of one magnitude
         const int k = e(rng);
         y = std::ldexp(u(rng), k), x = std::ldexp(u(rng), k);
@@ -95,7 +99,8 @@ TEST(Atan2Kernel, SignedZerosAndAxesAsStdAtan2) {
 
 TEST(SincosKernel, FusedWithinOneUlpOverTheFastRange) {
   std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> wide(-detail::kSincosRangeLimit, detail::kSincosRangeLimit);
+  std::uniform_real_distribution<double> wide(-detail::kSincosRangeLimit,
+                                              detail::kSincosRangeLimit);
   std::uniform_real_distribution<double> joint(-7.0, 7.0);
   double worst = 0.0;
   for (int i = 0; i < 400000; ++i) {

@@ -27,9 +27,10 @@ using testing::CliRun;
 using testing::run_cli;
 using testing::TempDir;
 
-#define EXPECT_HAS(text, part)                                     \
-  EXPECT_NE(std::string(text).find(part), std::string::npos)       \
-      << "expected \"" << (part) << "\" in:\n" << (text)
+#define EXPECT_HAS(text, part)                               \
+  EXPECT_NE(std::string(text).find(part), std::string::npos) \
+      << "expected \"" << (part) << "\" in:\n"               \
+      << (text)
 
 /// Runs armkin and checks the exit code and that stderr holds `message`; stdout never says nan.
 CliRun expect_cli(const std::vector<std::string>& args, int code, const std::string& message,
@@ -56,7 +57,9 @@ TEST(BadInput, BadOptionValue) {
   expect_cli({"ik", "--length", "km", "0", "450", "310"}, 2, "--length: km not in {mm,m}");
 }
 
-TEST(BadInput, MissingSubcommand) { expect_cli({}, 2, "A subcommand is required"); }
+TEST(BadInput, MissingSubcommand) {
+  expect_cli({}, 2, "A subcommand is required");
+}
 
 TEST(BadInput, ConflictingOptions) {
   expect_cli({"ik", "0", "450", "310", "--csv", "-"}, 2, "excludes");
@@ -105,9 +108,9 @@ TEST(BadInput, AbsurdParameters) {
              "rrp parameters: d limits [0.5, 0.3] must satisfy min <= max");
   expect_cli({"ik", "--param", "L2=-1000", "0", "450", "310"}, 2,
              "rrp parameters: the boom never reaches out");
-  expect_cli({"fk", "--length", "m", "--param", "L2=1e308", "--param", "d_max=1e308", "0", "0",
-              "0"},
-             2, "rrp parameters: the arm's size overflows");
+  expect_cli(
+      {"fk", "--length", "m", "--param", "L2=1e308", "--param", "d_max=1e308", "0", "0", "0"}, 2,
+      "rrp parameters: the arm's size overflows");
   // Limits so wide that they mean "unlimited" are fine, and the answer stays near 0.
   const CliRun wide = expect_cli({"ik", "--param", "theta1_min=-1e300", "--param",
                                   "theta1_max=1e300", "--json", "100", "400", "310"},
@@ -206,8 +209,8 @@ TEST(BadInput, MalformedUrdf) {
   const TempDir dir;
   const std::string links = R"(<robot name="x"><link name="a"/><link name="b"/>)";
   auto joint = [&](const std::string& type, const std::string& inner) {
-    return links + R"(<joint name="j" type=")" + type +
-           R"("><parent link="a"/><child link="b"/>)" + inner + "</joint></robot>";
+    return links + R"(<joint name="j" type=")" + type + R"("><parent link="a"/><child link="b"/>)" +
+           inner + "</joint></robot>";
   };
   const std::string limit = R"(<limit lower="-1" upper="1" effort="1" velocity="1"/>)";
   expect_cli({"info", "--urdf", dir.write("text.urdf", "not xml at all")}, 2,
@@ -216,21 +219,33 @@ TEST(BadInput, MalformedUrdf) {
   expect_cli({"info", "--urdf", dir.write("nolimit.urdf", joint("revolute", ""))}, 2,
              "nolimit.urdf: not a valid URDF, urdfdom says: Joint [j] is of type REVOLUTE but it "
              "does not specify limits");
-  expect_cli({"info", "--urdf", dir.write("nan.urdf", joint("revolute", R"(<origin xyz="nan 0 0"/>)" + limit))},
-             2, "nan.urdf: not a valid URDF, urdfdom says: Unable to parse component [nan]");
   expect_cli({"info", "--urdf",
-              dir.write("order.urdf", joint("revolute", R"(<limit lower="1" upper="-1" effort="1" velocity="1"/>)"))},
-             2, "order.urdf: joint 'j' of model 'x': limits [1, -1] must satisfy lower <= upper");
+              dir.write("nan.urdf", joint("revolute", R"(<origin xyz="nan 0 0"/>)" + limit))},
+             2, "nan.urdf: not a valid URDF, urdfdom says: Unable to parse component [nan]");
+  expect_cli(
+      {"info", "--urdf",
+       dir.write("order.urdf",
+                 joint("revolute", R"(<limit lower="1" upper="-1" effort="1" velocity="1"/>)"))},
+      2, "order.urdf: joint 'j' of model 'x': limits [1, -1] must satisfy lower <= upper");
   expect_cli({"info", "--urdf", dir.write("planar.urdf", joint("planar", ""))}, 2,
              "planar.urdf: joint 'j' on the chain a -> b is planar: expected revolute, "
              "continuous, prismatic or fixed joints");
-  expect_cli({"info", "--urdf", dir.write("zero.urdf", joint("revolute", R"(<axis xyz="0 0 0"/>)" + limit))},
-             2, "zero.urdf: joint 'j' of model 'x': axis (0, 0, 0) must be a finite non-zero vector");
-  // Unknown and duplicate links, a truncated file.
   expect_cli({"info", "--urdf",
-              dir.write("unknown.urdf", links + R"(<joint name="j" type="fixed"><parent link="a"/><child link="c"/></joint></robot>)")},
-             2, "unknown.urdf: not a valid URDF, urdfdom says: Failed to build tree: child link [c] of joint [j] not found");
-  expect_cli({"info", "--urdf", dir.write("dup.urdf", R"(<robot name="x"><link name="a"/><link name="a"/></robot>)")},
+              dir.write("zero.urdf", joint("revolute", R"(<axis xyz="0 0 0"/>)" + limit))},
+             2,
+             "zero.urdf: joint 'j' of model 'x': axis (0, 0, 0) must be a finite non-zero vector");
+  // Unknown and duplicate links, a truncated file.
+  expect_cli(
+      {"info", "--urdf",
+       dir.write(
+           "unknown.urdf",
+           links +
+               R"(<joint name="j" type="fixed"><parent link="a"/><child link="c"/></joint></robot>)")},
+      2,
+      "unknown.urdf: not a valid URDF, urdfdom says: Failed to build tree: child link [c] of joint "
+      "[j] not found");
+  expect_cli({"info", "--urdf",
+              dir.write("dup.urdf", R"(<robot name="x"><link name="a"/><link name="a"/></robot>)")},
              2, "dup.urdf: not a valid URDF, urdfdom says: link 'a' is not unique.");
   expect_cli({"info", "--urdf", dir.write("cut.urdf", joint("revolute", limit).substr(0, 120))}, 2,
              "cut.urdf: not a valid URDF, urdfdom says:");
@@ -238,9 +253,11 @@ TEST(BadInput, MalformedUrdf) {
 
 TEST(BadInput, MalformedDhFile) {
   const TempDir dir;
-  const std::string head = "convention,standard\nangle_unit,deg\ntype,a,alpha,d,theta,lower,upper\n";
-  expect_cli({"info", "--dh", dir.write("cell.dh", head + "R,0.1,0,0,0,-90,90\nR,abc,0,0,0,-90,90\n")},
-             2, "cell.dh:5: column 'a': expected a finite number, got 'abc'");
+  const std::string head =
+      "convention,standard\nangle_unit,deg\ntype,a,alpha,d,theta,lower,upper\n";
+  expect_cli(
+      {"info", "--dh", dir.write("cell.dh", head + "R,0.1,0,0,0,-90,90\nR,abc,0,0,0,-90,90\n")}, 2,
+      "cell.dh:5: column 'a': expected a finite number, got 'abc'");
   expect_cli({"info", "--dh", dir.write("order.dh", head + "R,0.1,0,0,0,90,-90\n")}, 2,
              "order.dh:4: limits: expected lower <= upper, got 90 > -90");
   expect_cli({"info", "--dh", dir.write("count.dh", head + "R,0.1,0,0\n")}, 2,
@@ -254,23 +271,25 @@ TEST(BadInput, MalformedDhFile) {
 }
 
 TEST(BadInput, CsvBadCellsKeepEveryGoodRow) {
-  const CliRun r = expect_cli(
-      {"ik", "--csv", "-"}, 2, "<stdin>: line 2, column 'y': expected a number, got 'abc'",
-      "0,450,310\n0,abc,310\n0,nan,0\n1e400,0,0\n0,900,310\n0,460,310\n");
+  const CliRun r = expect_cli({"ik", "--csv", "-"}, 2,
+                              "<stdin>: line 2, column 'y': expected a number, got 'abc'",
+                              "0,450,310\n0,abc,310\n0,nan,0\n1e400,0,0\n0,900,310\n0,460,310\n");
   EXPECT_EQ(r.out,
             "status,theta1,theta2,d\nsolved,0,0,150.00000000000003\ninvalid_input,,,\n"
             "invalid_input,,,\ninvalid_input,,,\nunreachable,,,\nsolved,0,0,160.00000000000003\n");
   EXPECT_HAS(r.err, "<stdin>: line 3, column 'y': expected a finite number, got 'nan'");
-  EXPECT_HAS(r.err, "<stdin>: line 4, column 'x': expected a number within double range, got '1e400'");
+  EXPECT_HAS(r.err,
+             "<stdin>: line 4, column 'x': expected a number within double range, got '1e400'");
   EXPECT_HAS(r.err, "<stdin>: 6 rows: 3 invalid_input, 2 solved, 1 unreachable");
 }
 
 TEST(BadInput, CsvStrayHeader) {
-  const CliRun r = expect_cli({"ik", "--csv", "-"}, 2,
-                              "<stdin>: line 3, column 'x': expected a number, got 'x'",
-                              "x,y,z\n0,450,310\nx,y,z\n0,460,310\n");
-  EXPECT_EQ(r.out, "status,theta1,theta2,d\nsolved,0,0,150.00000000000003\ninvalid_input,,,\n"
-                   "solved,0,0,160.00000000000003\n");
+  const CliRun r =
+      expect_cli({"ik", "--csv", "-"}, 2, "<stdin>: line 3, column 'x': expected a number, got 'x'",
+                 "x,y,z\n0,450,310\nx,y,z\n0,460,310\n");
+  EXPECT_EQ(r.out,
+            "status,theta1,theta2,d\nsolved,0,0,150.00000000000003\ninvalid_input,,,\n"
+            "solved,0,0,160.00000000000003\n");
 }
 
 TEST(BadInput, CsvBadHeader) {
@@ -313,7 +332,8 @@ TEST(BadInput, ApiMalformedJson) {
   const cli::ViewerApi api = rrp_api();
   EXPECT_HAS(api_error_of(api.ik("{\"target\": [1, 2"), 400),
              "ik: the request body is not valid JSON:");
-  EXPECT_HAS(api_error_of(api.fk(""), 400), "fk: the request body is empty; expected a JSON object");
+  EXPECT_HAS(api_error_of(api.fk(""), 400),
+             "fk: the request body is empty; expected a JSON object");
   EXPECT_HAS(api_error_of(api.fk("[1, 2, 3]"), 400), "fk: expected a JSON object");
   EXPECT_HAS(api_error_of(api.fk(std::string(100, '[') + std::string(100, ']')), 400),
              "nests arrays and objects 100 deep");
@@ -338,8 +358,10 @@ TEST(BadInput, ApiBadNumbers) {
 
 TEST(BadInput, ApiUnknownPathOrMethod) {
   const cli::ViewerApi api = rrp_api();
-  EXPECT_HAS(api_error_of(api.handle("GET", "/api/nope", "", {}), 404), "no API endpoint /api/nope");
-  EXPECT_HAS(api_error_of(api.handle("GET", "/api/ik", "", {}), 405), "/api/ik takes POST, not GET");
+  EXPECT_HAS(api_error_of(api.handle("GET", "/api/nope", "", {}), 404),
+             "no API endpoint /api/nope");
+  EXPECT_HAS(api_error_of(api.handle("GET", "/api/ik", "", {}), 405),
+             "/api/ik takes POST, not GET");
 }
 
 TEST(BadInput, ApiUnreachableIsAnAnswerNotAnError) {

@@ -1,6 +1,6 @@
 // The threaded batch APIs: parallel_for's chunks, exceptions and inline runs; fk_batch and the
-// threaded RRP kernels (IkSolver's batches: test_ik_solver.cpp) give the one-row answers, in input order, bit for bit the same
-// for 1, 2 and 7 threads.
+// threaded RRP kernels (IkSolver's batches: test_ik_solver.cpp) give the one-row answers, in input
+// order, bit for bit the same for 1, 2 and 7 threads.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -40,7 +40,9 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
-Model ur5() { return load_urdf_file(robot_file("ur5.urdf"), {.base = "", .tip = "tool0"}); }
+Model ur5() {
+  return load_urdf_file(robot_file("ur5.urdf"), {.base = "", .tip = "tool0"});
+}
 
 TEST(Parallel, ChunksCoverTheRangeOnceInContiguousAlignedPieces) {
   for (std::size_t n : {0u, 1u, 5u, 63u, 64u, 1000u, 100003u}) {
@@ -88,8 +90,11 @@ TEST(Parallel, SmallBatchesRunInlineOnTheCallersThread) {
     if (std::this_thread::get_id() != caller) ++elsewhere;
   });
   EXPECT_EQ(elsewhere, 0);
-  EXPECT_EQ(resolve_threads({}), static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-  EXPECT_NE(error_of([] { (void)resolve_threads({-1, 0}); }).find("expected threads >= 0"),
+  EXPECT_EQ(resolve_threads({}),
+            static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  EXPECT_NE(error_of([] {
+              (void)resolve_threads({-1, 0});
+            }).find("expected threads >= 0"),
             std::string::npos);
 }
 
@@ -153,8 +158,9 @@ TEST(BatchFk, BadInputThrowsNamingTheFirstBadRow) {
   q[6 * 1700] = INFINITY;
   std::vector<Eigen::Isometry3d> T(2000);
   for (const BatchOptions& options : thread_counts()) {
-    EXPECT_NE(error_of([&] { fk_batch(model, model.tool_frame(), q, T, options); })
-                  .find("fk_batch: row 1500 of q is not finite"),
+    EXPECT_NE(error_of([&] {
+                fk_batch(model, model.tool_frame(), q, T, options);
+              }).find("fk_batch: row 1500 of q is not finite"),
               std::string::npos);
   }
   EXPECT_NE(error_of([&] {
@@ -193,8 +199,9 @@ TEST(RrpBatchThreaded, SameBitsAsTheOneThreadKernelForAnyThreadCount) {
   }
   EXPECT_EQ(s0[17], IkStatus::invalid_input);
   std::vector<double> shorter(n - 1);
-  EXPECT_NE(error_of([&] { rrp_fk_batch(p, {x, y, z}, {shorter, fy0, fz0}, BatchOptions{}); })
-                .find("expected spans of equal length"),
+  EXPECT_NE(error_of([&] {
+              rrp_fk_batch(p, {x, y, z}, {shorter, fy0, fz0}, BatchOptions{});
+            }).find("expected spans of equal length"),
             std::string::npos);
 }
 

@@ -36,8 +36,8 @@ std::string rrp_joint_rows(int n) {
     } else if (i % 997 == 5) {
       text += "10,20,400\n";  // d outside its limits: computed, warned about
     } else {
-      text += num(-180 + 360 * u(rng)) + "," + num(-90 + 180 * u(rng)) + "," +
-              num(300 * u(rng)) + "\n";
+      text +=
+          num(-180 + 360 * u(rng)) + "," + num(-90 + 180 * u(rng)) + "," + num(300 * u(rng)) + "\n";
     }
   }
   return text;
@@ -89,13 +89,16 @@ TEST_F(CliBatch, IkOutputIsTheSameForAnyThreadCount) {
   std::uniform_real_distribution<double> u(-700, 700);
   std::string rows;
   for (int i = 0; i < 9000; ++i) {
-    if (i == 4096) rows += "1,2\n";
-    else if (i == 5000) rows += "0,450,310,0,0,0,0\n";  // zero quaternion
-    else rows += num(u(rng)) + "," + num(u(rng)) + "," + num(u(rng)) + "\n";
+    if (i == 4096)
+      rows += "1,2\n";
+    else if (i == 5000)
+      rows += "0,450,310,0,0,0,0\n";  // zero quaternion
+    else
+      rows += num(u(rng)) + "," + num(u(rng)) + "," + num(u(rng)) + "\n";
   }
   const std::string in = write("targets.csv", rows);
-  for (const std::string& extra : {std::string(), std::string(" --all"),
-                                   std::string(" --seed=10,20,30")}) {
+  for (const std::string& extra :
+       {std::string(), std::string(" --all"), std::string(" --seed=10,20,30")}) {
     const Outcome one = armkin("ik --csv " + quoted(in) + extra + " --threads 1");
     ASSERT_EQ(one.code, 2) << one.err.substr(0, 1000);
     EXPECT_NE(one.err.find("targets.csv: line 4097: expected 3 or 7 cells"), std::string::npos);
@@ -108,8 +111,9 @@ TEST_F(CliBatch, IkOutputIsTheSameForAnyThreadCount) {
     }
   }
   // UR5 (numerical), pose targets from fk --csv: the same answers on 1 and 2 threads.
-  std::string joints = "shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,"
-                       "wrist_2_joint,wrist_3_joint\n";
+  std::string joints =
+      "shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,"
+      "wrist_2_joint,wrist_3_joint\n";
   std::uniform_real_distribution<double> angle(-170, 170);
   for (int i = 0; i < 300; ++i) {
     for (int j = 0; j < 6; ++j) joints += num(angle(rng)) + (j < 5 ? "," : "\n");
@@ -130,8 +134,8 @@ TEST_F(CliBatch, IkCsvGivesEachPoseTheFirstOfItsSolutions) {
   // ik --csv of six-axis poses (the closed form's batch lanes, eight targets at once) gives each
   // target the first row of ik --csv --all (every solution, one target at a time): on the UR5
   // (three parallel axes) and the KR210 (spherical wrist).
-  for (const std::string& file : {kUr5, std::string(ARMKIN_SOURCE_DIR) +
-                                             "/data/robots/kuka_kr210.urdf"}) {
+  for (const std::string& file :
+       {kUr5, std::string(ARMKIN_SOURCE_DIR) + "/data/robots/kuka_kr210.urdf"}) {
     const std::string options = "--urdf " + quoted(file) + " --tip tool0";
     const Model model = load_urdf_file(file, {.base = "", .tip = "tool0"});
     std::mt19937_64 rng(5);
@@ -195,7 +199,8 @@ TEST_F(CliBatch, ProgressGoesToATerminalOnlyAndIsClearedAtTheEnd) {
   const Outcome tty = shell("script -qec " + quoted(command) + " /dev/null");
   EXPECT_EQ(slurp(path("tty.csv")), piped.out);
   const std::string& screen = tty.out;
-  EXPECT_NE(screen.find("\r\033[Karmkin: fk: 4096 rows, "), std::string::npos) << screen.substr(0, 800);
+  EXPECT_NE(screen.find("\r\033[Karmkin: fk: 4096 rows, "), std::string::npos)
+      << screen.substr(0, 800);
   EXPECT_NE(screen.find("rows/s, "), std::string::npos);
   EXPECT_NE(screen.find("%, ETA "), std::string::npos);
   EXPECT_NE(screen.find("armkin: fk: 16384 rows"), std::string::npos);
@@ -204,13 +209,14 @@ TEST_F(CliBatch, ProgressGoesToATerminalOnlyAndIsClearedAtTheEnd) {
             std::string::npos);
   // The summary (after the last block) comes after the line was cleared; nothing follows it.
   const size_t summary = screen.rfind("armkin: " + in + ": 20000 rows");
-  ASSERT_NE(summary, std::string::npos) << screen.substr(screen.size() > 800 ? screen.size() - 800 : 0);
+  ASSERT_NE(summary, std::string::npos)
+      << screen.substr(screen.size() > 800 ? screen.size() - 800 : 0);
   EXPECT_EQ(screen.find("rows/s", summary), std::string::npos);
   EXPECT_GE(summary, 4u);
   EXPECT_EQ(screen.substr(summary - 4, 4), "\r\033[K") << "the progress line is erased first";
   // Default interval (0.25 s): a short batch finishes before the first redraw.
-  const std::string quick = "printf '1,2,3\\n' | " + std::string(ARMKIN_CLI) + " ik --csv - > " +
-                            path("quick.csv");
+  const std::string quick =
+      "printf '1,2,3\\n' | " + std::string(ARMKIN_CLI) + " ik --csv - > " + path("quick.csv");
   const Outcome short_run = shell("script -qec " + quoted(quick) + " /dev/null");
   EXPECT_EQ(short_run.out.find("rows/s"), std::string::npos) << short_run.out;
 }

@@ -31,7 +31,8 @@ Eigen::Isometry3d ur5_tool_pose(const Eigen::VectorXd& q_rad) {
 
 Eigen::VectorXd json_q(const json& solution, double scale) {
   Eigen::VectorXd q(static_cast<Eigen::Index>(solution["q"].size()));
-  for (size_t i = 0; i < solution["q"].size(); ++i) q[static_cast<Eigen::Index>(i)] = solution["q"][i].get<double>() * scale;
+  for (size_t i = 0; i < solution["q"].size(); ++i)
+    q[static_cast<Eigen::Index>(i)] = solution["q"][i].get<double>() * scale;
   return q;
 }
 
@@ -42,7 +43,8 @@ TEST_F(CliModels, FkOfAUrdfMatchesTheLibrary) {
   Eigen::VectorXd q(6);
   q << 10, -40, 60, -30, 90, 20;
   const Eigen::Isometry3d T = ur5_tool_pose(q * kDeg);
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(j["position"][i].get<double>(), T.translation()[i] * 1e3, 1e-9);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(j["position"][i].get<double>(), T.translation()[i] * 1e3, 1e-9);
   EXPECT_EQ(j["frame"], "tool0");
 }
 
@@ -52,10 +54,12 @@ TEST_F(CliModels, PoseIkWithQuaternionAndRpyReachesThePose) {
   const Eigen::Isometry3d T = ur5_tool_pose(q * kDeg);
   const Eigen::Quaterniond quat = quaternion_from_rotation(T.linear());
   const Eigen::Vector3d rpy = rpy_from_rotation(T.linear()) / kDeg;
-  const std::string position = num(T.translation().x() * 1e3) + " " + num(T.translation().y() * 1e3) +
-                               " " + num(T.translation().z() * 1e3);
+  const std::string position = num(T.translation().x() * 1e3) + " " +
+                               num(T.translation().y() * 1e3) + " " +
+                               num(T.translation().z() * 1e3);
   const std::string targets[] = {
-      position + " " + num(quat.x()) + " " + num(quat.y()) + " " + num(quat.z()) + " " + num(quat.w()),
+      position + " " + num(quat.x()) + " " + num(quat.y()) + " " + num(quat.z()) + " " +
+          num(quat.w()),
       position + " --rpy " + num(rpy.x()) + " " + num(rpy.y()) + " " + num(rpy.z())};
   for (const std::string& target : targets) {
     const Outcome r = armkin("ik --json " + kUr5Options + " " + target);
@@ -71,9 +75,9 @@ TEST_F(CliModels, PoseIkWithQuaternionAndRpyReachesThePose) {
 
 TEST_F(CliModels, FkCsvPipesIntoPoseIkCsv) {
   const std::string joints = "10,-40,60,-30,90,20\n-30,-100,45,10,-60,5\n";
-  const Outcome r = shell(cli() + " fk " + kUr5Options + " --csv - | " + cli() + " ik " +
-                              kUr5Options + " --csv -",
-                          joints);
+  const Outcome r = shell(
+      cli() + " fk " + kUr5Options + " --csv - | " + cli() + " ik " + kUr5Options + " --csv -",
+      joints);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rows = lines_of(r.out);
   ASSERT_EQ(rows.size(), 3u);
@@ -96,7 +100,8 @@ TEST_F(CliModels, FkCsvPipesIntoPoseIkCsv) {
 }
 
 TEST_F(CliModels, RrpPoseRowsKeepTheClosedFormAndTheMatchingBranch) {
-  const Outcome r = shell(cli() + " fk --csv - | " + cli() + " ik --csv -", "130,10,20\n30,50,80\n");
+  const Outcome r =
+      shell(cli() + " fk --csv - | " + cli() + " ik --csv -", "130,10,20\n30,50,80\n");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rows = lines_of(r.out);
   ASSERT_EQ(rows.size(), 3u);
@@ -133,7 +138,8 @@ TEST_F(CliModels, ModelOptionMistakesAreUsageErrors) {
   r = armkin("fk --urdf " + quoted(kUr5) + " 0 0 0 0 0 0");  // ee_link and tool0 tie: the tool
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("tool0"), std::string::npos) << r.out;
-  r = armkin("fk --urdf " + quoted(std::string(ARMKIN_SOURCE_DIR) + "/data/robots/pr2.urdf") + " 0");
+  r = armkin("fk --urdf " + quoted(std::string(ARMKIN_SOURCE_DIR) + "/data/robots/pr2.urdf") +
+             " 0");
   EXPECT_EQ(r.code, 2);  // two arms
   EXPECT_NE(r.err.find("choose a tip"), std::string::npos) << r.err;
   r = armkin("fk --urdf " + quoted(path("missing.urdf")) + " 0");
@@ -159,7 +165,8 @@ TEST_F(CliModels, DetectsAnRrpArmInAUrdfWhateverItsNames) {
   const json j = json::parse(r.out);
   EXPECT_EQ(j["solver"], "closed form (spherical RRP arm)");
   EXPECT_TRUE(j["solutions"][0]["joints"].contains("spin"));
-  EXPECT_NEAR(j["solutions"][0]["q"][0].get<double>(), -18.434948822922014, 1e-9);  // atan2(-100, 300)
+  EXPECT_NEAR(j["solutions"][0]["q"][0].get<double>(), -18.434948822922014,
+              1e-9);  // atan2(-100, 300)
 }
 
 TEST_F(CliModels, JacobianMatchesTheLibrary) {

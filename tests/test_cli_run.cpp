@@ -1,6 +1,4 @@
 // The helper of cli_run.hpp (fork, exec, pipes, wait4), and a test of the helper itself.
-#include "cli_run.hpp"
-
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <poll.h>
@@ -13,6 +11,8 @@
 #include <cerrno>
 #include <fstream>
 #include <system_error>
+
+#include "cli_run.hpp"
 
 namespace armkin::testing {
 
@@ -157,7 +157,9 @@ TempDir::~TempDir() {
   std::filesystem::remove_all(dir_, ec);
 }
 
-std::string TempDir::path(const std::string& name) const { return (dir_ / name).string(); }
+std::string TempDir::path(const std::string& name) const {
+  return (dir_ / name).string();
+}
 
 std::string TempDir::write(const std::string& name, const std::string& text) const {
   std::ofstream(path(name), std::ios::binary) << text;

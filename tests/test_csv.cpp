@@ -103,7 +103,7 @@ TEST(Csv, DescribesBadNumbers) {
 TEST(Csv, RecognisesHeaders) {
   EXPECT_TRUE(is_csv_header({{"x", "y", "z"}, 1, ""}));
   EXPECT_TRUE(is_csv_header({{"x", "", "z"}, 1, ""}));
-  EXPECT_FALSE(is_csv_header({{"1", "y", "z"}, 1, ""}));      // mixed: a bad data row
+  EXPECT_FALSE(is_csv_header({{"1", "y", "z"}, 1, ""}));        // mixed: a bad data row
   EXPECT_FALSE(is_csv_header({{"nan", "nan", "nan"}, 1, ""}));  // numbers, not names
   EXPECT_FALSE(is_csv_header({{"", ""}, 1, ""}));
   EXPECT_FALSE(is_csv_header({{"x", "y"}, 1, "cell 2: unterminated quoted cell"}));

@@ -83,8 +83,8 @@ TEST(FuzzRegressions, SeedCorporaRunClean) {
 TEST(FuzzRegressions, EmptyAndTinyInputsRunClean) {
   for (const auto& target : fuzz::fuzz_targets()) {
     SCOPED_TRACE(target.name);
-    for (const std::string& bytes : {std::string(), std::string(1, '\0'), std::string(64, '\xff'),
-                                     std::string(64, '\0')}) {
+    for (const std::string& bytes :
+         {std::string(), std::string(1, '\0'), std::string(64, '\xff'), std::string(64, '\0')}) {
       EXPECT_NO_THROW(
           target.run(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
     }

@@ -266,8 +266,8 @@ TEST(LongModels, AChainBeyondTheNumericalSolverHasFkAndAnIkReason) {
   EXPECT_TRUE(data.T_root_frame.back().translation().allFinite());
   IkSolver solver(model, model.tool_frame());
   EXPECT_EQ(solver.method(), IkMethod::none);
-  const std::string message = error_of(
-      [&] { (void)solver.solve(IkTarget::position(Eigen::Vector3d(0.1, 0.0, 0.0))); });
+  const std::string message =
+      error_of([&] { (void)solver.solve(IkTarget::position(Eigen::Vector3d(0.1, 0.0, 0.0))); });
   EXPECT_CONTAINS(message, "the numerical solver takes at most 1024");
   EXPECT_CONTAINS(message, std::to_string(n) + " moving joints");
 }

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <random>
 
+#include "alloc_counter.hpp"
 #include "armkin/error.hpp"
 #include "armkin/ik/numeric.hpp"
 #include "armkin/ik/random.hpp"
@@ -20,8 +21,6 @@
 #include "armkin/robots/dh_arms.hpp"
 #include "armkin/robots/planar.hpp"
 #include "robot_catalog.hpp"
-
-#include "alloc_counter.hpp"
 
 namespace armkin {
 namespace {

@@ -55,17 +55,22 @@ class XmlParser {
 
  private:
   [[noreturn]] void fail(const std::string& what) const {
-    throw std::runtime_error(what + " at offset " + std::to_string(i_) + ": '" + s_.substr(i_, 40) + "'");
+    throw std::runtime_error(what + " at offset " + std::to_string(i_) + ": '" + s_.substr(i_, 40) +
+                             "'");
   }
   size_t find(const char* token) const {
     const size_t at = s_.find(token, i_);
     if (at == std::string::npos) fail(std::string("no closing ") + token);
     return at;
   }
-  void skip_space() { while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_; }
+  void skip_space() {
+    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
+  }
   std::string name() {
     const size_t start = i_;
-    while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '-' || s_[i_] == '_' || s_[i_] == ':')) ++i_;
+    while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '-' ||
+                              s_[i_] == '_' || s_[i_] == ':'))
+      ++i_;
     if (i_ == start) fail("expected a name");
     return s_.substr(start, i_ - start);
   }
@@ -73,14 +78,22 @@ class XmlParser {
     std::string out;
     for (size_t k = 0; k < raw.size(); ++k) {
       if (raw[k] == '<') throw std::runtime_error("'<' inside text or an attribute");
-      if (raw[k] != '&') { out += raw[k]; continue; }
+      if (raw[k] != '&') {
+        out += raw[k];
+        continue;
+      }
       const size_t end = raw.find(';', k);
-      if (end == std::string::npos) throw std::runtime_error("unterminated entity in '" + raw + "'");
+      if (end == std::string::npos)
+        throw std::runtime_error("unterminated entity in '" + raw + "'");
       const std::string entity = raw.substr(k + 1, end - k - 1);
-      static const std::map<std::string, char> known = {{"amp", '&'}, {"lt", '<'}, {"gt", '>'}, {"quot", '"'}, {"apos", '\''}};
-      if (known.count(entity)) out += known.at(entity);
-      else if (!entity.empty() && entity[0] == '#') out += '?';
-      else throw std::runtime_error("unknown entity &" + entity + ";");
+      static const std::map<std::string, char> known = {
+          {"amp", '&'}, {"lt", '<'}, {"gt", '>'}, {"quot", '"'}, {"apos", '\''}};
+      if (known.count(entity))
+        out += known.at(entity);
+      else if (!entity.empty() && entity[0] == '#')
+        out += '?';
+      else
+        throw std::runtime_error("unknown entity &" + entity + ";");
       k = end;
     }
     return out;
@@ -92,8 +105,14 @@ class XmlParser {
     e->name = name();
     while (true) {
       skip_space();
-      if (s_.compare(i_, 2, "/>") == 0) { i_ += 2; return e; }
-      if (i_ < s_.size() && s_[i_] == '>') { ++i_; break; }
+      if (s_.compare(i_, 2, "/>") == 0) {
+        i_ += 2;
+        return e;
+      }
+      if (i_ < s_.size() && s_[i_] == '>') {
+        ++i_;
+        break;
+      }
       const std::string key = name();
       skip_space();
       if (i_ >= s_.size() || s_[i_] != '=') fail("expected '=' after attribute " + key);
@@ -176,14 +195,15 @@ TEST(RenderSvg, RrpFigureHasEveryPart) {
                          "scale-bar", "view-axes"}) {
     EXPECT_NE(f.by_id(id), nullptr) << id;
   }
-  EXPECT_EQ(f.with("class", "joint").size(), 3u);       // theta1, theta2, d
-  EXPECT_EQ(f.with("class", "link").size(), 3u);        // column, boom, extension rod
+  EXPECT_EQ(f.with("class", "joint").size(), 3u);        // theta1, theta2, d
+  EXPECT_EQ(f.with("class", "link").size(), 3u);         // column, boom, extension rod
   EXPECT_EQ(f.with("class", "frame-axis").size(), 12u);  // 4 frames x 3 axes
   EXPECT_EQ(f.by_id("title")->text, "rrp, iso view");
   EXPECT_NE(f.by_id("joints")->text.find("theta1 = 130.00 deg"), std::string::npos);
   // The tool label and caption carry the FK position, to 0.1 mm.
   const Eigen::Vector3d p = 1e3 * rrp_tool_position({}, {130 * kDeg, 10 * kDeg, 0.020});
-  const std::string expected = "(" + fixed(p.x(), 1) + ", " + fixed(p.y(), 1) + ", " + fixed(p.z(), 1) + ") mm";
+  const std::string expected =
+      "(" + fixed(p.x(), 1) + ", " + fixed(p.y(), 1) + ", " + fixed(p.z(), 1) + ") mm";
   ASSERT_EQ(f.with("class", "tool-label").size(), 1u);
   EXPECT_NE(f.with("class", "tool-label")[0]->text.find(expected), std::string::npos);
   const std::string caption = f.by_id("caption")->text;
@@ -193,7 +213,10 @@ TEST(RenderSvg, RrpFigureHasEveryPart) {
 TEST(RenderSvg, ProjectionPutsTheToolWhereFkSays) {
   const Eigen::Vector3d q(130 * kDeg, 10 * kDeg, 0.120);
   const Eigen::Vector3d p = rrp_tool_position({}, q);  // m, base frame
-  struct Case { SvgView view; Eigen::Vector3d right, up; };
+  struct Case {
+    SvgView view;
+    Eigen::Vector3d right, up;
+  };
   const Eigen::Vector3d iso_toward = Eigen::Vector3d(1, -1, 1).normalized();
   const Eigen::Vector3d iso_right = Eigen::Vector3d(1, 1, 0).normalized();
   const Case cases[] = {{SvgView::front, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()},
@@ -220,8 +243,10 @@ TEST(RenderSvg, TextIsEscapedAndBadOptionsThrow) {
   const Model model = make_rrp_model();
   SvgOptions tiny;
   tiny.width = 10;
-  EXPECT_THROW(render_pose_svg(model, Eigen::Vector3d::Zero(), model.tool_frame(), Units{}, tiny), Error);
-  EXPECT_THROW(render_pose_svg(model, Eigen::Vector2d::Zero(), model.tool_frame(), Units{}, {}), Error);
+  EXPECT_THROW(render_pose_svg(model, Eigen::Vector3d::Zero(), model.tool_frame(), Units{}, tiny),
+               Error);
+  EXPECT_THROW(render_pose_svg(model, Eigen::Vector2d::Zero(), model.tool_frame(), Units{}, {}),
+               Error);
   EXPECT_THROW(render_pose_svg(model, Eigen::Vector3d::Zero(), 99, Units{}, {}), Error);
 }
 
@@ -231,7 +256,8 @@ TEST(RenderSvg, EveryBuiltInRobotInEveryViewIsWellFormed) {
     Eigen::VectorXd q = Eigen::VectorXd::Zero(model.dof());
     for (int i = 0; i < model.dof(); ++i) {
       const Joint& j = model.joints()[static_cast<size_t>(model.dof_joint(i))];
-      const double lo = std::isfinite(j.lower) ? j.lower : -1.0, hi = std::isfinite(j.upper) ? j.upper : 1.0;
+      const double lo = std::isfinite(j.lower) ? j.lower : -1.0,
+                   hi = std::isfinite(j.upper) ? j.upper : 1.0;
       q[i] = lo + 0.37 * (hi - lo);  // an ordinary pose, away from zero
     }
     for (SvgView view : {SvgView::iso, SvgView::front, SvgView::top, SvgView::side}) {
@@ -252,8 +278,9 @@ TEST(RenderSvg, EveryBuiltInRobotInEveryViewIsWellFormed) {
       options.all_frames = true;
       const Figure all(render_pose_svg(model, q, model.tool_frame(), Units{}, options));
       EXPECT_EQ(all.with("class", "frame-axis").size(), 3 * model.frames().size());
-      EXPECT_EQ(f->with("class", "joint").size(), static_cast<size_t>(std::count_if(
-          model.joints().begin(), model.joints().end(), [](const Joint& j) { return j.moves(); })));
+      EXPECT_EQ(f->with("class", "joint").size(),
+                static_cast<size_t>(std::count_if(model.joints().begin(), model.joints().end(),
+                                                  [](const Joint& j) { return j.moves(); })));
       EXPECT_EQ(svg.find("nan"), std::string::npos);
       EXPECT_EQ(svg.find("inf"), std::string::npos);
     }
@@ -273,8 +300,8 @@ int run(const std::string& command) {
 }
 
 TEST(RenderCli, WritesAFigureThatPythonParses) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("armkin_render_test_" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("armkin_render_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string cli = std::string("'") + ARMKIN_CLI + "'";
   const std::string file = (dir / "pose.svg").string();
@@ -294,7 +321,10 @@ TEST(RenderCli, WritesAFigureThatPythonParses) {
   }
   // To stdout, in metres and radians; a title and no labels.
   const std::string out = (dir / "out.svg").string();
-  ASSERT_EQ(run(cli + " render --length m --angle rad --no-labels --title T 2.2689 0.1745 0.02 > '" + out + "'"), 0);
+  ASSERT_EQ(
+      run(cli + " render --length m --angle rad --no-labels --title T 2.2689 0.1745 0.02 > '" +
+          out + "'"),
+      0);
   const Figure g(slurp(out));
   EXPECT_EQ(g.by_id("labels"), nullptr);
   EXPECT_EQ(g.by_id("title")->text, "T");

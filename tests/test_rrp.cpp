@@ -39,7 +39,9 @@ long env_or(const char* name, long fallback) {
 // Question 1: FK of three configurations, the seed's printed values truncated to 4 decimals (mm).
 TEST(RrpSeed, Question1ForwardKinematics) {
   const Model m = make_rrp_model();
-  struct Row { Eigen::Vector3d q, expected_mm; };
+  struct Row {
+    Eigen::Vector3d q, expected_mm;
+  };
   const Row rows[] = {
       {seed_q(130, 10, 20), {-241.4101, -202.5671, 365.5674}},
       {seed_q(30, 50, 80), {-122.1296, 211.5347, 601.0969}},
@@ -55,7 +57,10 @@ TEST(RrpSeed, Question1ForwardKinematics) {
 // Question 2: IK of the seed's three points and of Question 1's positions, printed to 3 decimals.
 TEST(RrpSeed, Question2InverseKinematics) {
   const RrpIk ik(RrpParameters{});
-  struct Row { Eigen::Vector3d p_mm; double t1, t2, d; };
+  struct Row {
+    Eigen::Vector3d p_mm;
+    double t1, t2, d;
+  };
   const Row rows[] = {
       {{68.4, 12.0, 703.9}, -80.049, 80.001, 99.975},
       {{298.5, -250.5, 535.0}, -130.003, 30.002, 149.975},
@@ -315,8 +320,7 @@ TEST(RrpJacobian, MatchesClosedFormAndVanishesAtSingularities) {
   for (int c = 0; c < 3; ++c) {
     Eigen::Vector3d dq = Eigen::Vector3d::Zero();
     dq[c] = 1e-6;
-    const Eigen::Vector3d fd =
-        (rrp_tool_position(p, q + dq) - rrp_tool_position(p, q - dq)) / 2e-6;
+    const Eigen::Vector3d fd = (rrp_tool_position(p, q + dq) - rrp_tool_position(p, q - dq)) / 2e-6;
     EXPECT_NEAR((J.col(c).head<3>() - fd).norm(), 0.0, 1e-8) << "column " << c;
   }
   // det of the position block = (L2 + d)^2 cos(theta2): zero with the boom vertical.

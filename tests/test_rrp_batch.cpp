@@ -61,13 +61,24 @@ Targets targets_for(const RrpParameters& p, long random_count, std::uint64_t see
       t.add(span * (2.4 * u(rng) - 1.2), span * (2.4 * u(rng) - 1.2),
             p.L1 + span * (2.4 * u(rng) - 1.2));
     } else {  // a shell around the reach
-      t.add_polar(p, angle(), angle(),
-                  reach_lo + (reach_hi - reach_lo) * (1.2 * u(rng) - 0.1));
+      t.add_polar(p, angle(), angle(), reach_lo + (reach_hi - reach_lo) * (1.2 * u(rng) - 0.1));
     }
   }
-  const double tiny[] = {0.0, -0.0, 5e-324, -5e-324, 1e-300, -1e-300, 1e-13, -1e-13,
-                         tol, -tol, tol * (1 + 1e-15), tol * (1 - 1e-15), tol * (1 + 1e-13),
-                         tol * (1 + 2e-14), -tol * (1 + 2e-14)};
+  const double tiny[] = {0.0,
+                         -0.0,
+                         5e-324,
+                         -5e-324,
+                         1e-300,
+                         -1e-300,
+                         1e-13,
+                         -1e-13,
+                         tol,
+                         -tol,
+                         tol * (1 + 1e-15),
+                         tol * (1 - 1e-15),
+                         tol * (1 + 1e-13),
+                         tol * (1 + 2e-14),
+                         -tol * (1 + 2e-14)};
   // On and near the base axis, at radii across the reach.
   for (double a : tiny) {
     for (double b : tiny) {
@@ -98,8 +109,8 @@ Targets targets_for(const RrpParameters& p, long random_count, std::uint64_t see
     }
   }
   // Tiny and huge targets, and where squares overflow.
-  for (double scale : {1e-300, 1e-160, 1e-20, 1e20, 1e150, 1e154, 1.3e154, 1.4e154, 1e200, 1e300,
-                       DBL_MAX}) {
+  for (double scale :
+       {1e-300, 1e-160, 1e-20, 1e20, 1e150, 1e154, 1.3e154, 1.4e154, 1e200, 1e300, DBL_MAX}) {
     for (int k = 0; k < 20; ++k) {
       t.add_polar(p, angle(), angle(), scale * (0.5 + u(rng)));
       t.add(scale * (2 * u(rng) - 1), scale * (2 * u(rng) - 1), scale * (2 * u(rng) - 1));
@@ -136,9 +147,8 @@ Worst check_ik_batch(const RrpIk& ik, const Targets& t) {
   int failures = 0;
   for (size_t i = 0; i < n && failures < 10; ++i) {
     const IkResult r = ik.solve(Eigen::Vector3d(t.x[i], t.y[i], t.z[i]));
-    const std::string where = "target (" + std::to_string(t.x[i]) + ", " +
-                              std::to_string(t.y[i]) + ", " + std::to_string(t.z[i]) + ") #" +
-                              std::to_string(i);
+    const std::string where = "target (" + std::to_string(t.x[i]) + ", " + std::to_string(t.y[i]) +
+                              ", " + std::to_string(t.z[i]) + ") #" + std::to_string(i);
     if (status[i] != r.status) {
       ADD_FAILURE() << where << ": batch " << to_string(status[i]) << ", solve "
                     << to_string(r.status);
@@ -155,7 +165,8 @@ Worst check_ik_batch(const RrpIk& ik, const Targets& t) {
     const Eigen::VectorXd& s = r.solutions.front().q;
     const double e1 = relative(q1[i], s[0], std::abs(s[0]));
     const double e2 = relative(q2[i], s[1], std::abs(s[1]));
-    const double ed = relative(qd[i], s[2], std::max(std::abs(s[2]), std::abs(ik.parameters().L2 + s[2])));
+    const double ed =
+        relative(qd[i], s[2], std::max(std::abs(s[2]), std::abs(ik.parameters().L2 + s[2])));
     if (!(e1 <= kBound && e2 <= kBound && ed <= kBound)) {
       ADD_FAILURE() << where << ": batch (" << q1[i] << ", " << q2[i] << ", " << qd[i]
                     << ") vs solve (" << s[0] << ", " << s[1] << ", " << s[2] << ")";
@@ -247,7 +258,8 @@ TEST(RrpBatchVectorised, NonCanonicalArmsGoToTheScalarSolverExactly) {
     const IkResult r = ik.solve(Eigen::Vector3d(t.x[i], t.y[i], t.z[i]));
     ASSERT_EQ(status[i], r.status) << i;
     const Eigen::Vector3d q(q1[i], q2[i], qd[i]);
-    ASSERT_EQ(q, r.solutions.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(r.solutions.front().q))
+    ASSERT_EQ(
+        q, r.solutions.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(r.solutions.front().q))
         << i;
   }
 }
@@ -260,11 +272,13 @@ void fk_configurations(std::vector<double>& t1, std::vector<double>& t2, std::ve
     const double scale = i % 10 == 0 ? 1e5 : 4.0;
     t1.push_back(scale * u(rng)), t2.push_back(scale * u(rng)), d.push_back(0.5 * u(rng));
   }
-  const double special[] = {0.0, -0.0, 1e5, -1e5, std::nextafter(1e5, 2e5), 1e6, 1e300, kNaN,
-                            kInf, -kInf, kPi / 2, kPi, 1e-300};
+  const double special[] = {0.0,     -0.0,  1e5,   -1e5, std::nextafter(1e5, 2e5),
+                            1e6,     1e300, kNaN,  kInf, -kInf,
+                            kPi / 2, kPi,   1e-300};
   for (double a : special) {
     for (double b : special) {
-      for (double c : {0.0, 0.2, -0.3, 1e300, kNaN}) t1.push_back(a), t2.push_back(b), d.push_back(c);
+      for (double c : {0.0, 0.2, -0.3, 1e300, kNaN})
+        t1.push_back(a), t2.push_back(b), d.push_back(c);
     }
   }
 }
@@ -342,14 +356,14 @@ TEST(RrpBatchVectorised, InstructionSetVariantsAgree) {
       EXPECT_EQ(o.large, ref.large);
       int failures = 0;
       for (size_t i = 0; i < n && failures < 5; ++i) {
-        const bool ok = o.status[i] == ref.status[i] &&
-                        (same_bits ? bits(o.q1[i]) == bits(ref.q1[i]) &&
-                                         bits(o.q2[i]) == bits(ref.q2[i]) &&
-                                         bits(o.qd[i]) == bits(ref.qd[i])
-                                   : relative(o.q1[i], ref.q1[i], std::abs(ref.q1[i])) <= 1e-15 &&
-                                         relative(o.q2[i], ref.q2[i], std::abs(ref.q2[i])) <= 1e-15 &&
-                                         std::abs(o.qd[i] - ref.qd[i]) <=
-                                             1e-15 * (std::abs(ref.qd[i]) + std::abs(p.L2)));
+        const bool ok =
+            o.status[i] == ref.status[i] &&
+            (same_bits ? bits(o.q1[i]) == bits(ref.q1[i]) && bits(o.q2[i]) == bits(ref.q2[i]) &&
+                             bits(o.qd[i]) == bits(ref.qd[i])
+                       : relative(o.q1[i], ref.q1[i], std::abs(ref.q1[i])) <= 1e-15 &&
+                             relative(o.q2[i], ref.q2[i], std::abs(ref.q2[i])) <= 1e-15 &&
+                             std::abs(o.qd[i] - ref.qd[i]) <=
+                                 1e-15 * (std::abs(ref.qd[i]) + std::abs(p.L2)));
         if (!ok) {
           ADD_FAILURE() << to_string(variants[v]) << " vs " << to_string(variants.back())
                         << " IK at target #" << i;
@@ -366,8 +380,8 @@ TEST(RrpBatchVectorised, InstructionSetVariantsAgree) {
         const bool ok =
             same_bits ? bits(o.x[i]) == bits(ref.x[i]) && bits(o.y[i]) == bits(ref.y[i]) &&
                             bits(o.z[i]) == bits(ref.z[i])
-                      : (std::isnan(scale) || std::max({std::abs(ex), std::abs(ey), std::abs(ez)}) <=
-                                                  2e-15 * scale);
+                      : (std::isnan(scale) ||
+                         std::max({std::abs(ex), std::abs(ey), std::abs(ez)}) <= 2e-15 * scale);
         if (!ok) {
           ADD_FAILURE() << to_string(variants[v]) << " vs " << to_string(variants.back())
                         << " FK at configuration #" << i;

@@ -215,8 +215,8 @@ TEST(RrpEdges, AbsurdJointLimitsNeverGiveAWrongSolution) {
     const RrpIk ik(p);
     double x = target.x(), y = target.y(), z = target.z(), q1 = 0, q2 = 0, d = 0;
     IkStatus status = IkStatus::invalid_input;
-    rrp_ik_batch(ik, Columns3{{&x, 1}, {&y, 1}, {&z, 1}}, MutableColumns3{{&q1, 1}, {&q2, 1}, {&d, 1}},
-                 {&status, 1});
+    rrp_ik_batch(ik, Columns3{{&x, 1}, {&y, 1}, {&z, 1}},
+                 MutableColumns3{{&q1, 1}, {&q2, 1}, {&d, 1}}, {&status, 1});
     const IkResult r = ik.solve(target);
     EXPECT_EQ(status, r.status);
     EXPECT_EQ(Eigen::Vector3d(q1, q2, d), r.solutions.front().q);

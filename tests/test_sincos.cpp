@@ -22,7 +22,8 @@ double ulps(double value, long double exact) {
 TEST(Sincos, WithinOneUlpOverTheFastRange) {
   std::mt19937_64 rng(3);
   std::vector<double> x;
-  std::uniform_real_distribution<double> wide(-detail::kSincosRangeLimit, detail::kSincosRangeLimit);
+  std::uniform_real_distribution<double> wide(-detail::kSincosRangeLimit,
+                                              detail::kSincosRangeLimit);
   std::uniform_real_distribution<double> joint(-7.0, 7.0);
   for (int i = 0; i < 200000; ++i) x.push_back(i % 4 == 0 ? wide(rng) : joint(rng));
   for (double special : {0.0, -0.0, 1e-300, M_PI / 4, M_PI / 2, M_PI, -M_PI, 2 * M_PI, 1e5}) {
@@ -34,10 +35,12 @@ TEST(Sincos, WithinOneUlpOverTheFastRange) {
   for (size_t i = 0; i < x.size(); ++i) {
     const long double xl = x[i];
     // Near zeros of sin/cos compare absolutely: the ulp there is tiny.
-    const double es = std::abs(sinl(xl)) < 1e-3L ? std::abs(s[i] - static_cast<double>(sinl(xl))) / 1.2e-16
-                                                  : ulps(s[i], sinl(xl));
-    const double ec = std::abs(cosl(xl)) < 1e-3L ? std::abs(c[i] - static_cast<double>(cosl(xl))) / 1.2e-16
-                                                  : ulps(c[i], cosl(xl));
+    const double es = std::abs(sinl(xl)) < 1e-3L
+                          ? std::abs(s[i] - static_cast<double>(sinl(xl))) / 1.2e-16
+                          : ulps(s[i], sinl(xl));
+    const double ec = std::abs(cosl(xl)) < 1e-3L
+                          ? std::abs(c[i] - static_cast<double>(cosl(xl))) / 1.2e-16
+                          : ulps(c[i], cosl(xl));
     worst = std::max({worst, es, ec});
   }
   EXPECT_LE(worst, 1.0);

@@ -3,12 +3,12 @@
 // carries the offset; render draws exactly its segments. Also the URDF visuals and the mesh
 // search path the viewer uses (armkin/io/urdf_visuals.hpp, armkin/io/mesh_path.hpp).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <regex>
-#include <unistd.h>
 #include <string>
 #include <vector>
 
@@ -70,7 +70,8 @@ TEST(Skeleton, JoinsEveryFrameToItsParentOnEveryModel) {
       const Skeleton skeleton = skeleton_at(model, data);
       for (int f = 1; f < static_cast<int>(model.frames().size()); ++f) {
         EXPECT_TRUE(joined_to_parent(model, data, skeleton, f))
-            << name << ": frame " << model.frames()[static_cast<size_t>(f)].name << " at pose " << k;
+            << name << ": frame " << model.frames()[static_cast<size_t>(f)].name << " at pose "
+            << k;
       }
       // The list of segments is the same at every pose.
       EXPECT_EQ(skeleton.segments.size(), skeleton_at(model, Data(model)).segments.size()) << name;
@@ -95,7 +96,8 @@ TEST(Skeleton, FixedJointOffsetsAreLinks) {
   Data data(scara);
   forward_kinematics(scara, data, Eigen::VectorXd::Zero(scara.dof()));
   double drawn = 0.0;
-  for (const SkeletonSegment& s : skeleton_at(scara, data).segments) drawn += (s.to - s.from).norm();
+  for (const SkeletonSegment& s : skeleton_at(scara, data).segments)
+    drawn += (s.to - s.from).norm();
   double offsets = 0.0;
   for (const Joint& j : scara.joints()) offsets += j.origin.translation().norm();
   EXPECT_NEAR(drawn, offsets, 1e-9);
@@ -108,11 +110,13 @@ TEST(Skeleton, RenderDrawsExactlyItsSegmentsAndJoints) {
     forward_kinematics(model, data, q);
     const Skeleton skeleton = skeleton_at(model, data);
     size_t visible = 0;
-    for (const SkeletonSegment& s : skeleton.segments) visible += (s.to - s.from).norm() > kSkeletonMinLinkLength;
+    for (const SkeletonSegment& s : skeleton.segments)
+      visible += (s.to - s.from).norm() > kSkeletonMinLinkLength;
     const std::string svg = render_pose_svg(model, q, model.tool_frame(), Units{}, SvgOptions{});
     const auto count = [&](const std::string& pattern) {
       const std::regex re(pattern);
-      return static_cast<size_t>(std::distance(std::sregex_iterator(svg.begin(), svg.end(), re), std::sregex_iterator()));
+      return static_cast<size_t>(
+          std::distance(std::sregex_iterator(svg.begin(), svg.end(), re), std::sregex_iterator()));
     };
     EXPECT_EQ(count("<g class=\"link\""), visible) << name;
     EXPECT_EQ(count("<g class=\"joint\""), skeleton.joints.size()) << name;
@@ -163,18 +167,21 @@ TEST(UrdfVisuals, ShapesOriginsColoursAndFixedChildren) {
 }
 
 TEST(MeshPath, PackageFileAndRelativeNames) {
-  const fs::path dir = fs::temp_directory_path() / ("armkin_mesh_path_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("armkin_mesh_path_" + std::to_string(::getpid()));
   fs::create_directories(dir / "share" / "pkg" / "meshes");
   fs::create_directories(dir / "robot");
   std::ofstream(dir / "share" / "pkg" / "meshes" / "a.stl") << "solid a\nendsolid a\n";
   std::ofstream(dir / "robot" / "b.obj") << "v 0 0 0\n";
   const std::vector<fs::path> search = {dir / "empty", dir / "share"};
-  EXPECT_EQ(resolve_mesh_path("package://pkg/meshes/a.stl", dir / "robot", search), dir / "share" / "pkg" / "meshes" / "a.stl");
+  EXPECT_EQ(resolve_mesh_path("package://pkg/meshes/a.stl", dir / "robot", search),
+            dir / "share" / "pkg" / "meshes" / "a.stl");
   // A search folder that is the package itself.
   EXPECT_EQ(resolve_mesh_path("package://pkg/meshes/a.stl", dir, {dir / "share" / "pkg"}),
             dir / "share" / "pkg" / "meshes" / "a.stl");
   EXPECT_EQ(resolve_mesh_path("b.obj", dir / "robot", {}), dir / "robot" / "b.obj");
-  EXPECT_EQ(resolve_mesh_path("file://" + (dir / "robot" / "b.obj").string(), "/", {}), dir / "robot" / "b.obj");
+  EXPECT_EQ(resolve_mesh_path("file://" + (dir / "robot" / "b.obj").string(), "/", {}),
+            dir / "robot" / "b.obj");
   std::vector<std::string> tried;
   EXPECT_FALSE(resolve_mesh_path("package://pkg/missing.stl", dir, search, &tried));
   EXPECT_EQ(tried.size(), 2u);
@@ -187,7 +194,8 @@ TEST(MeshPath, PackageFileAndRelativeNames) {
 }
 
 TEST(ViewerVisuals, TheShippedUr5AndPandaMeshesAreFound) {
-  for (const auto& [file, tip, count] : {std::tuple{"ur5.urdf", "tool0", 7}, {"panda.urdf", "panda_hand", 9}}) {
+  for (const auto& [file, tip, count] :
+       {std::tuple{"ur5.urdf", "tool0", 7}, {"panda.urdf", "panda_hand", 9}}) {
     const std::string path = robot_file(file);
     const Model model = load_urdf_file(path, {"", tip});
     const ViewerVisuals v = load_viewer_visuals(path, model, mesh_search_path({}, "", path));

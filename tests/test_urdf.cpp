@@ -15,7 +15,9 @@
 
 // urdfdom leaks the links of a cyclic URDF it rejects (a shared_ptr cycle through child_links);
 // tell LeakSanitizer (ARMKIN_SANITIZE builds) that this leak is urdfdom's, not ours.
-extern "C" const char* __lsan_default_suppressions() { return "leak:liburdfdom_model.so\n"; }
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:liburdfdom_model.so\n";
+}
 
 namespace armkin {
 namespace {

@@ -1,7 +1,7 @@
 // Fuzz target "analytic_ik": AnalyticIk (every solution, the nearest, tracking, the batch lanes)
-// on the UR5, UR5e and PUMA 560 DH arms, exact or with every DH value moved by up to a tenth of the detection
-// tolerance, with fuzzed targets (a configuration's pose, wrist or shoulder singular, fuzzed,
-// far, non-finite, not a rotation) and seeds.
+// on the UR5, UR5e and PUMA 560 DH arms, exact or with every DH value moved by up to a tenth of the
+// detection tolerance, with fuzzed targets (a configuration's pose, wrist or shoulder singular,
+// fuzzed, far, non-finite, not a rotation) and seeds.
 #include <fmt/format.h>
 
 #include <cmath>

@@ -1,6 +1,8 @@
 // Fuzz target "api": the JSON API of `armkin serve` (cli/api.hpp) over the RRP arm (closed-form
 // IK) and the UR5 (no IK solver), in mm/deg and m/rad: a request chosen by the first bytes, its
 // body or query string from the rest (a trajectory plan's body too).
+#include "api.hpp"
+
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
@@ -9,7 +11,6 @@
 
 #include "../fuzz_input.hpp"
 #include "../fuzz_targets.hpp"
-#include "api.hpp"
 
 namespace armkin::fuzz {
 
@@ -64,8 +65,8 @@ void check_numbers(const json& value, const std::string& key) {
 }
 
 void check_response(const cli::ApiResponse& response, std::string_view what) {
-  const std::string where = fmt::format("{} -> {} {}", what, response.status,
-                                        response.body.substr(0, 300));
+  const std::string where =
+      fmt::format("{} -> {} {}", what, response.status, response.body.substr(0, 300));
   const int s = response.status;
   expect(s == 200 || s == 400 || s == 404 || s == 405 || s == 501,
          "an unexpected HTTP status: " + where);
@@ -98,11 +99,21 @@ void fuzz_api(const std::uint8_t* data, std::size_t size) {
   const int kind = in.integer(0, 5);
   const std::string_view rest = in.rest();
   switch (kind) {
-    case 0: check_response(api.model(), "model"); break;
-    case 1: check_response(api.fk(rest), "fk"); break;
-    case 2: check_response(api.ik(rest), "ik"); break;
-    case 3: check_response(api.workspace(parse_query(rest)), "workspace"); break;
-    case 5: check_response(api.plan_trajectory(rest), "plan_trajectory"); break;
+    case 0:
+      check_response(api.model(), "model");
+      break;
+    case 1:
+      check_response(api.fk(rest), "fk");
+      break;
+    case 2:
+      check_response(api.ik(rest), "ik");
+      break;
+    case 3:
+      check_response(api.workspace(parse_query(rest)), "workspace");
+      break;
+    case 5:
+      check_response(api.plan_trajectory(rest), "plan_trajectory");
+      break;
     default: {  // 4
       // "METHOD PATH?QUERY\nBODY"
       const size_t space = rest.find(' ');
@@ -110,9 +121,8 @@ void fuzz_api(const std::uint8_t* data, std::size_t size) {
       const std::string_view method = rest.substr(0, std::min(space, newline));
       std::string_view target;
       if (space != std::string_view::npos && space < newline) {
-        target = rest.substr(space + 1, newline == std::string_view::npos
-                                            ? std::string_view::npos
-                                            : newline - space - 1);
+        target = rest.substr(space + 1, newline == std::string_view::npos ? std::string_view::npos
+                                                                          : newline - space - 1);
       }
       const std::string_view body =
           newline == std::string_view::npos ? std::string_view() : rest.substr(newline + 1);

@@ -1,5 +1,7 @@
 // Fuzz target "csv": the streaming CSV reader, the cell splitter, the number parsers and the
 // numeric row reader of armkin ik/fk --csv.
+#include "armkin/io/csv.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include "../fuzz_input.hpp"
 #include "../fuzz_targets.hpp"
 #include "armkin/error.hpp"
-#include "armkin/io/csv.hpp"
 
 namespace armkin::fuzz {
 

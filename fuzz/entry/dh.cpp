@@ -1,4 +1,6 @@
 // Fuzz target "dh": the DH text format (parse_dh_table) and its Model (make_dh_model).
+#include "armkin/io/dh.hpp"
+
 #include <fmt/format.h>
 
 #include <string>
@@ -6,7 +8,6 @@
 #include "../fuzz_input.hpp"
 #include "../fuzz_targets.hpp"
 #include "armkin/error.hpp"
-#include "armkin/io/dh.hpp"
 #include "model_checks.hpp"
 
 namespace armkin::fuzz {
@@ -31,7 +32,8 @@ void fuzz_dh(const std::uint8_t* data, std::size_t size) {
   try {
     model = make_dh_model(table);
   } catch (const Error& e) {
-    if (std::string_view(e.what()).find("the chain's size reaches") != std::string_view::npos) return;
+    if (std::string_view(e.what()).find("the chain's size reaches") != std::string_view::npos)
+      return;
     expect(false, fmt::format("a parsed DH table is refused by make_dh_model: {}", e.what()));
   }
   expect(model.dof() == static_cast<int>(table.rows.size()), "DH model dof != rows");

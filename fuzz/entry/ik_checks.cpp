@@ -99,8 +99,8 @@ void check_rrp_result(const RrpIk& ik, const IkResult& r, const Eigen::Vector3d&
                s.q[2] >= p.d_lower - tol && s.q[2] <= p.d_upper + tol,
            fmt::format("a valid solution outside the limits: q = ({}, {}, {}), theta2 = {}; "
                        "limits theta1 [{}, {}], theta2 [{}, {}], d [{}, {}]: {}",
-                       s.q[0], s.q[1], s.q[2], t2, p.theta1_lower, p.theta1_upper,
-                       p.theta2_lower, p.theta2_upper, p.d_lower, p.d_upper, what));
+                       s.q[0], s.q[1], s.q[2], t2, p.theta1_lower, p.theta1_upper, p.theta2_lower,
+                       p.theta2_upper, p.d_lower, p.d_upper, what));
     if (!r.ok()) continue;
     const Eigen::Vector3d q_canonical(s.q[0], t2, s.q[2]);
     const double error = (rrp_tool_position(p, q_canonical) - target_base).stableNorm();
@@ -120,7 +120,8 @@ void check_numeric_result(const NumericIk& ik, const IkResult& r, const IkTarget
   expect(r.restarts <= o.max_restarts, "more restarts than the budget: " + what);
   if (r.status == IkStatus::solved) {
     const IkSolution& s = r.solutions.front();
-    expect(s.position_error <= o.position_tolerance, "solved beyond the position tolerance: " + what);
+    expect(s.position_error <= o.position_tolerance,
+           "solved beyond the position tolerance: " + what);
     if (!target.position_only) {
       expect(s.orientation_error <= o.orientation_tolerance,
              "solved beyond the orientation tolerance: " + what);
@@ -129,8 +130,7 @@ void check_numeric_result(const NumericIk& ik, const IkResult& r, const IkTarget
            "more solutions than max_solutions: " + what);
   }
   if (r.status == IkStatus::unreachable) {
-    const double distance =
-        (target.T_root_tip.translation() - ik.chain().reach_centre()).norm();
+    const double distance = (target.T_root_tip.translation() - ik.chain().reach_centre()).norm();
     expect(distance > ik.chain().reach_radius(), "unreachable inside the reach sphere: " + what);
   }
 }

@@ -52,9 +52,9 @@ void check_model(const Model& model, bool numeric) {
   const Eigen::VectorXd lo = model.lower_limits(), hi = model.upper_limits();
   for (int i = 0; i < model.dof(); ++i) {
     q[i] = std::isfinite(lo[i]) && std::isfinite(hi[i]) ? 0.5 * lo[i] + 0.5 * hi[i]
-           : std::isfinite(lo[i])                        ? lo[i]
-           : std::isfinite(hi[i])                        ? hi[i]
-                                                         : 0.0;
+           : std::isfinite(lo[i])                       ? lo[i]
+           : std::isfinite(hi[i])                       ? hi[i]
+                                                        : 0.0;
   }
   Data data(model);
   forward_kinematics(model, data, q);

@@ -54,10 +54,17 @@ NumericIkOptions fuzzed_options(FuzzInput& in) {
   o.max_restarts = in.integer(-1, 20);
   o.max_attempt_iterations = in.integer(0, 100);
   switch (in.integer(0, 3)) {
-    case 0: break;  // the default time cap
-    case 1: o.max_time_s = kInf; break;
-    case 2: o.max_time_s = 1e-9; break;
-    default: o.max_time_s = in.any_double(1e-3); break;
+    case 0:
+      break;  // the default time cap
+    case 1:
+      o.max_time_s = kInf;
+      break;
+    case 2:
+      o.max_time_s = 1e-9;
+      break;
+    default:
+      o.max_time_s = in.any_double(1e-3);
+      break;
   }
   if (in.flag()) o.position_tolerance = in.any_double(o.position_tolerance);
   if (in.flag()) o.orientation_tolerance = in.any_double(o.orientation_tolerance);

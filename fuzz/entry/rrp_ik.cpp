@@ -25,14 +25,30 @@ RrpParameters fuzzed_parameters(FuzzInput& in) {
   const int changes = in.integer(0, 8);
   for (int i = 0; i < changes; ++i) {
     switch (in.integer(0, 7)) {
-      case 0: p.L1 = in.any_double(p.L1); break;
-      case 1: p.L2 = in.any_double(p.L2); break;
-      case 2: p.theta1_lower = in.any_double(p.theta1_lower, 10.0); break;
-      case 3: p.theta1_upper = in.any_double(p.theta1_upper, 10.0); break;
-      case 4: p.theta2_lower = in.any_double(p.theta2_lower, 10.0); break;
-      case 5: p.theta2_upper = in.any_double(p.theta2_upper, 10.0); break;
-      case 6: p.d_lower = in.any_double(-p.L2, 1.0); break;
-      default: p.d_upper = in.any_double(p.d_upper, 1.0); break;
+      case 0:
+        p.L1 = in.any_double(p.L1);
+        break;
+      case 1:
+        p.L2 = in.any_double(p.L2);
+        break;
+      case 2:
+        p.theta1_lower = in.any_double(p.theta1_lower, 10.0);
+        break;
+      case 3:
+        p.theta1_upper = in.any_double(p.theta1_upper, 10.0);
+        break;
+      case 4:
+        p.theta2_lower = in.any_double(p.theta2_lower, 10.0);
+        break;
+      case 5:
+        p.theta2_upper = in.any_double(p.theta2_upper, 10.0);
+        break;
+      case 6:
+        p.d_lower = in.any_double(-p.L2, 1.0);
+        break;
+      default:
+        p.d_upper = in.any_double(p.d_upper, 1.0);
+        break;
     }
   }
   return p;
@@ -101,9 +117,8 @@ void fuzz_rrp_ik(const std::uint8_t* data, std::size_t size) {
   for (int i = 0; i < n; ++i) {
     const IkResult r = ik->solve(Eigen::Vector3d(x[i], y[i], z[i]));
     const std::string where = fmt::format("rrp_ik_batch row {} ({}, {}, {})", i, x[i], y[i], z[i]);
-    expect(status[i] == r.status,
-           fmt::format("{}: status {}, solve says {}", where, to_string(status[i]),
-                       to_string(r.status)));
+    expect(status[i] == r.status, fmt::format("{}: status {}, solve says {}", where,
+                                              to_string(status[i]), to_string(r.status)));
     const Eigen::Vector3d q(t1[i], t2[i], d[i]);
     expect(q.allFinite(), where + ": a non-finite joint value");
     if (r.solutions.empty()) {

@@ -1,5 +1,7 @@
 // Fuzz target "urdf": URDF text through urdfdom into the link tree (inspect_urdf_string) and a
 // chain Model (load_urdf_string), default chain and the chain to the last leaf.
+#include "armkin/io/urdf.hpp"
+
 #include <fmt/format.h>
 
 #include <string>
@@ -7,7 +9,6 @@
 
 #include "../fuzz_targets.hpp"
 #include "armkin/error.hpp"
-#include "armkin/io/urdf.hpp"
 #include "model_checks.hpp"
 
 namespace armkin::fuzz {

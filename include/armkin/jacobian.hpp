@@ -18,7 +18,8 @@ enum class JacobianFrame {
 };
 
 /// Geometric Jacobian of `frame`'s origin, after forward_kinematics(model, data, q). J must be
-/// 6 x model.dof(); it is overwritten. Mimic joints add to their source's column. Does not allocate.
+/// 6 x model.dof(); it is overwritten. Mimic joints add to their source's column. Does not
+/// allocate.
 void frame_jacobian(const Model& model, const Data& data, int frame, JacobianFrame expressed_in,
                     Eigen::Ref<Jacobian> J);
 

@@ -23,8 +23,8 @@ Eigen::Isometry3d relative_pose(const Data& data, int from, int to);
 
 /// One configuration value outside its joint's limits.
 struct LimitViolation {
-  int dof = -1;          ///< index into q
-  double value = 0.0;    ///< rad or m
+  int dof = -1;        ///< index into q
+  double value = 0.0;  ///< rad or m
   double lower = 0.0;
   double upper = 0.0;
 };

@@ -5,8 +5,8 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <unordered_map>
 #include <string_view>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -27,19 +27,20 @@ struct Mimic {
 };
 
 /// One joint. Its child frame is placed at T_parent_child = origin * motion(q), where motion is a
-/// rotation of q rad about `axis` (revolute, continuous) or a translation of q m along it (prismatic).
+/// rotation of q rad about `axis` (revolute, continuous) or a translation of q m along it
+/// (prismatic).
 struct Joint {
   std::string name;
   JointType type = JointType::fixed;
-  int parent_frame = -1;          ///< index into Model::frames()
-  int child_frame = -1;           ///< always joint index + 1 (topological order)
+  int parent_frame = -1;  ///< index into Model::frames()
+  int child_frame = -1;   ///< always joint index + 1 (topological order)
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< T_parent_joint at q = 0, metres
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit vector in the joint frame
-  double lower = 0.0;             ///< rad or m; -inf for continuous joints
-  double upper = 0.0;             ///< rad or m; +inf for continuous joints
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();           ///< unit vector in the joint frame
+  double lower = 0.0;  ///< rad or m; -inf for continuous joints
+  double upper = 0.0;  ///< rad or m; +inf for continuous joints
   std::optional<Mimic> mimic;
-  int q_index = -1;               ///< index into the configuration q; -1 for fixed and mimic joints
-  int axis_index = -1;            ///< 0, 1 or 2 when axis is exactly +-x, +-y or +-z, else -1
+  int q_index = -1;     ///< index into the configuration q; -1 for fixed and mimic joints
+  int axis_index = -1;  ///< 0, 1 or 2 when axis is exactly +-x, +-y or +-z, else -1
   bool origin_is_translation = false;  ///< origin has an identity rotation (a fast path in FK)
 
   bool moves() const { return type != JointType::fixed; }
@@ -65,7 +66,7 @@ struct Parameter {
 namespace detail {
 struct KinematicPlan;
 struct DynamicsPlan;
-}
+}  // namespace detail
 
 class Model {
  public:

@@ -13,9 +13,9 @@ namespace armkin::detail {
 /// in exact rational arithmetic against the series of g). With these double coefficients
 /// |g - poly| <= 4.1e-17, so the polynomial adds at most 7e-18 relative error to atan(t).
 inline constexpr double kAtanPoly[11] = {
-    -0.3333333333333333,   0.19999999999995777,  -0.14285714284715656, 0.11111111018911234,
-    -0.09090904716299426,  0.07692186192119733,  -0.06664551143040733, 0.05858473913701427,
-    -0.05087057961950959,  0.0392757227791637,   -0.019228204957076337};
+    -0.3333333333333333,  0.19999999999995777, -0.14285714284715656, 0.11111111018911234,
+    -0.09090904716299426, 0.07692186192119733, -0.06664551143040733, 0.05858473913701427,
+    -0.05087057961950959, 0.0392757227791637,  -0.019228204957076337};
 
 /// c ? a : b by bit masks. Both sides are computed first (a select between computations that may
 /// raise FP flags is not if-converted under -ftrapping-math, and the loop would not vectorise
@@ -76,7 +76,7 @@ template <bool kFma = false>
   const double* c = kAtanPoly;
   double g = c[10];
   for (int j = 9; j >= 0; --j) g = madd<kFma>(s, g, c[j]);  // Horner, unrolled by the compiler
-  const double p = madd<kFma>(t, s * g, t);  // atan(t), |p| <= pi/8
+  const double p = madd<kFma>(t, s * g, t);                 // atan(t), |p| <= pi/8
   const double signed_p = std::bit_cast<double>(std::bit_cast<std::uint64_t>(p) ^ r.flip);
   const double angle = madd<kFma>(r.k, kPio4Hi, madd<kFma>(r.k, kPio4Lo, signed_p));  // >= +0
   return std::bit_cast<double>(std::bit_cast<std::uint64_t>(angle) | r.y_sign);

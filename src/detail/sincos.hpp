@@ -24,7 +24,7 @@ template <bool kFma = false>
   constexpr double two_over_pi = 6.36619772367581382433e-01;
   constexpr double pio2_1 = 1.57079632673412561417e+00;
   constexpr double pio2_1t = 6.07710050650619224932e-11;  // pi/2 - pio2_1
-  constexpr double round_magic = 6755399441055744.0;  // 1.5 * 2^52: adds and rounds to integer
+  constexpr double round_magic = 6755399441055744.0;      // 1.5 * 2^52: adds and rounds to integer
   constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
                    S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
                    S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
@@ -41,13 +41,13 @@ template <bool kFma = false>
   const double r_tail = (head - r) - tail_part;
   const double z = r * r;
   const double v = z * r;
-  const double ps =
-      madd<kFma>(z, madd<kFma>(z, madd<kFma>(z, madd<kFma>(z, S6, S5), S4), S3), S2);
+  const double ps = madd<kFma>(z, madd<kFma>(z, madd<kFma>(z, madd<kFma>(z, S6, S5), S4), S3), S2);
   const double sin_r =
       r - madd<kFma>(-v, S1, madd<kFma>(z, madd<kFma>(-v, ps, 0.5 * r_tail), -r_tail));
   const double pc =
-      z * madd<kFma>(z, madd<kFma>(z, madd<kFma>(z, madd<kFma>(z, madd<kFma>(z, C6, C5), C4),
-                                                                C3), C2), C1);
+      z * madd<kFma>(z,
+                     madd<kFma>(z, madd<kFma>(z, madd<kFma>(z, madd<kFma>(z, C6, C5), C4), C3), C2),
+                     C1);
   const double hz = 0.5 * z;
   const double w = 1.0 - hz;
   const double cos_r = w + (((1.0 - w) - hz) + madd<kFma>(z, pc, -(r * r_tail)));

@@ -65,8 +65,7 @@ template <>
 }
 /// yzx, cross, cross_z, mul and dot of a Pair: as those of a Lane4 below.
 [[gnu::always_inline]] inline Pair yzx(Pair a) {
-  return {__builtin_shufflevector(a.lo, a.hi, 1, 2),
-          __builtin_shufflevector(a.lo, a.hi, 0, 3)};
+  return {__builtin_shufflevector(a.lo, a.hi, 1, 2), __builtin_shufflevector(a.lo, a.hi, 0, 3)};
 }
 [[gnu::always_inline]] inline Pair cross(Pair a, Pair b) {
   return yzx(a * yzx(b) - yzx(a) * b);

@@ -69,8 +69,8 @@ SerialChain::SerialChain(const Model& model, int tip_frame) : tip_frame_(tip_fra
     throw Error(fmt::format(
         "IK chain of model '{}': {} moving joints between the root '{}' and the tip '{}': the "
         "numerical solver takes at most {} (FK, Jacobians and dynamics have no such limit)",
-        model.name(), variables(), frames.front().name,
-        frames[static_cast<size_t>(tip_frame)].name, kMaxVariables));
+        model.name(), variables(), frames.front().name, frames[static_cast<size_t>(tip_frame)].name,
+        kMaxVariables));
   }
   const int n = variables();
   lower_.resize(n);

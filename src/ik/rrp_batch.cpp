@@ -15,8 +15,8 @@ namespace {
 
 void check_sizes(std::size_t n, std::size_t m, std::size_t k, const char* what) {
   if (m != n || k != n) {
-    throw Error(fmt::format("{}: expected columns of equal length, got {}, {} and {}", what, n, m,
-                            k));
+    throw Error(
+        fmt::format("{}: expected columns of equal length, got {}, {} and {}", what, n, m, k));
   }
 }
 
@@ -45,8 +45,7 @@ void rrp_fk_batch(const RrpParameters& p, Columns3 q, MutableColumns3 out) {
   }
 }
 
-void rrp_ik_batch(const RrpIk& ik, Columns3 target, MutableColumns3 q,
-                  std::span<IkStatus> status) {
+void rrp_ik_batch(const RrpIk& ik, Columns3 target, MutableColumns3 q, std::span<IkStatus> status) {
   const std::size_t n = target.size();
   check_sizes(n, target.b.size(), target.c.size(), "rrp_ik_batch input");
   check_sizes(n, q.size(), q.b.size(), "rrp_ik_batch output");

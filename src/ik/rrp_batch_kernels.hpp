@@ -28,13 +28,13 @@ inline constexpr IkStatus kRrpIkPending = static_cast<IkStatus>(0x7f);
 /// The constants of the IK fast path, from the canonical parameters: solve()'s decision
 /// boundaries moved inwards by a slack that covers the fast path's rounding (see rrp_ik_fast).
 struct RrpIkFast {
-  double L1, L2;            ///< shoulder height, boom offset at d = 0 (m)
-  double h_min;             ///< solved needs h > h_min (off the base axis)
-  double r_lo, r_hi;        ///< solved needs r_lo < r < r_hi (reach and d limits)
-  double t1_lo, t1_hi;      ///< solved needs t1_lo <= theta1 <= t1_hi (limits, first turn)
-  double t2_lo, t2_hi;      ///< solved needs t2_lo <= theta2 <= t2_hi
-  double u_lo, u_hi;        ///< unreachable when r < u_lo or r > u_hi (finite targets)
-  bool unreachable_fast;    ///< reach_lo >= 0: no reversed boom, so unreachable is that simple
+  double L1, L2;          ///< shoulder height, boom offset at d = 0 (m)
+  double h_min;           ///< solved needs h > h_min (off the base axis)
+  double r_lo, r_hi;      ///< solved needs r_lo < r < r_hi (reach and d limits)
+  double t1_lo, t1_hi;    ///< solved needs t1_lo <= theta1 <= t1_hi (limits, first turn)
+  double t2_lo, t2_hi;    ///< solved needs t2_lo <= theta2 <= t2_hi
+  double u_lo, u_hi;      ///< unreachable when r < u_lo or r > u_hi (finite targets)
+  bool unreachable_fast;  ///< reach_lo >= 0: no reversed boom, so unreachable is that simple
 };
 RrpIkFast rrp_ik_fast(const RrpParameters& canonical);
 

@@ -36,9 +36,9 @@ void check_equal(std::size_t n, std::initializer_list<std::size_t> sizes, const 
 void rrp_fk_batch(const RrpParameters& parameters, Columns3 q, MutableColumns3 p_root_tool,
                   const BatchOptions& options) {
   const std::size_t n = q.size();
-  check_equal(n, {q.b.size(), q.c.size(), p_root_tool.a.size(), p_root_tool.b.size(),
-                  p_root_tool.c.size()},
-              "rrp_fk_batch");
+  check_equal(
+      n, {q.b.size(), q.c.size(), p_root_tool.a.size(), p_root_tool.b.size(), p_root_tool.c.size()},
+      "rrp_fk_batch");
   parallel_for(n, options, kRrpGrain, [&](std::size_t begin, std::size_t end, int) {
     rrp_fk_batch(parameters, slice(q, begin, end - begin), slice(p_root_tool, begin, end - begin));
   });
@@ -47,8 +47,9 @@ void rrp_fk_batch(const RrpParameters& parameters, Columns3 q, MutableColumns3 p
 void rrp_ik_batch(const RrpIk& ik, Columns3 p_root_tool, MutableColumns3 q,
                   std::span<IkStatus> status, const BatchOptions& options) {
   const std::size_t n = p_root_tool.size();
-  check_equal(n, {p_root_tool.b.size(), p_root_tool.c.size(), q.a.size(), q.b.size(), q.c.size(),
-                  status.size()},
+  check_equal(n,
+              {p_root_tool.b.size(), p_root_tool.c.size(), q.a.size(), q.b.size(), q.c.size(),
+               status.size()},
               "rrp_ik_batch");
   parallel_for(n, options, kRrpGrain, [&](std::size_t begin, std::size_t end, int) {
     rrp_ik_batch(ik, slice(p_root_tool, begin, end - begin), slice(q, begin, end - begin),

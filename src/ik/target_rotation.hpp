@@ -18,8 +18,9 @@ inline std::string target_rotation_problem(const Eigen::Matrix3d& R, double& ort
   orthonormality = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   const double det = R.determinant();
   if (orthonormality <= kTargetRotationTolerance && det > 0.0) return {};
-  return fmt::format("IK target: the rotation is not a rotation (|R^T R - I| = {:.3g}, det = {:.6g})",
-                     orthonormality, det);
+  return fmt::format(
+      "IK target: the rotation is not a rotation (|R^T R - I| = {:.3g}, det = {:.6g})",
+      orthonormality, det);
 }
 
 }  // namespace armkin::detail

@@ -117,8 +117,9 @@ void add_inertias(const urdf::ModelInterface& urdf, const std::vector<std::strin
       for (const auto& joint : link->child_joints) {
         if (on_chain.count(joint->child_link_name) != 0) continue;
         if (joint->type != urdf::Joint::FIXED) continue;
-        stack.emplace_back(urdf.getLink(joint->child_link_name),
-                           T_chain_link * detail::to_isometry(joint->parent_to_joint_origin_transform));
+        stack.emplace_back(
+            urdf.getLink(joint->child_link_name),
+            T_chain_link * detail::to_isometry(joint->parent_to_joint_origin_transform));
       }
     }
   }

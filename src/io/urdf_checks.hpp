@@ -19,9 +19,9 @@ inline constexpr int kUrdfMaxNesting = 100;
 inline constexpr size_t kUrdfMaxLinks = 100000;
 
 /// Throws Error naming `source` when `xml` is larger than kUrdfMaxBytes, has more than
-/// kUrdfMaxLinks links or nests elements deeper than kUrdfMaxNesting (with the line of the element that goes too deep). One linear pass that
-/// skips comments, CDATA, declarations, processing instructions and quoted attribute values.
-/// `max_bytes` lowers the size limit (for tests).
+/// kUrdfMaxLinks links or nests elements deeper than kUrdfMaxNesting (with the line of the element
+/// that goes too deep). One linear pass that skips comments, CDATA, declarations, processing
+/// instructions and quoted attribute values. `max_bytes` lowers the size limit (for tests).
 void check_urdf_text(const std::string& xml, const std::string& source,
                      size_t max_bytes = kUrdfMaxBytes);
 

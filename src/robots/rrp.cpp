@@ -73,14 +73,16 @@ void RrpParameters::validate() const {
   // |L1| + the longest boom bounds every coordinate of the tool: it must not overflow.
   const double size = std::abs(L1) + std::max(std::abs(L2 + d_lower), std::abs(L2 + d_upper));
   if (!std::isfinite(size)) {
-    throw Error(fmt::format("rrp parameters: the arm's size overflows (L1 = {} m, L2 + d_min = {} "
-                            "m, L2 + d_max = {} m): expected lengths with a finite sum",
-                            L1, L2 + d_lower, L2 + d_upper));
+    throw Error(
+        fmt::format("rrp parameters: the arm's size overflows (L1 = {} m, L2 + d_min = {} "
+                    "m, L2 + d_max = {} m): expected lengths with a finite sum",
+                    L1, L2 + d_lower, L2 + d_upper));
   }
   if (L2 + d_upper <= 0.0) {
-    throw Error(fmt::format("rrp parameters: the boom never reaches out (L2 + d_max = {} m, "
-                            "expected > 0)",
-                            L2 + d_upper));
+    throw Error(
+        fmt::format("rrp parameters: the boom never reaches out (L2 + d_max = {} m, "
+                    "expected > 0)",
+                    L2 + d_upper));
   }
 }
 
@@ -91,9 +93,10 @@ void RrpParameters::set(std::string_view name, double value) {
       return;
     }
   }
-  throw Error(fmt::format("unknown rrp parameter '{}': expected one of L1, L2, theta1_min, "
-                          "theta1_max, theta2_min, theta2_max, d_min, d_max, m_column, m_tube, m_boom",
-                          name));
+  throw Error(
+      fmt::format("unknown rrp parameter '{}': expected one of L1, L2, theta1_min, "
+                  "theta1_max, theta2_min, theta2_max, d_min, d_max, m_column, m_tube, m_boom",
+                  name));
 }
 
 Model make_rrp_model(const RrpParameters& p) {
@@ -127,8 +130,7 @@ Eigen::Vector3d rrp_tool_position(const RrpParameters& p, const Eigen::Vector3d&
   const double reach = p.L2 + q[2];
   const double horizontal = reach * std::cos(q[1]);
   // cos(t1 + 90deg) = -sin t1, sin(t1 + 90deg) = cos t1.
-  return {-horizontal * std::sin(q[0]), horizontal * std::cos(q[0]),
-          p.L1 + reach * std::sin(q[1])};
+  return {-horizontal * std::sin(q[0]), horizontal * std::cos(q[0]), p.L1 + reach * std::sin(q[1])};
 }
 
 }  // namespace armkin

@@ -21,13 +21,13 @@ std::string_view to_string(IkStatus status);
 
 /// One joint configuration that reaches (or best approaches) the target.
 struct IkSolution {
-  Eigen::VectorXd q;              ///< rad or m, in Model q order
-  bool valid = false;             ///< every joint within its limits
-  double position_error = 0.0;    ///< |p_fk(q) - p_target|, m
-  double orientation_error = 0.0; ///< rad; 0 for position-only targets
-  int limit_joint = -1;           ///< q index of the joint farthest outside its limits; -1: none
-  double limit_excess = 0.0;      ///< how far that joint lies outside its limits, rad or m
-  bool singular = false;          ///< a free joint took the seed's value (closed forms)
+  Eigen::VectorXd q;               ///< rad or m, in Model q order
+  bool valid = false;              ///< every joint within its limits
+  double position_error = 0.0;     ///< |p_fk(q) - p_target|, m
+  double orientation_error = 0.0;  ///< rad; 0 for position-only targets
+  int limit_joint = -1;            ///< q index of the joint farthest outside its limits; -1: none
+  double limit_excess = 0.0;       ///< how far that joint lies outside its limits, rad or m
+  bool singular = false;           ///< a free joint took the seed's value (closed forms)
 };
 
 struct [[nodiscard]] IkResult {

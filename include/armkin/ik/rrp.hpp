@@ -3,9 +3,8 @@
 #include <Eigen/Geometry>
 #include <optional>
 
-#include "armkin/model.hpp"
-
 #include "armkin/ik/result.hpp"
+#include "armkin/model.hpp"
 #include "armkin/robots/rrp.hpp"
 
 namespace armkin {

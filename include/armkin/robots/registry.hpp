@@ -23,6 +23,7 @@ const std::vector<BuiltinRobot>& builtin_robots();
 
 /// Builds the built-in robot `name` with parameter overrides (SI); throws Error naming the known
 /// robots or parameters when one is unknown.
-Model make_builtin_robot(std::string_view name, const std::map<std::string, double>& overrides = {});
+Model make_builtin_robot(std::string_view name,
+                         const std::map<std::string, double>& overrides = {});
 
 }  // namespace armkin

@@ -1,5 +1,6 @@
 #pragma once
-// The seed's spherical RRP arm: revolute base about z, revolute shoulder at height L1, prismatic boom.
+// The seed's spherical RRP arm: revolute base about z, revolute shoulder at height L1, prismatic
+// boom.
 #include <Eigen/Core>
 #include <numbers>
 
@@ -12,13 +13,13 @@ namespace armkin {
 /// with theta2 about its x axis), tool (the boom tip, L2 + d from the shoulder along the shoulder's
 /// y axis). At q = 0 the boom points along +y of the base.
 struct RrpParameters {
-  double L1 = 0.310;                           ///< shoulder height above the base, m
-  double L2 = 0.300;                           ///< shoulder to tool at d = 0, m
-  double theta1_lower = -std::numbers::pi;     ///< base joint limits, rad
+  double L1 = 0.310;                        ///< shoulder height above the base, m
+  double L2 = 0.300;                        ///< shoulder to tool at d = 0, m
+  double theta1_lower = -std::numbers::pi;  ///< base joint limits, rad
   double theta1_upper = std::numbers::pi;
   double theta2_lower = -std::numbers::pi / 2;  ///< shoulder joint limits, rad
   double theta2_upper = std::numbers::pi / 2;
-  double d_lower = 0.0;                        ///< boom extension limits, m
+  double d_lower = 0.0;  ///< boom extension limits, m
   double d_upper = 0.300;
   // Masses for the dynamics (kg), each link a solid cylinder of radius 25 mm (docs/dynamics.md):
   // the column from the base to the shoulder, the outer boom tube (shoulder, length L2) and the
