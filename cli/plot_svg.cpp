@@ -6,6 +6,8 @@
 #include <cmath>
 #include <iterator>
 
+#include "xml_escape.hpp"
+
 namespace armkin::cli {
 
 namespace {
@@ -13,29 +15,6 @@ namespace {
 /// Colours of the curves, one per joint, cycled.
 constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                     "#9467bd", "#8c564b", "#e377c2", "#17becf"};
-
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 /// A "nice" tick step (1, 2 or 5 times a power of ten) for about `count` ticks over `span`.
 double tick_step(double span, int count) {
@@ -63,7 +42,7 @@ std::string plot_svg(const std::string& title, const std::vector<double>& t,
                  "viewBox=\"0 0 {0} {1}\" font-family=\"sans-serif\" font-size=\"12\">\n"
                  "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
                  "<text x=\"{2}\" y=\"22\" text-anchor=\"middle\" font-size=\"16\">{3}</text>\n",
-                 width, height, width / 2, escape(title));
+                 width, height, width / 2, xml_escape(title));
   const double left = 80, right = 150, top = 40, bottom = 40, gap = 50;
   const size_t n_panels = std::max<size_t>(panels.size(), 1);
   const double panel_h = (height - top - bottom - gap * static_cast<double>(n_panels - 1)) /
@@ -98,7 +77,7 @@ std::string plot_svg(const std::string& title, const std::vector<double>& t,
     fmt::format_to(out,
                    "<rect x=\"{}\" y=\"{:.1f}\" width=\"{}\" height=\"{:.1f}\" fill=\"none\" "
                    "stroke=\"#444\"/>\n<text x=\"{}\" y=\"{:.1f}\" font-size=\"14\">{}</text>\n",
-                   left, y_top, plot_w, panel_h, left, y_top - 6, escape(panel.title));
+                   left, y_top, plot_w, panel_h, left, y_top - 6, xml_escape(panel.title));
     // Grid and tick labels.
     const double ystep = tick_step(hi - lo, 6);
     for (double v = std::ceil(lo / ystep) * ystep; v <= hi; v += ystep) {
@@ -118,7 +97,7 @@ std::string plot_svg(const std::string& title, const std::vector<double>& t,
     fmt::format_to(out,
                    "<text transform=\"translate({},{:.1f}) rotate(-90)\" "
                    "text-anchor=\"middle\">{}</text>\n",
-                   18, y_top + panel_h / 2, escape(panel.unit));
+                   18, y_top + panel_h / 2, xml_escape(panel.unit));
     // Curves, limits, legend.
     for (size_t k = 0; k < panel.series.size(); ++k) {
       const PlotSeries& series = panel.series[k];
@@ -143,7 +122,7 @@ std::string plot_svg(const std::string& title, const std::vector<double>& t,
           "stroke=\"{3}\" stroke-width=\"2\"/><text x=\"{4}\" y=\"{5:.1f}\">{6}</text>\n",
           left + plot_w + 12, left + plot_w + 32, y_top + 14 + 18.0 * static_cast<double>(k),
           colour, left + plot_w + 38, y_top + 18 + 18.0 * static_cast<double>(k),
-          escape(series.name));
+          xml_escape(series.name));
     }
   }
   fmt::format_to(out, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">t (s)</text>\n</svg>\n",

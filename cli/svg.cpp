@@ -13,6 +13,7 @@
 #include "armkin/pose.hpp"
 #include "output.hpp"
 #include "skeleton.hpp"
+#include "xml_escape.hpp"
 
 namespace armkin::cli {
 
@@ -68,29 +69,6 @@ double nice_floor(double x) {
   return p;
 }
 
-std::string escape(std::string_view text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 std::string n2(double v) {
   return fixed(v, 2);
 }
@@ -102,7 +80,7 @@ std::string line(const Vector2d& a, const Vector2d& b, std::string_view attribut
 
 std::string text(const Vector2d& at, std::string_view content, std::string_view attributes) {
   return fmt::format("<text x=\"{}\" y=\"{}\" {}>{}</text>", n2(at.x()), n2(at.y()), attributes,
-                     escape(content));
+                     xml_escape(content));
 }
 
 /// Names at screen spots; spots closer than 6 px are merged into one "a, b" label.
@@ -294,7 +272,7 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
   const std::string title = options.title.empty()
                                 ? fmt::format("{}, {} view", model.name(), to_string(options.view))
                                 : options.title;
-  out += fmt::format("<title>{}</title>\n", escape(title));
+  out += fmt::format("<title>{}</title>\n", xml_escape(title));
   out += fmt::format(
       "<rect id=\"background\" x=\"0\" y=\"0\" width=\"{}\" height=\"{}\" fill=\"#ffffff\"/>\n",
       options.width, options.height);
@@ -312,7 +290,7 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
     const Vector2d a = proj.px(s.from), b = proj.px(s.to);
     const double depth = (proj.depth(s.from) + proj.depth(s.to)) / 2;
     std::string svg = fmt::format("<g class=\"link\" data-joint=\"{}\">",
-                                  escape(model.joints()[static_cast<size_t>(s.joint)].name));
+                                  xml_escape(model.joints()[static_cast<size_t>(s.joint)].name));
     if (s.rod) {
       svg += line(a, b, "stroke=\"#7a5a1e\" stroke-width=\"8\" stroke-linecap=\"round\"");
       svg += line(a, b, "stroke=\"#e0a43a\" stroke-width=\"5\" stroke-linecap=\"round\"");
@@ -328,7 +306,7 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
     Vector2d dir = proj.raw(m.axis);
     const double shown = dir.norm();  // how much of the axis lies in the picture plane
     dir = shown > 1e-6 ? Vector2d(dir / shown) : Vector2d(1, 0);
-    std::string svg = fmt::format("<g class=\"joint\" data-joint=\"{}\">", escape(joint->name));
+    std::string svg = fmt::format("<g class=\"joint\" data-joint=\"{}\">", xml_escape(joint->name));
     if (shown > 0.05) {
       const double half = 0.09 * extent * proj.px_per_m * shown;
       svg += line(c - half * dir, c + half * dir,
@@ -360,7 +338,7 @@ std::string render_pose_svg(const Model& model, const Eigen::VectorXd& q, int to
       axes.push_back(
           {(proj.depth(o) + proj.depth(tip)) / 2,
            fmt::format("<g class=\"frame-axis\" data-frame=\"{}\" data-axis=\"{}\">{}</g>",
-                       escape(model.frames()[static_cast<size_t>(f)].name), "xyz"[a],
+                       xml_escape(model.frames()[static_cast<size_t>(f)].name), "xyz"[a],
                        line(proj.px(o), proj.px(tip),
                             fmt::format("stroke=\"{}\" stroke-width=\"2.5\" "
                                         "stroke-linecap=\"round\"",

@@ -1,0 +1,32 @@
+#pragma once
+// Text for SVG/XML content and attribute values: &, <, > and " as entities.
+#include <string>
+#include <string_view>
+
+namespace armkin::cli {
+
+inline std::string xml_escape(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace armkin::cli
