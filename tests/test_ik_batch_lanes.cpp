@@ -219,7 +219,8 @@ TEST(IkBatchLanes, AnElbowAtItsFoldIsLeftToSolveNearest) {
         target[l] = &T[l];
         row[l] = rows[l];
       }
-      const unsigned solved = solver.analytic()->solve_nearest_lanes(target, seed, row, 8);
+      const unsigned solved =
+          solver.analytic()->solve_nearest_lanes(target, seed, row, AnalyticIk::kLanes);
       for (int l = 0; l < AnalyticIk::kLanes; ++l) {
         if (((solved >> l) & 1u) == 0) continue;
         ++answered;

@@ -63,6 +63,11 @@ struct AnalyticStructure {
 /// Applied twice it gives s back (to rounding).
 AnalyticStructure reversed_chain(const AnalyticStructure& s);
 
+/// The sum of the distances from joint point to joint point and on to the tip at q = 0, m: each
+/// joint turns what follows it about a line through its point, so the tip stays within this of
+/// joint 1's point.
+double chain_length(const AnalyticStructure& s);
+
 /// What detection found: the structure, or why no family applies (which axes failed which test,
 /// by how much).
 struct AnalyticDetection {

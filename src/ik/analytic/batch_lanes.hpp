@@ -87,6 +87,19 @@ template <class L>
   return out;
 }
 
+/// Whether an elbow with this cos a reaches the target with two roots apart (kBatchFold), or
+/// misses it by more than solve_nearest follows (BatchCommon::elbow_margin): between the two,
+/// solve_nearest decides.
+template <class L>
+struct ElbowReach {
+  MaskOf<L> reaches, misses;
+};
+template <class L>
+[[gnu::always_inline]] inline ElbowReach<L> elbow_reach(const BatchCommon& ch, L cosa) {
+  const L a = abs_lanes(cosa);
+  return {a<1.0 - kBatchFold, a> 1.0 + ch.elbow_margin};
+}
+
 /// The first two pairs a kernel gives atan2 are joint 1's: phi1 and a1, q1 = -(phi1 +- a1).
 inline constexpr int kFirstJointAtan2 = 2;
 

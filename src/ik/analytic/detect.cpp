@@ -192,8 +192,7 @@ std::string find_family(AnalyticStructure& s, double tolerance, const Numbering&
 
 /// AnalyticStructure::ideal_gap_m of s, whose family is set.
 double ideal_gap(const AnalyticStructure& s) {
-  double length = (s.M.translation() - s.p[5]).norm();
-  for (int i = 0; i < 5; ++i) length += (s.p[i + 1] - s.p[i]).norm();
+  const double length = chain_length(s);
   double gap = 0.0;
   auto meet = [&](std::initializer_list<int> axes) {
     double worst = 0.0;
@@ -280,6 +279,12 @@ AnalyticDetection detect_analytic(const Model& model, int tip_frame, double tole
       fmt::format("no closed-form family, read from the base: {}; nor read from the tip: {}",
                   forward, backward);
   return out;
+}
+
+double chain_length(const AnalyticStructure& s) {
+  double length = 0.0;
+  for (int i = 0; i < 5; ++i) length += (s.p[i + 1] - s.p[i]).norm();
+  return length + (s.M.translation() - s.p[5]).norm();
 }
 
 AnalyticStructure reversed_chain(const AnalyticStructure& s) {

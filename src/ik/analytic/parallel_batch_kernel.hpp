@@ -53,11 +53,9 @@ constexpr int kParallelAtan2 = kParallelCombination + 4 * 5;
     for (int i5 = 0; i5 < 2; ++i5) {
       ParallelRoots<L> roots;
       parallel_roots(ch.k, G, c1, s1, a5.c[i5], a5.s[i5], roots);
-      // The elbow reaches (two roots, apart: kBatchFold), or misses by more than solve_nearest
-      // follows (none); between the two, or with a singular wrist (q6, and the elbow's reach,
-      // free), solve_nearest decides.
-      const Mask reaches = abs_lanes(roots.cosa) < 1.0 - kBatchFold;
-      const Mask misses = abs_lanes(roots.cosa) > 1.0 + common.elbow_margin;
+      // The elbow reaches or misses (elbow_reach); between the two, or with a singular wrist (q6,
+      // and the elbow's reach, free), solve_nearest decides.
+      const auto [reaches, misses] = elbow_reach(common, roots.cosa);
       regular &= roots.wrist_regular & ((reaches & roots.regular) | misses);
       const int n = kParallelCombination + 5 * (2 * i1 + i5);
       y[n] = roots.s[0][5], x[n] = roots.c[0][5];

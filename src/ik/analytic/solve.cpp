@@ -135,10 +135,7 @@ AnalyticIk::AnalyticIk(const Model& model, const AnalyticStructure& structure)
   }
   const std::vector<std::string> names = model.dof_names();
   for (int i = 0; i < 6; ++i) names_[i] = names[static_cast<std::size_t>(s_.q_index[i])];
-  // Each joint turns what follows it about a line through its point: the tip stays within the
-  // sum of the distances from point to point (and to the tip) of joint 1's point.
-  for (int i = 0; i < 5; ++i) reach_m_ += (s_.p[i + 1] - s_.p[i]).norm();
-  reach_m_ += (s_.M.translation() - s_.p[5]).norm();
+  reach_m_ = chain_length(s_);
   if (detail::BatchChain lanes = detail::batch_chain(s_, reach_m_, kRotationRounding);
       lanes.usable) {
     lanes_ = std::make_shared<const detail::BatchChain>(std::move(lanes));

@@ -47,8 +47,7 @@ constexpr int kSphericalAtan2 = kSphericalArm + 4 * 7;
     // q3: |R3 (centre - p3) - (p2 - p3)| = |v - p2| (subproblem 3).
     const V3T<L> vp2 = v - p[1];
     const ElbowRoots<L> elbow = elbow_roots(ch.elbow, dot(vp2, vp2));
-    const Mask reaches = abs_lanes(elbow.cosa) < 1.0 - kBatchFold;
-    const Mask misses = abs_lanes(elbow.cosa) > 1.0 + common.elbow_margin;
+    const auto [reaches, misses] = elbow_reach(common, elbow.cosa);
     y[kSphericalA3 + i1] = elbow.sina, x[kSphericalA3 + i1] = elbow.cosa;
     for (int i3 = 0; i3 < 2; ++i3) {
       const L c3 = elbow.c[i3], s3 = elbow.s[i3];
@@ -60,8 +59,7 @@ constexpr int kSphericalAtan2 = kSphericalArm + 4 * 7;
       const V3T<L> w = rotate_back(h[2], c3, s3, rotate_back(h[1], c2, s2, v1));
       const WristRoots<L> wrist = wrist_roots(axes, u, w, ch.singular, kSubproblem2Exact);
       arm &= wrist.regular;
-      // The elbow reaches (two roots, apart: kBatchFold), or misses by more than solve_nearest
-      // follows; between the two, solve_nearest decides.
+      // The elbow reaches or misses (elbow_reach); between the two, solve_nearest decides.
       regular &= (reaches & arm) | misses;
       const int n = kSphericalArm + 7 * (2 * i1 + i3);
       y[n] = s2, x[n] = c2;
