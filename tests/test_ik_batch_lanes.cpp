@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <string>
@@ -79,7 +80,12 @@ TEST(IkBatchLanes, AgreeWithSolveNearestOnEveryArm) {
   for (const Arm& arm : lane_arms()) {
     const Model& m = arm.model;
     const std::size_t dof = static_cast<std::size_t>(m.dof());
-    IkSolver solver(m, m.tool_frame());
+    // The weighted targets go to the numerical solver: no CPU-time cap, so that its answers
+    // depend on the target and seed only, not on the machine's load (an ASan build under load
+    // once ran out of the 5 ms cap on one of them, in one of the two thread counts).
+    IkSolverOptions options;
+    options.numeric.max_time_s = std::numeric_limits<double>::infinity();
+    IkSolver solver(m, m.tool_frame(), options);
     ASSERT_EQ(solver.method(), IkMethod::analytic) << arm.name;
     ASSERT_TRUE(solver.analytic()->has_lanes()) << arm.name;
     Data data(m);
